@@ -1,0 +1,1 @@
+"""The test bench: scenarios, simulation loop, supervision, logging, checks, CLI."""

@@ -1,0 +1,1 @@
+"""Guidance laws: lateral path following, vertical profile, speed and time-keeping."""

@@ -1,0 +1,1 @@
+"""Mission planner of the seed paper: mission graph, criterion, speed optimisation, search."""
