@@ -149,11 +149,10 @@ class Aircraft:
     def _node(self, name: str):
         node = self._nodes.get(name)
         if node is None:
-            if _canonical(name) not in self._catalogue:
-                raise PropertyError(f"property '{name}' is not in the catalogue of '{self.model}'")
+            # FCS component outputs exist as nodes without being listed in the catalogue.
             node = self._pm.get_node(name, False)
             if node is None:
-                raise PropertyError(f"property '{name}' has no node in '{self.model}'")
+                raise PropertyError(f"property '{name}' does not exist in model '{self.model}'")
             self._nodes[name] = node
         return node
 
@@ -348,3 +347,49 @@ class Aircraft:
     def stop_engine(self) -> None:
         """Engine stop by magnetos off (set-running=0 does not stop a JSBSim piston engine)."""
         self.set("propulsion/magneto_cmd", 0)
+
+    # ----- autopilot ----------------------------------------------------------------
+    def set_autopilot(
+        self,
+        *,
+        altitude_m: float | None = None,
+        tas_mps: float | None = None,
+        roll_rad: float | None = None,
+        heading_rad: float | None = None,
+        vs_mps: float | None = None,
+        climb_rate_max_mps: float | None = None,
+        descent_rate_max_mps: float | None = None,
+        bank_limit_rad: float | None = None,
+    ) -> None:
+        """Set-points of the inner loops in SI; None leaves a set-point unchanged.
+
+        An altitude engages altitude hold, a vertical speed engages vertical-speed hold, a
+        heading engages heading hold, a roll angle engages roll hold."""
+        if altitude_m is not None:
+            self.set("ap/altitude-setpoint-m", altitude_m)
+            self.set("ap/altitude-hold", 1)
+        if vs_mps is not None:
+            self.set("ap/vs-setpoint-mps", vs_mps)
+            self.set("ap/altitude-hold", 0)
+        if tas_mps is not None:
+            self.set("ap/tas-setpoint-mps", tas_mps)
+        if heading_rad is not None:
+            self.set("ap/heading-setpoint-rad", heading_rad)
+            self.set("ap/heading-hold", 1)
+        if roll_rad is not None:
+            self.set("ap/roll-setpoint-rad", roll_rad)
+            self.set("ap/heading-hold", 0)
+        if climb_rate_max_mps is not None:
+            self.set("ap/climb-rate-max-mps", climb_rate_max_mps)
+        if descent_rate_max_mps is not None:
+            self.set("ap/descent-rate-max-mps", descent_rate_max_mps)
+        if bank_limit_rad is not None:
+            self.set("ap/bank-limit-rad", bank_limit_rad)
+
+    def engage_autopilot(self, *, alpha_rad: float, elevator_norm: float, throttle: float) -> None:
+        """Engage every loop with the trim biases so that engagement causes no transient."""
+        self.set("ap/pitch-trim-rad", alpha_rad)
+        self.set("ap/elevator-trim-norm", elevator_norm)
+        self.set("ap/throttle-trim-norm", throttle)
+        for mode in ("ap/roll-engaged", "ap/pitch-engaged", "ap/airspeed-hold", "ap/yaw-damper"):
+            self.set(mode, 1)

@@ -403,13 +403,13 @@
 
     <axis name="ROLL">
       <function name="aero/moment/roll_beta">
-        <description> Dihedral effect, Cl_beta = -0.07 /rad </description>
+        <description> Dihedral effect, Cl_beta = -0.10 /rad </description>
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
           <property> metrics/bw-ft </property>
           <property> aero/beta-rad </property>
-          <value> -0.07 </value>
+          <value> -0.10 </value>
         </product>
       </function>
       <function name="aero/moment/roll_damp">

@@ -87,7 +87,7 @@
     </switch>
     <integrator name="ap/roll-integral">
       <input> ap/roll-error-rad </input>
-      <c1> 0.3 </c1>
+      <c1> 0.1 </c1>
       <trigger> ap/roll-integrator-reset </trigger>
       <clipto> <min> -0.3 </min> <max> 0.3 </max> </clipto>
     </integrator>
@@ -97,8 +97,8 @@
     <fcs_function name="ap/aileron-cmd-norm">
       <function>
         <sum>
-          <product> <value> 1.5 </value> <property> ap/roll-error-rad </property> </product>
-          <product> <value> -0.4 </value> <property> velocities/p-aero-rad_sec </property> </product>
+          <product> <value> 2.5 </value> <property> ap/roll-error-rad </property> </product>
+          <product> <value> -1.0 </value> <property> velocities/p-aero-rad_sec </property> </product>
           <property> ap/roll-integral </property>
         </sum>
       </function>
@@ -112,8 +112,17 @@
       <c1> 0.5 </c1>
     </washout_filter>
     <fcs_function name="ap/rudder-cmd-norm">
+      <!-- yaw damper (washed-out yaw rate), sideslip feedback and aileron-rudder interconnect
+           against adverse yaw; positive rudder yaws the nose left -->
       <function>
-        <product> <value> 2.0 </value> <property> ap/yaw-damper </property> <property> ap/yaw-rate-washout </property> </product>
+        <product>
+          <property> ap/yaw-damper </property>
+          <sum>
+            <product> <value> 2.0 </value> <property> ap/yaw-rate-washout </property> </product>
+            <product> <value> -2.0 </value> <property> aero/beta-rad </property> </product>
+            <product> <value> -0.3 </value> <property> fcs/aileron-source-norm </property> </product>
+          </sum>
+        </product>
       </function>
       <clipto> <min> -0.5 </min> <max> 0.5 </max> </clipto>
     </fcs_function>
@@ -130,11 +139,31 @@
       <default value="ap/vs-setpoint-mps"/>
       <test logic="AND" value="ap/vs-from-altitude-mps"> ap/altitude-hold EQ 1 </test>
     </switch>
+    <!-- Speed protection: each m/s of airspeed deficit takes 1 m/s off the allowed climb rate,
+         each m/s of excess takes 1 m/s off the allowed descent rate (energy goes to speed first). -->
+    <fcs_function name="ap/climb-rate-allowed-mps">
+      <function>
+        <max> <value> 0 </value>
+          <difference> <property> ap/climb-rate-max-mps </property>
+            <max> <value> 0 </value> <difference> <property> ap/tas-error-mps </property> <value> 0.5 </value> </difference> </max>
+          </difference>
+        </max>
+      </function>
+    </fcs_function>
+    <fcs_function name="ap/descent-rate-allowed-mps">
+      <function>
+        <max> <value> 0 </value>
+          <difference> <property> ap/descent-rate-max-mps </property>
+            <max> <value> 0 </value> <difference> <value> -0.5 </value> <property> ap/tas-error-mps </property> </difference> </max>
+          </difference>
+        </max>
+      </function>
+    </fcs_function>
     <fcs_function name="ap/vs-cmd-mps">
       <function>
         <max>
-          <product> <value> -1 </value> <property> ap/descent-rate-max-mps </property> </product>
-          <min> <property> ap/climb-rate-max-mps </property> <property> ap/vs-target-mps </property> </min>
+          <product> <value> -1 </value> <property> ap/descent-rate-allowed-mps </property> </product>
+          <min> <property> ap/climb-rate-allowed-mps </property> <property> ap/vs-target-mps </property> </min>
         </max>
       </function>
     </fcs_function>
@@ -163,8 +192,18 @@
       </function>
       <clipto> <min> -0.26 </min> <max> 0.26 </max> </clipto>
     </fcs_function>
+    <!-- Angle-of-attack protection: never ask a pitch attitude that would put alpha above
+         12 deg (CL_max is at 13.5 deg) -->
+    <fcs_function name="ap/pitch-cmd-protected-rad">
+      <function>
+        <min>
+          <property> ap/pitch-cmd-rad </property>
+          <sum> <property> attitude/theta-rad </property> <value> 0.2094 </value> <product> <value> -1 </value> <property> aero/alpha-rad </property> </product> </sum>
+        </min>
+      </function>
+    </fcs_function>
     <summer name="ap/pitch-error-rad">
-      <input> ap/pitch-cmd-rad </input>
+      <input> ap/pitch-cmd-protected-rad </input>
       <input> -attitude/theta-rad </input>
     </summer>
     <integrator name="ap/pitch-integral">
@@ -192,8 +231,22 @@
       <input> ap/tas-setpoint-mps </input>
       <input> -ap/tas-mps </input>
     </summer>
+    <!-- Anti-windup by conditional integration: hold the integral while disengaged or while
+         the throttle is saturated and the error pushes it further into saturation -->
     <fcs_function name="ap/throttle-integrator-reset">
-      <function> <difference> <value> 1 </value> <property> ap/airspeed-hold </property> </difference> </function>
+      <function>
+        <or>
+          <lt> <property> ap/airspeed-hold </property> <value> 0.5 </value> </lt>
+          <and>
+            <ge> <property> ap/throttle-unclipped-norm </property> <property> ap/throttle-max </property> </ge>
+            <gt> <property> ap/tas-error-mps </property> <value> 0 </value> </gt>
+          </and>
+          <and>
+            <le> <property> ap/throttle-unclipped-norm </property> <property> ap/throttle-min </property> </le>
+            <lt> <property> ap/tas-error-mps </property> <value> 0 </value> </lt>
+          </and>
+        </or>
+      </function>
     </fcs_function>
     <integrator name="ap/throttle-integral">
       <input> ap/tas-error-mps </input>
@@ -201,7 +254,7 @@
       <trigger> ap/throttle-integrator-reset </trigger>
       <clipto> <min> -1 </min> <max> 1 </max> </clipto>
     </integrator>
-    <fcs_function name="ap/throttle-cmd-norm">
+    <fcs_function name="ap/throttle-unclipped-norm">
       <function>
         <sum>
           <product> <value> 0.08 </value> <property> ap/tas-error-mps </property> </product>
@@ -210,6 +263,9 @@
           <property> ap/throttle-trim-norm </property>
         </sum>
       </function>
+    </fcs_function>
+    <fcs_function name="ap/throttle-cmd-norm">
+      <function> <property> ap/throttle-unclipped-norm </property> </function>
       <clipto> <min> ap/throttle-min </min> <max> ap/throttle-max </max> </clipto>
     </fcs_function>
   </channel>
