@@ -26,11 +26,11 @@ class BladeGeometry:
     diameter_m: float = 1.75
     blades: int = 2
     hub_ratio: float = 0.2
-    chord_root_over_d: float = 0.085  # at r/R = hub_ratio
-    chord_tip_over_d: float = 0.040  # at r/R = 1
+    chord_root_over_d: float = 0.100  # at r/R = hub_ratio
+    chord_tip_over_d: float = 0.050  # at r/R = 1
     cl_alpha_per_rad: float = 5.8
     alpha_zero_lift_rad: float = math.radians(-2.0)
-    cl_max: float = 1.25
+    cl_max: float = 1.40  # rotating-blade stall delay raises it above the 2-D value
     cd_min: float = 0.009
     cd_k: float = 0.012
     cl_min_drag: float = 0.35

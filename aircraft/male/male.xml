@@ -224,19 +224,12 @@
         <clipto> <min> 0 </min> <max> 1 </max> </clipto>
         <output> fcs/mixture-pos-norm[0] </output>
       </fcs_function>
-      <!-- Propeller governor: engine speed scheduled with power lever, 4,000 rpm at low
-           power (economy) to 5,500 rpm (max continuous) at full throttle. -->
+      <!-- Propeller governor: engine speed scheduled smoothly with the power lever,
+           advance = throttle^2 (4,000 rpm at idle to ~5,450 rpm at max continuous), so that
+           part-load flight runs at economical low rpm and the performance table stays smooth. -->
       <fcs_function name="fcs/advance-auto-norm">
         <function>
-          <table>
-            <independentVar lookup="row"> fcs/throttle-pos-norm[0] </independentVar>
-            <tableData>
-              0.00  0.00
-              0.30  0.10
-              0.60  0.50
-              0.98  1.00
-            </tableData>
-          </table>
+          <pow> <property> fcs/throttle-pos-norm[0] </property> <value> 2.0 </value> </pow>
         </function>
         <clipto> <min> 0 </min> <max> 1 </max> </clipto>
         <output> fcs/advance-pos-norm[0] </output>

@@ -1,0 +1,200 @@
+"""Performance model read from the calibrated table: what the planner uses to predict fuel.
+
+Fuel flow is a monotone piecewise-cubic (PCHIP) interpolant in true airspeed, C1 so that
+Frank-Wolfe gradients are continuous and local so that no trim far away makes it wiggle,
+and linear in altitude, mass and climb rate. Points the model cannot trim (beyond maximum power
+or below the stall) are filled along the airspeed axis by linear extrapolation only so that
+the spline has support; `tas_limits_mps` and `max_climb_rate_mps` say where the table is
+valid. Implements the planner's `PerformanceModel` protocol.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.interpolate import PchipInterpolator
+
+from aircraft.calibrate import FORMAT_VERSION, model_hash
+from aircraft.errors import PerformanceTableError
+from aircraft.sim import PROJECT_ROOT
+
+NOMINAL_CLIMB_RATE_MPS = 2.5
+NOMINAL_DESCENT_RATE_MPS = 2.5
+CLIMB_POWER_MARGIN = 0.7  # climb at no more than 70 % of the full-throttle climb rate
+
+
+def _read(path: Path) -> tuple[dict[str, str], list[dict[str, str]]]:
+    if not path.is_file():
+        raise PerformanceTableError(f"{path}: missing; generate it with `bench calibrate`")
+    meta: dict[str, str] = {}
+    lines = path.read_text().splitlines()
+    body = []
+    for line in lines:
+        if line.startswith("#"):
+            key, sep, value = line[1:].strip().partition("=")
+            if sep:
+                meta[key] = value
+        else:
+            body.append(line)
+    return meta, list(csv.DictReader(body))
+
+
+def _fill_along_axis0(values: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Replace NaN runs at the ends of each column by linear extrapolation of the valid part."""
+    out = values.copy()
+    flat = out.reshape(values.shape[0], -1)
+    for j in range(flat.shape[1]):
+        col = flat[:, j]
+        ok = np.flatnonzero(np.isfinite(col))
+        if ok.size == 0:
+            continue
+        if ok.size == 1:
+            col[~np.isfinite(col)] = col[ok[0]]
+            continue
+        lo, hi = ok[0], ok[-1]
+        interior = np.isfinite(col[lo:hi + 1])
+        if not interior.all():  # gaps inside: interpolate linearly
+            idx = np.arange(lo, hi + 1)
+            col[lo:hi + 1] = np.interp(x[idx], x[ok], col[ok])
+        s_lo = (col[lo + 1] - col[lo]) / (x[lo + 1] - x[lo])
+        s_hi = (col[hi] - col[hi - 1]) / (x[hi] - x[hi - 1])
+        col[:lo] = col[lo] + s_lo * (x[:lo] - x[lo])
+        col[hi + 1:] = col[hi] + s_hi * (x[hi + 1:] - x[hi])
+    return out
+
+
+def _bracket(axis: np.ndarray, value: float) -> tuple[int, float]:
+    """Index i and weight w so that value = (1-w) axis[i] + w axis[i+1], clamped to the axis."""
+    v = min(max(value, axis[0]), axis[-1])
+    i = int(min(np.searchsorted(axis, v, side="right") - 1, axis.size - 2))
+    return i, float((v - axis[i]) / (axis[i + 1] - axis[i]))
+
+
+@dataclass(frozen=True)
+class _Axes:
+    tas: np.ndarray
+    alt: np.ndarray
+    mass: np.ndarray
+    vs: np.ndarray
+
+
+class PerformanceTable:
+    """Fuel flow and limits of the JSBSim model, from `performance.csv` and `envelope.csv`."""
+
+    def __init__(self, folder: Path | None = None, *, model: str = "male",
+                 check_hash: bool = True):
+        folder = Path(folder) if folder else PROJECT_ROOT / "aircraft" / model
+        perf_meta, perf_rows = _read(folder / "performance.csv")
+        env_meta, env_rows = _read(folder / "envelope.csv")
+        for path, meta in ((folder / "performance.csv", perf_meta),
+                           (folder / "envelope.csv", env_meta)):
+            if meta.get("format_version") != str(FORMAT_VERSION):
+                raise PerformanceTableError(
+                    f"{path}: format_version {meta.get('format_version')!r}, expected "
+                    f"{FORMAT_VERSION}; regenerate with `bench calibrate`")
+            if check_hash and meta.get("model_sha256") != model_hash(model):
+                raise PerformanceTableError(
+                    f"{path}: computed from other model files than the current '{model}' "
+                    "(model_sha256 differs); regenerate with `bench calibrate`")
+        self._build(perf_rows, env_rows)
+
+    def _build(self, perf_rows: list[dict[str, str]], env_rows: list[dict[str, str]]) -> None:
+        steady = [r for r in perf_rows if r["kind"] == "steady"]
+        full = [r for r in perf_rows if r["kind"] == "full_throttle"]
+        ax = _Axes(*(np.array(sorted({float(r[k]) for r in steady}))
+                     for k in ("tas_mps", "alt_m", "mass_kg", "vs_mps")))
+        shape = (ax.tas.size, ax.alt.size, ax.mass.size, ax.vs.size)
+        ff = np.full(shape, np.nan)
+        for r in steady:
+            idx = (np.searchsorted(ax.tas, float(r["tas_mps"])),
+                   np.searchsorted(ax.alt, float(r["alt_m"])),
+                   np.searchsorted(ax.mass, float(r["mass_kg"])),
+                   np.searchsorted(ax.vs, float(r["vs_mps"])))
+            if r["status"] == "ok":
+                ff[idx] = float(r["fuel_flow_kg_h"]) / 3600.0
+        if np.isnan(ff).all():
+            raise PerformanceTableError("performance.csv holds no trimmed point")
+        # Climbs beyond full power are filled first along the climb-rate axis (fuel flow is
+        # nearly linear in climb power), then what is left along the airspeed axis.
+        ff = np.moveaxis(_fill_along_axis0(np.moveaxis(ff, 3, 0), ax.vs), 0, 3)
+        ff = _fill_along_axis0(ff, ax.tas)
+        self._axes = ax
+        self._spline = PchipInterpolator(ax.tas, ff, axis=0)
+        self._dspline = self._spline.derivative()
+        vs_max = np.full(shape[:3], np.nan)
+        for r in full:
+            if r["status"] == "ok":
+                vs_max[np.searchsorted(ax.tas, float(r["tas_mps"])),
+                       np.searchsorted(ax.alt, float(r["alt_m"])),
+                       np.searchsorted(ax.mass, float(r["mass_kg"]))] = float(r["vs_mps"])
+        self._vs_max_spline = PchipInterpolator(ax.tas, _fill_along_axis0(vs_max, ax.tas), axis=0)
+        env = {(float(r["alt_m"]), float(r["mass_kg"])): r for r in env_rows}
+        self._v_min = np.array([[float(env[(a, m)]["min_tas_mps"]) for m in ax.mass]
+                                for a in ax.alt])
+        self._v_stall = np.array([[float(env[(a, m)]["stall_tas_mps"]) for m in ax.mass]
+                                  for a in ax.alt])
+        self._v_max = np.array([[float(env[(a, m)]["max_level_tas_mps"]) for m in ax.mass]
+                                for a in ax.alt])
+
+    # ----- interpolation ------------------------------------------------------------
+    def _blend(self, grid_values: np.ndarray, alt_m: float, mass_kg: float,
+               vs_mps: float) -> np.ndarray:
+        """Trilinear blend over (alt, mass, vs) of arrays shaped (..., alt, mass, vs)."""
+        ia, wa = _bracket(self._axes.alt, alt_m)
+        im, wm = _bracket(self._axes.mass, mass_kg)
+        iv, wv = _bracket(self._axes.vs, vs_mps)
+        out = 0.0
+        for da, fa in ((0, 1 - wa), (1, wa)):
+            for dm, fm in ((0, 1 - wm), (1, wm)):
+                for dv, fv in ((0, 1 - wv), (1, wv)):
+                    out = out + fa * fm * fv * grid_values[..., ia + da, im + dm, iv + dv]
+        return np.asarray(out)
+
+    def _bilinear(self, table: np.ndarray, alt_m: float, mass_kg: float) -> float:
+        ia, wa = _bracket(self._axes.alt, alt_m)
+        im, wm = _bracket(self._axes.mass, mass_kg)
+        return float((1 - wa) * ((1 - wm) * table[ia, im] + wm * table[ia, im + 1])
+                     + wa * ((1 - wm) * table[ia + 1, im] + wm * table[ia + 1, im + 1]))
+
+    # ----- the planner's PerformanceModel protocol ----------------------------------
+    def fuel_flow_kg_s(self, tas_mps: ArrayLike, alt_m: float, mass_kg: float,
+                       vs_mps: float = 0.0) -> np.ndarray:
+        """Fuel flow in steady flight at climb rate vs_mps (negative = descent), vectorised."""
+        return self._blend(self._spline(np.asarray(tas_mps, dtype=float)), alt_m, mass_kg,
+                           vs_mps)
+
+    def fuel_flow_slope(self, tas_mps: ArrayLike, alt_m: float, mass_kg: float,
+                        vs_mps: float = 0.0) -> np.ndarray:
+        """d(fuel flow)/d(tas), kg/s per m/s."""
+        return self._blend(self._dspline(np.asarray(tas_mps, dtype=float)), alt_m, mass_kg,
+                           vs_mps)
+
+    def tas_limits_mps(self, alt_m: float, mass_kg: float) -> tuple[float, float]:
+        """Level-flight TAS band: (1.2 x stall speed, maximum level speed at max continuous)."""
+        return self._bilinear(self._v_min, alt_m, mass_kg), self._bilinear(self._v_max, alt_m,
+                                                                           mass_kg)
+
+    def stall_speed_mps(self, alt_m: float, mass_kg: float) -> float:
+        """1-g stall TAS."""
+        return self._bilinear(self._v_stall, alt_m, mass_kg)
+
+    def max_climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """Climb rate at max continuous power (negative where level flight is impossible)."""
+        col = self._vs_max_spline(float(tas_mps))
+        ia, wa = _bracket(self._axes.alt, alt_m)
+        im, wm = _bracket(self._axes.mass, mass_kg)
+        return float((1 - wa) * ((1 - wm) * col[ia, im] + wm * col[ia, im + 1])
+                     + wa * ((1 - wm) * col[ia + 1, im] + wm * col[ia + 1, im + 1]))
+
+    def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """Climb rate of the vertical profile: nominal 2.5 m/s, at most 70 % of full power's."""
+        available = CLIMB_POWER_MARGIN * self.max_climb_rate_mps(tas_mps, alt_m, mass_kg)
+        return float(max(0.0, min(NOMINAL_CLIMB_RATE_MPS, available)))
+
+    def descent_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """Descent rate of the vertical profile (positive, m/s down)."""
+        return NOMINAL_DESCENT_RATE_MPS

@@ -1,0 +1,38 @@
+"""`bench calibrate`: regenerate the aircraft's performance table by trimming the model."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from bench.exit_codes import ExitCode
+
+NAME = "calibrate"
+HELP = "trim the JSBSim model over the TAS/altitude/mass/climb-rate grid and write the table"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of the sub-command."""
+    parser.add_argument("--model", default="male", help="aircraft model folder (default male)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                        help="worker processes (default: all cores)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default: beside the model, aircraft/MODEL/)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Calibrate and say where the table went."""
+    from aircraft.calibrate import calibrate
+
+    if args.out is not None and not args.out.is_dir():
+        print(f"bench calibrate: error: --out {args.out}: not a directory", file=sys.stderr)
+        return ExitCode.BAD_INPUT
+    if args.jobs < 1:
+        print(f"bench calibrate: error: --jobs {args.jobs}: must be >= 1", file=sys.stderr)
+        return ExitCode.BAD_INPUT
+    perf, env = calibrate(args.out, model=args.model, jobs=args.jobs,
+                          progress=lambda msg: print(f"  {msg}", file=sys.stderr))
+    print(f"wrote {perf}\nwrote {env}")
+    return ExitCode.OK
