@@ -1,0 +1,316 @@
+"""`RunLogWriter`: one crash-safe, deterministic MCAP file per run.
+
+The file is written as `NAME.mcap.partial` and renamed to `NAME.mcap` once `finish()` has
+written the summary: on a normal end, on an exception in the `with` block, and on SIGINT or
+SIGTERM. A chunk is closed and flushed to the operating system whenever its messages reach
+`chunk_size_bytes` or `flush_interval_s` of simulated time has passed, so a writer killed with
+SIGKILL loses at most the chunk it was filling (`reader.recover_partial` reads the rest).
+
+Log time is simulated time in nanoseconds. Nothing in the file depends on the wall clock, and
+messages are canonical JSON, so one sequence of calls always gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+from collections.abc import Mapping
+from pathlib import Path
+from types import FrameType, TracebackType
+from typing import IO, Any, Self
+
+from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
+
+from bench.mcaplog import schemas
+from bench.mcaplog.encoding import encode_message, seconds_to_ns
+from bench.mcaplog.errors import MessageValidationError, UnknownTopicError, WriterStateError
+
+LIBRARY = f"male-bench mcaplog; {LIBRARY_IDENTIFIER}"
+RUN_METADATA = "run"  # metadata record with the scenario name and the seed
+END_METADATA = "run_end"  # metadata record written by close(): status, reason, message count
+_MESSAGE_RECORD_OVERHEAD = 31  # opcode, length, channel id, sequence, log and publish times
+_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
+                "none": CompressionType.NONE}
+_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+def partial_path(path: str | os.PathLike[str]) -> Path:
+    """Where the log of final path `path` is written until it is finished."""
+    return Path(f"{os.fspath(path)}.partial")
+
+
+class RunLogWriter:
+    """Writes one run's MCAP log; use as a context manager (or `open()` ... `close()`).
+
+    `path` is the final name and must end in `.mcap`. `scenario` and `seed` go into the `run`
+    metadata record; `metadata` adds more records (name -> {key: value}, strings only), written
+    in name order. `topics` maps topic -> schema name (default `schemas.DEFAULT_TOPICS`).
+    `validate=True` checks every message against its schema before writing it (needs
+    `jsonschema`; slower, meant for tests). With `handle_signals`, SIGINT and SIGTERM finish the
+    file while it is open (only when opened in the main thread); the previous handlers are then
+    restored and the signal is passed on to them, so the caller still sees the interruption.
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        scenario: str,
+        seed: int,
+        metadata: Mapping[str, Mapping[str, str]] | None = None,
+        topics: Mapping[str, str] | None = None,
+        chunk_size_bytes: int = 256 * 1024,
+        flush_interval_s: float = 10.0,
+        compression: str = "zstd",
+        validate: bool = False,
+        handle_signals: bool = True,
+    ) -> None:
+        self.path = Path(path)
+        if self.path.suffix != ".mcap":
+            raise ValueError(f"log path must end in .mcap, got {os.fspath(path)!r}")
+        if isinstance(seed, bool) or not isinstance(seed, int):
+            raise TypeError(f"seed must be an int, got {seed!r}")
+        if chunk_size_bytes < 1024:
+            raise ValueError(f"chunk_size_bytes must be >= 1024, got {chunk_size_bytes}")
+        if not flush_interval_s > 0:
+            raise ValueError(f"flush_interval_s must be > 0 s, got {flush_interval_s} s")
+        if compression not in _COMPRESSION:
+            raise ValueError(f"compression must be one of {sorted(_COMPRESSION)}, "
+                             f"got {compression!r}")
+        self.partial_path = partial_path(self.path)
+        self.scenario = scenario
+        self.seed = seed
+        self._metadata = {RUN_METADATA: {"scenario": scenario, "seed": str(seed)}}
+        for name, data in sorted((metadata or {}).items()):
+            self._metadata[name] = _check_metadata(name, data)
+        self._topics = dict(schemas.DEFAULT_TOPICS if topics is None else topics)
+        for schema_name in self._topics.values():
+            schemas.schema_bytes(schema_name)  # unknown schema names fail here, not mid-run
+        self._chunk_size = chunk_size_bytes
+        self._flush_interval_ns = seconds_to_ns(flush_interval_s)
+        self._compression = _COMPRESSION[compression]
+        self._validate = validate
+        self._handle_signals = handle_signals
+        self._file: IO[bytes] | None = None
+        self._mcap: Writer | None = None
+        self._schema_ids: dict[str, int] = {}
+        self._channel_ids: dict[str, int] = {}
+        self._sequence: dict[str, int] = {}
+        self._unflushed_bytes = 0
+        self._last_flush_ns: int | None = None
+        self._previous_handlers: dict[int, Any] = {}
+        self._busy = False
+        self._pending: int | None = None  # a signal that arrived inside a write
+        self.message_counts: dict[str, int] = {}
+        self.status: str | None = None  # "completed", "interrupted" or "error" once closed
+
+    # -- life cycle -------------------------------------------------------------------------
+    @property
+    def is_open(self) -> bool:
+        return self._mcap is not None
+
+    def open(self) -> Self:
+        """Create `NAME.mcap.partial`, write header and metadata, flush, install handlers."""
+        if self._mcap is not None or self.status is not None:
+            raise WriterStateError(f"{self.path}: a RunLogWriter can be opened only once")
+        self._file = open(self.partial_path, "wb")  # noqa: SIM115 - closed by close()
+        self._mcap = Writer(
+            self._file,
+            chunk_size=max(2 * self._chunk_size, self._chunk_size + 65536),
+            compression=self._compression,
+        )
+        self._mcap.start(profile="", library=LIBRARY)
+        for name, data in self._metadata.items():
+            self._mcap.add_metadata(name, data)
+        self.flush()
+        if self._handle_signals and threading.current_thread() is threading.main_thread():
+            self._install_signal_handlers()
+        return self
+
+    def close(self, *, status: str = "completed", reason: str = "") -> Path:
+        """Write the `run_end` record and the summary (`finish()`), rename to `NAME.mcap`."""
+        if self._mcap is None or self._file is None:
+            raise WriterStateError(f"{self.path}: close() of a writer that is not open")
+        self._busy = True
+        try:
+            total = sum(self.message_counts.values())
+            self._mcap.add_metadata(END_METADATA, {"status": status, "reason": reason,
+                                                   "messages": str(total)})
+            self._mcap.finish()
+            self._file.flush()
+            os.fsync(self._file.fileno())
+            self._file.close()
+            os.replace(self.partial_path, self.path)
+            self.status = status
+        finally:
+            self._mcap = None
+            self._busy = False
+            if self._file is not None and not self._file.closed:
+                self._file.close()
+            self._file = None
+            self._restore_signal_handlers()
+        self._deliver_pending()
+        return self.path
+
+    def __enter__(self) -> Self:
+        return self.open()
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        if self._mcap is None:
+            return  # already closed, e.g. by a signal
+        if exc is None:
+            self.close()
+        elif isinstance(exc, KeyboardInterrupt):
+            self.close(status="interrupted", reason="KeyboardInterrupt")
+        else:
+            self.close(status="error", reason=f"{type(exc).__name__}: {exc}")
+
+    # -- writing ----------------------------------------------------------------------------
+    def write(self, topic: str, t_s: float, message: Mapping[str, Any]) -> None:
+        """Write `message` on `topic` at simulated time `t_s` (seconds since the run's start)."""
+        if self._mcap is None:
+            raise WriterStateError(f"{self.path}: write to {topic} on a writer that is not open")
+        schema_name = self._topics.get(topic)
+        if schema_name is None:
+            raise UnknownTopicError(f"topic {topic!r} has no schema; known topics: "
+                                    f"{', '.join(sorted(self._topics))}")
+        if self._validate:
+            schemas.validate(topic, schema_name, message)
+        data = encode_message(topic, message)
+        try:
+            t_ns = seconds_to_ns(t_s)
+        except ValueError as exc:
+            raise MessageValidationError(topic, "", f"log time: {exc}") from None
+        self._busy = True
+        try:
+            channel_id = self._channel_ids.get(topic)
+            if channel_id is None:
+                channel_id = self._register(topic, schema_name)
+            sequence = self._sequence[topic]
+            self._mcap.add_message(channel_id, t_ns, data, t_ns, sequence)
+            self._sequence[topic] = sequence + 1
+            self.message_counts[topic] += 1
+            self._unflushed_bytes += len(data) + _MESSAGE_RECORD_OVERHEAD
+            if self._last_flush_ns is None:
+                self._last_flush_ns = t_ns
+            if (self._unflushed_bytes >= self._chunk_size
+                    or t_ns - self._last_flush_ns >= self._flush_interval_ns):
+                self._flush(t_ns)
+        finally:
+            self._busy = False
+        if self._pending is not None:
+            self._deliver_pending()
+
+    def add_metadata(self, name: str, data: Mapping[str, str]) -> None:
+        """Add a metadata record (strings only), e.g. the scenario text or package versions."""
+        if self._mcap is None:
+            raise WriterStateError(f"{self.path}: add_metadata on a writer that is not open")
+        checked = _check_metadata(name, data)
+        self._busy = True
+        try:
+            self._mcap.add_metadata(name, checked)
+        finally:
+            self._busy = False
+        self._deliver_pending()
+
+    def flush(self) -> None:
+        """Close the chunk being filled and hand everything written to the operating system."""
+        if self._mcap is None:
+            raise WriterStateError(f"{self.path}: flush on a writer that is not open")
+        self._busy = True
+        try:
+            self._flush(self._last_flush_ns)
+        finally:
+            self._busy = False
+        self._deliver_pending()
+
+    def _flush(self, t_ns: int | None) -> None:
+        assert self._mcap is not None
+        self._mcap.flush()  # finishes the chunk, writes it and flushes the stream
+        self._unflushed_bytes = 0
+        self._last_flush_ns = t_ns
+
+    def _register(self, topic: str, schema_name: str) -> int:
+        assert self._mcap is not None
+        schema_id = self._schema_ids.get(schema_name)
+        if schema_id is None:
+            schema_id = self._mcap.register_schema(
+                name=schema_name,
+                encoding=schemas.SCHEMA_ENCODING,
+                data=schemas.schema_bytes(schema_name),
+            )
+            self._schema_ids[schema_name] = schema_id
+        channel_id = self._mcap.register_channel(
+            topic=topic, message_encoding=schemas.MESSAGE_ENCODING, schema_id=schema_id
+        )
+        self._channel_ids[topic] = channel_id
+        self._sequence[topic] = 0
+        self.message_counts[topic] = 0
+        return channel_id
+
+    # -- signals ----------------------------------------------------------------------------
+    def _install_signal_handlers(self) -> None:
+        for signum in _SIGNALS:
+            previous = signal.getsignal(signum)
+            if previous is None:  # installed outside Python: leave that signal alone
+                continue
+            self._previous_handlers[signum] = previous
+            signal.signal(signum, self._on_signal)
+
+    def _restore_signal_handlers(self) -> None:
+        for signum, previous in self._previous_handlers.items():
+            signal.signal(signum, previous)
+        self._previous_handlers = {}
+
+    def _on_signal(self, signum: int, frame: FrameType | None) -> None:
+        if self._busy:  # inside a write: finish it first (see _deliver_pending)
+            if self._pending is None:
+                self._pending = signum
+            return
+        self._interrupt(signum)
+
+    def _deliver_pending(self) -> None:
+        if self._pending is not None:
+            signum = self._pending
+            self._pending = None
+            self._interrupt(signum)
+
+    def _interrupt(self, signum: int) -> None:
+        """Finish the file (which restores the previous handlers), then re-raise the signal.
+
+        Re-raised, the signal meets the handler the caller had: Python's default SIGINT
+        handler raises KeyboardInterrupt, SIG_DFL ends the process, SIG_IGN ignores it (the
+        run then goes on without a log: further writes raise WriterStateError).
+        """
+        if self._mcap is not None:
+            self.close(status="interrupted", reason=signal.Signals(signum).name)
+        signal.raise_signal(signum)
+
+
+def _check_metadata(name: str, data: Mapping[str, str]) -> dict[str, str]:
+    if not isinstance(name, str) or not name:
+        raise TypeError(f"metadata record name must be a non-empty string, got {name!r}")
+    bad = [k for k, v in data.items() if not isinstance(k, str) or not isinstance(v, str)]
+    if bad:
+        raise TypeError(f"metadata record {name!r}: keys and values must be strings "
+                        f"(bad key {bad[0]!r})")
+    return {k: data[k] for k in sorted(data)}
+
+
+def package_versions(*names: str) -> dict[str, str]:
+    """Installed versions of the named distributions ('not installed' when absent)."""
+    from importlib import metadata
+
+    versions = {}
+    for name in names:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions
