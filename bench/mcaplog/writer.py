@@ -2,9 +2,10 @@
 
 The file is written as `NAME.mcap.partial` and renamed to `NAME.mcap` once `finish()` has
 written the summary: on a normal end, on an exception in the `with` block, and on SIGINT or
-SIGTERM. A chunk is closed and flushed to the operating system whenever its messages reach
-`chunk_size_bytes` or `flush_interval_s` of simulated time has passed, so a writer killed with
-SIGKILL loses at most the chunk it was filling (`reader.recover_partial` reads the rest).
+SIGTERM. A chunk is closed and flushed to the operating system before it would exceed
+`chunk_size_bytes` (uncompressed) or span `flush_interval_s` of simulated time, so a writer
+killed with SIGKILL loses at most the chunk it was filling (`reader.recover_partial` reads the
+rest).
 
 Log time is simulated time in nanoseconds. Nothing in the file depends on the wall clock, and
 messages are canonical JSON, so one sequence of calls always gives the same bytes.
@@ -12,6 +13,7 @@ messages are canonical JSON, so one sequence of calls always gives the same byte
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import threading
@@ -97,8 +99,8 @@ class RunLogWriter:
         self._schema_ids: dict[str, int] = {}
         self._channel_ids: dict[str, int] = {}
         self._sequence: dict[str, int] = {}
-        self._unflushed_bytes = 0
-        self._last_flush_ns: int | None = None
+        self._unflushed_bytes = 0  # size of the chunk being filled, as MCAP will count it
+        self._chunk_start_ns: int | None = None  # log time of its first message
         self._previous_handlers: dict[int, Any] = {}
         self._busy = False
         self._pending: int | None = None  # a signal that arrived inside a write
@@ -180,15 +182,20 @@ class RunLogWriter:
         if schema_name is None:
             raise UnknownTopicError(f"topic {topic!r} has no schema; known topics: "
                                     f"{', '.join(sorted(self._topics))}")
-        if self._validate:
-            schemas.validate(topic, schema_name, message)
         data = encode_message(topic, message)
+        if self._validate:  # what is checked is what the file will hold (numpy values as JSON)
+            schemas.validate(topic, schema_name, json.loads(data))
         try:
             t_ns = seconds_to_ns(t_s)
         except ValueError as exc:
             raise MessageValidationError(topic, "", f"log time: {exc}") from None
         self._busy = True
         try:
+            size = len(data) + _MESSAGE_RECORD_OVERHEAD
+            if self._chunk_start_ns is not None and (
+                    self._unflushed_bytes + size > self._chunk_size
+                    or t_ns - self._chunk_start_ns >= self._flush_interval_ns):
+                self._flush()  # the chunk is full (bytes) or old (simulated time): close it
             channel_id = self._channel_ids.get(topic)
             if channel_id is None:
                 channel_id = self._register(topic, schema_name)
@@ -196,12 +203,9 @@ class RunLogWriter:
             self._mcap.add_message(channel_id, t_ns, data, t_ns, sequence)
             self._sequence[topic] = sequence + 1
             self.message_counts[topic] += 1
-            self._unflushed_bytes += len(data) + _MESSAGE_RECORD_OVERHEAD
-            if self._last_flush_ns is None:
-                self._last_flush_ns = t_ns
-            if (self._unflushed_bytes >= self._chunk_size
-                    or t_ns - self._last_flush_ns >= self._flush_interval_ns):
-                self._flush(t_ns)
+            self._unflushed_bytes += size
+            if self._chunk_start_ns is None:
+                self._chunk_start_ns = t_ns
         finally:
             self._busy = False
         if self._pending is not None:
@@ -225,16 +229,16 @@ class RunLogWriter:
             raise WriterStateError(f"{self.path}: flush on a writer that is not open")
         self._busy = True
         try:
-            self._flush(self._last_flush_ns)
+            self._flush()
         finally:
             self._busy = False
         self._deliver_pending()
 
-    def _flush(self, t_ns: int | None) -> None:
+    def _flush(self) -> None:
         assert self._mcap is not None
         self._mcap.flush()  # finishes the chunk, writes it and flushes the stream
         self._unflushed_bytes = 0
-        self._last_flush_ns = t_ns
+        self._chunk_start_ns = None
 
     def _register(self, topic: str, schema_name: str) -> int:
         assert self._mcap is not None
@@ -246,10 +250,13 @@ class RunLogWriter:
                 data=schemas.schema_bytes(schema_name),
             )
             self._schema_ids[schema_name] = schema_id
+            self._unflushed_bytes += _record_size(schema_name, schemas.SCHEMA_ENCODING,
+                                                  schemas.schema_bytes(schema_name)) + 2
         channel_id = self._mcap.register_channel(
             topic=topic, message_encoding=schemas.MESSAGE_ENCODING, schema_id=schema_id
         )
         self._channel_ids[topic] = channel_id
+        self._unflushed_bytes += _record_size(topic, schemas.MESSAGE_ENCODING) + 4
         self._sequence[topic] = 0
         self.message_counts[topic] = 0
         return channel_id
@@ -291,6 +298,11 @@ class RunLogWriter:
         if self._mcap is not None:
             self.close(status="interrupted", reason=signal.Signals(signum).name)
         signal.raise_signal(signum)
+
+
+def _record_size(*fields: str | bytes) -> int:
+    """Bytes of a schema or channel record: prefix, id, and length-prefixed fields."""
+    return 9 + 2 + sum(4 + len(f.encode() if isinstance(f, str) else f) for f in fields)
 
 
 def _check_metadata(name: str, data: Mapping[str, str]) -> dict[str, str]:
