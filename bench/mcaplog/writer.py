@@ -71,6 +71,8 @@ class RunLogWriter:
         self.path = Path(path)
         if self.path.suffix != ".mcap":
             raise ValueError(f"log path must end in .mcap, got {os.fspath(path)!r}")
+        if not isinstance(scenario, str):
+            raise TypeError(f"scenario must be a string (its name), got {scenario!r}")
         if isinstance(seed, bool) or not isinstance(seed, int):
             raise TypeError(f"seed must be an int, got {seed!r}")
         if chunk_size_bytes < 1024:
@@ -117,15 +119,23 @@ class RunLogWriter:
         if self._mcap is not None or self.status is not None:
             raise WriterStateError(f"{self.path}: a RunLogWriter can be opened only once")
         self._file = open(self.partial_path, "wb")  # noqa: SIM115 - closed by close()
-        self._mcap = Writer(
-            self._file,
-            chunk_size=max(2 * self._chunk_size, self._chunk_size + 65536),
-            compression=self._compression,
-        )
-        self._mcap.start(profile="", library=LIBRARY)
-        for name, data in self._metadata.items():
-            self._mcap.add_metadata(name, data)
-        self.flush()
+        try:
+            # MCAP's own chunk limit is set above ours, so that chunks close where we decide
+            self._mcap = Writer(
+                self._file,
+                chunk_size=max(2 * self._chunk_size, self._chunk_size + 65536),
+                compression=self._compression,
+            )
+            self._mcap.start(profile="", library=LIBRARY)
+            for name, data in self._metadata.items():
+                self._mcap.add_metadata(name, data)
+            self.flush()
+        except BaseException:
+            self._mcap = None
+            self._file.close()
+            self._file = None
+            self.partial_path.unlink(missing_ok=True)
+            raise
         if self._handle_signals and threading.current_thread() is threading.main_thread():
             self._install_signal_handlers()
         return self
@@ -308,6 +318,8 @@ def _record_size(*fields: str | bytes) -> int:
 def _check_metadata(name: str, data: Mapping[str, str]) -> dict[str, str]:
     if not isinstance(name, str) or not name:
         raise TypeError(f"metadata record name must be a non-empty string, got {name!r}")
+    if name in (RUN_METADATA, END_METADATA):
+        raise ValueError(f"metadata record name {name!r} is reserved for the writer")
     bad = [k for k, v in data.items() if not isinstance(k, str) or not isinstance(v, str)]
     if bad:
         raise TypeError(f"metadata record {name!r}: keys and values must be strings "

@@ -227,6 +227,8 @@ def test_an_exception_in_the_run_still_finishes_the_log_and_says_so(tmp_path):
     ({"compression": "gzip"}, "compression"),
     ({"seed": 1.5}, "seed"),
     ({"metadata": {"versions": {"numpy": 2}}}, "metadata record 'versions'"),
+    ({"metadata": {"run": {"seed": "3"}}}, "reserved"),
+    ({"scenario": None}, "scenario"),
     ({"unknown_option": 1}, "unknown_option"),
 ])
 def test_bad_options_are_refused(tmp_path, kwargs, error):
