@@ -9,6 +9,7 @@ recovered into a finished `.mcap` file that any MCAP reader (and `RunLog`) opens
 from __future__ import annotations
 
 import io
+import mmap
 import os
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
@@ -191,9 +192,16 @@ def recover_partial(path: str | os.PathLike[str]) -> Recovery:
     """Read every complete record of a possibly truncated log (`.mcap.partial` or `.mcap`)."""
     path = Path(path)
     try:
-        data = path.read_bytes()
+        with open(path, "rb") as f:
+            if os.fstat(f.fileno()).st_size < len(MCAP_MAGIC):
+                raise LogReadError(f"{path}: not an MCAP file (bad magic)")
+            with mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as data:
+                return _recover(path, data)
     except OSError as exc:
         raise LogReadError(f"{path}: cannot open: {exc.strerror}") from None
+
+
+def _recover(path: Path, data: mmap.mmap) -> Recovery:
     if data[: len(MCAP_MAGIC)] != MCAP_MAGIC:
         raise LogReadError(f"{path}: not an MCAP file (bad magic)")
     schemas: dict[int, Schema] = {}

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 import time
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from jsonschema import Draft202012Validator
 from mcap.reader import make_reader
 
 from bench.mcaplog import (
@@ -90,6 +94,22 @@ def test_file_carries_the_shipped_schemas_for_any_mcap_reader(tmp_path):
         assert s.data == schema_bytes(s.name)
         assert json.loads(s.data)["title"] == s.name
     assert {c.message_encoding for c in summary.channels.values()} == {"json"}
+
+
+def test_every_message_in_the_file_validates_against_the_schema_in_the_file(tmp_path):
+    """Foxglove's view: decode each channel with the schema the file carries (CRCs checked)."""
+    path = tmp_path / "run.mcap"
+    write_sample_run(path, n_state=50)
+    counts: dict[str, int] = {}
+    with open(path, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        for schema_record, _channel, message in reader.iter_messages():
+            validator = Draft202012Validator(json.loads(schema_record.data))
+            validator.validate(json.loads(message.data))
+            counts[schema_record.name] = counts.get(schema_record.name, 0) + 1
+    assert counts["foxglove.LocationFix"] == 50
+    assert counts["foxglove.GeoJSON"] == 2 and counts["foxglove.Log"] == 1
+    assert set(counts) == set(DEFAULT_TOPICS.values())
 
 
 def test_messages_are_canonical_json(tmp_path):
@@ -184,6 +204,28 @@ def test_two_identical_runs_give_byte_identical_files(tmp_path):
     c = tmp_path / "c.mcap"
     write_sample_run(c, seed=43, chunk_size_bytes=8192)
     assert c.read_bytes() != a.read_bytes()  # the seed is in the file
+
+
+DETERMINISM_CHILD = """
+import sys
+from bench.mcaplog import RunLogWriter, Topic
+from bench.mcaplog.examples import example_messages, state_message
+with RunLogWriter(sys.argv[1], scenario="smoke", seed=42, chunk_size_bytes=8192) as log:
+    for i in range(300):
+        for topic, message in example_messages(i / 10).items():
+            log.write(topic, i / 10, state_message(i / 10, i) if topic == Topic.STATE else message)
+"""
+
+
+def test_identical_runs_in_separate_processes_are_byte_identical(tmp_path):
+    files = []
+    for hash_seed in ("1", "2"):  # different str hashing, different process, same bytes
+        path = tmp_path / f"run{hash_seed}.mcap"
+        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+        subprocess.run([sys.executable, "-c", DETERMINISM_CHILD, str(path)], env=env,
+                       check=True, timeout=120)
+        files.append(path.read_bytes())
+    assert files[0] == files[1]
 
 
 @pytest.mark.parametrize("compression", ["zstd", "lz4", "none"])
