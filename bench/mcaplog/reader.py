@@ -219,7 +219,7 @@ def _recover(path: Path, data: mmap.mmap) -> Recovery:
             break
         try:
             records = _records(data[pos:end])
-        except (McapError, ValueError, RuntimeError) as exc:  # CRC mismatch, bad compression
+        except Exception as exc:  # CRC mismatch, bad compression: whatever the codec raises
             stopped = f"unreadable record (opcode 0x{data[pos]:02x}) at byte {pos}: {exc}"
             break
         for record in records:
