@@ -167,7 +167,7 @@ def calibrate(out_dir: Path | None = None, *, model: str = "male", grid: Grid | 
     envelope: list[dict] = []
     with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
         futures = [pool.submit(_trim_altitude, model, grid, alt) for alt in grid.alt_m]
-        for alt, fut in zip(grid.alt_m, futures):
+        for alt, fut in zip(grid.alt_m, futures, strict=True):
             alt_rows, alt_env = fut.result()
             rows.extend(alt_rows)
             envelope.extend(alt_env)

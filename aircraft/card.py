@@ -93,7 +93,9 @@ def _mission_at_speed_rule(table: PerformanceTable, speed_rule, fuel_kg: float,
     return t / 3600.0, dist / 1000.0
 
 
-def compute_card(ac: Aircraft | None = None, table: PerformanceTable | None = None) -> PerformanceCard:
+def compute_card(
+    ac: Aircraft | None = None, table: PerformanceTable | None = None
+) -> PerformanceCard:
     """Card at MTOW (1,016 kg: empty 512 + payload 204 + fuel 300)."""
     ac = ac or Aircraft()
     table = table or PerformanceTable()

@@ -99,7 +99,10 @@ def tables(
 
 def _table_xml(name: str, advance: np.ndarray, pitch_deg: np.ndarray, data: np.ndarray) -> str:
     head = "            " + "".join(f"{p:10.1f}" for p in pitch_deg)
-    rows = [f"      {j:6.2f}" + "".join(f"{v:10.5f}" for v in row) for j, row in zip(advance, data)]
+    rows = [
+        f"      {j:6.2f}" + "".join(f"{v:10.5f}" for v in row)
+        for j, row in zip(advance, data, strict=True)
+    ]
     body = "\n".join([head, *rows])
     return (
         f'  <table name="{name}" type="internal">\n    <tableData>\n{body}\n'
@@ -120,7 +123,9 @@ def write_propeller_xml(path: Path, geom: BladeGeometry | None = None) -> None:
         "     Two-blade variable-pitch pusher propeller of the MALE UAV; blade-element\n"
         f"     momentum theory, diameter {geom.diameter_m} m, constant geometric pitch. -->\n"
         '<propeller name="MALE 2-blade variable-pitch pusher (BEM)">\n'
-        "  <ixx unit=\"SLUG*FT2\"> 0.8 </ixx>\n"
+        # 2.0 kg m2: blades and hub plus the engine reflected through the 2.43 gearbox; below
+        # ~1.2 slug ft2 JSBSim's steady-state march (0.5 s steps) goes unstable at high power.
+        "  <ixx unit=\"SLUG*FT2\"> 1.5 </ixx>\n"
         f'  <diameter unit="IN"> {diameter_in:.2f} </diameter>\n'
         f"  <numblades> {geom.blades} </numblades>\n"
         "  <gearratio> 2.43 </gearratio>\n"

@@ -18,7 +18,7 @@ from aircraft.errors import (
     PropertyError,
     SimulationDiverged,
 )
-from aircraft.units import KG_PER_LB, M_PER_FT, MPS_PER_KT, N_PER_LBF
+from aircraft.units import KG_PER_LB, M_PER_FT, N_PER_LBF
 
 #: Directory that holds `aircraft/<model>/<model>.xml` (JSBSim's "root").
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
@@ -119,6 +119,7 @@ class Aircraft:
         _quiet_jsbsim()
         self.model = model
         self.dt_s = dt_s
+        self._root = root
         self._fdm = jsbsim.FGFDMExec(str(root), None)
         self._fdm.set_debug_level(0)
         self._fdm.disable_output()
@@ -129,11 +130,13 @@ class Aircraft:
         self._catalogue = self._read_catalogue()
         self._nodes: dict[str, object] = {}
         self._tank_count = sum(
-            1 for n in self._catalogue if n.startswith("propulsion/tank") and n.endswith("/contents-lbs")
+            1 for n in self._catalogue
+            if n.startswith("propulsion/tank") and n.endswith("/contents-lbs")
         )
         # JSBSim exposes no capacity property: the model file declares its tanks full.
         self._tank_capacity_kg = tuple(
-            self.get(f"propulsion/tank[{i}]/contents-lbs") * KG_PER_LB for i in range(self._tank_count)
+            self.get(f"propulsion/tank[{i}]/contents-lbs") * KG_PER_LB
+            for i in range(self._tank_count)
         )
 
     # ----- properties ---------------------------------------------------------------
@@ -173,6 +176,18 @@ class Aircraft:
     def node(self, name: str):
         """Cached property node for hot loops (`get_double_value`/`set_double_value`)."""
         return self._node(name)
+
+    def governor_rpm_range(self) -> tuple[float, float]:
+        """Propeller rpm the governor holds at advance 0 and 1, read from the model's files
+        (JSBSim does not expose them as properties)."""
+        if not hasattr(self, "_governor_rpm"):
+            import xml.etree.ElementTree as ET
+
+            folder = self._root / "aircraft" / self.model
+            thruster = ET.parse(folder / f"{self.model}.xml").find(".//thruster")
+            prop = ET.parse(folder / "Engines" / f"{thruster.get('file')}.xml").getroot()
+            self._governor_rpm = (float(prop.findtext("minrpm")), float(prop.findtext("maxrpm")))
+        return self._governor_rpm
 
     @property
     def tank_count(self) -> int:
@@ -239,8 +254,10 @@ class Aircraft:
             raise InitialConditionError("JSBSim refused the initial conditions")
 
     def start_engine(self) -> None:
-        """Magnetos on and engine running, as after a normal start."""
+        """Magnetos on, fuel on and engine running, as after a normal start."""
         self.set("propulsion/magneto_cmd", 3)
+        if self.get("ap/equivalence-ratio") <= 0.0:
+            self.set("ap/equivalence-ratio", 1.0)
         self._fdm.get_propulsion().init_running(-1)
 
     # ----- stepping -----------------------------------------------------------------
@@ -326,7 +343,8 @@ class Aircraft:
         self.set("atmosphere/randomseed", int(seed))
         self.set("atmosphere/turb-type", 3 if severity > 0 else 0)
         self.set("atmosphere/turbulence/milspec/severity", severity)
-        self.set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", wind_20ft_mps / M_PER_FT)
+        self.set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps",
+                 wind_20ft_mps / M_PER_FT)
 
     def set_fuel_leak(self, *, tank: int, rate_kg_s: float) -> None:
         """Fuel leaving `tank` overboard at `rate_kg_s` (0 stops the leak)."""
@@ -345,8 +363,11 @@ class Aircraft:
         self.set("propulsion/engine[0]/volumetric-efficiency", self._ve_nominal * fraction)
 
     def stop_engine(self) -> None:
-        """Engine stop by magnetos off (set-running=0 does not stop a JSBSim piston engine)."""
+        """Engine stop: magnetos off and fuel cut off (mixture 0 through the FCS schedule);
+        set-running=0 does not stop a JSBSim piston engine, and a windmilling engine with its
+        mixture on would keep passing fuel."""
         self.set("propulsion/magneto_cmd", 0)
+        self.set("ap/equivalence-ratio", 0.0)
 
     # ----- autopilot ----------------------------------------------------------------
     def set_autopilot(

@@ -1,4 +1,4 @@
-"""Steady-flight trim of the JSBSim model by our own damped Newton iteration.
+"""Steady-flight trim of the JSBSim model by our own bounded least-squares solve.
 
 JSBSim 1.3.3's trim is unreliable with piston engines (it freezes FCS-driven propulsion
 inputs), so we trim ourselves: the unknowns are alpha, elevator, blade angle and either the
@@ -6,7 +6,8 @@ throttle (for a given climb rate) or the flight-path angle (for a given throttle
 residuals are the body accelerations u-dot, w-dot, q-dot and the propeller-speed error
 against the governor's schedule. Each residual evaluation sets the initial state, lets the
 engine and the fixed-pitch propeller reach their steady state, and reads the accelerations
-with time frozen.
+with time frozen. Solved by scipy's trust-region-reflective least squares within bounds, so a
+point outside the envelope ends on a bound that names the limit (stall, power, control stop).
 """
 
 from __future__ import annotations
@@ -45,7 +46,7 @@ class TrimPoint:
     fuel_flow_kg_s: float
     thrust_n: float
     shaft_power_w: float
-    iterations: int
+    iterations: int  # residual evaluations the solver used
 
     @property
     def gamma_rad(self) -> float:
@@ -55,22 +56,53 @@ class TrimPoint:
 
 @dataclass(frozen=True)
 class TrimSettings:
-    """Newton iteration settings; tolerances are on accelerations in m/s^2 and rad/s^2."""
+    """Solver settings; tolerances are on accelerations in m/s^2 and rad/s^2 and on rpm."""
 
-    max_iterations: int = 30
+    max_iterations: int = 30  # the solver gets 6 residual evaluations per iteration
     tol_accel_mps2: float = 2e-4
     tol_qdot_rad_s2: float = 2e-4
     tol_rpm: float = 0.5
     throttle_max: float = 0.98
 
 
-def _guess(ac: Aircraft, tas_mps: float, alt_m: float, mass_kg: float) -> tuple[float, float]:
-    """Alpha and elevator from the model's linear lift and moment slopes."""
+def _guess(tas_mps: float, alt_m: float, mass_kg: float) -> tuple[float, float]:
+    """Starting alpha and elevator from the model's linear lift and moment slopes (ISA)."""
     rho = 1.225 * (1 - 2.25577e-5 * alt_m) ** 4.2559
     cl = mass_kg * G0_MPS2 / (0.5 * rho * tas_mps**2 * 13.0)
     alpha = min(max((cl - 0.35) / 5.5, _ALPHA_MIN_RAD), _ALPHA_MAX_RAD)
     elevator = (0.05 - alpha) / 1.1 / 0.349
     return alpha, elevator
+
+
+def hold_state(
+    ac: Aircraft,
+    *,
+    lat_rad: float,
+    lon_rad: float,
+    heading_rad: float,
+    alt_m: float,
+    tas_mps: float,
+    alpha_rad: float,
+    gamma_rad: float,
+    elevator_norm: float,
+    throttle: float,
+    blade_deg: float,
+    terrain_elevation_m: float = 0.0,
+) -> None:
+    """Put the model in a wings-level state with these controls and blade angle, and settle
+    engine and propeller at it with time frozen. Needs trim mode on and the governor off."""
+    ac.set_initial_conditions(lat_rad=lat_rad, lon_rad=lon_rad, alt_m=alt_m, tas_mps=tas_mps,
+                              heading_rad=heading_rad, alpha_rad=alpha_rad, gamma_rad=gamma_rad,
+                              terrain_elevation_m=terrain_elevation_m)
+    ac.set("fcs/elevator-cmd-norm", elevator_norm)
+    ac.set("fcs/aileron-cmd-norm", 0.0)
+    ac.set("fcs/rudder-cmd-norm", 0.0)
+    ac.set("fcs/throttle-cmd-norm[0]", throttle)
+    ac.set("propulsion/engine[0]/blade-angle", blade_deg)
+    ac.start_engine()  # a trial point at idle may have stalled the engine
+    ac.run_ic()
+    ac.settle_propulsion()
+    ac.run_ic()
 
 
 def trim(
@@ -108,7 +140,7 @@ def trim(
 
 def _solve(ac, tas_mps, alt_m, mass_kg, fuel_kg, payload_kg, vs_mps, throttle, settings):
     solve_throttle = throttle is None
-    alpha0, elev0 = _guess(ac, tas_mps, alt_m, mass_kg)
+    alpha0, elev0 = _guess(tas_mps, alt_m, mass_kg)
     third0 = 0.7 if solve_throttle else 0.0
     x = np.array([alpha0, elev0, third0, 25.0])
     lower = np.array([_ALPHA_MIN_RAD, -1.0, 0.0 if solve_throttle else -0.35, _BLADE_MIN_DEG])
@@ -116,24 +148,16 @@ def _solve(ac, tas_mps, alt_m, mass_kg, fuel_kg, payload_kg, vs_mps, throttle, s
                       settings.throttle_max if solve_throttle else 0.35, _BLADE_MAX_DEG])
     scale = np.array([settings.tol_accel_mps2, settings.tol_accel_mps2,
                       settings.tol_qdot_rad_s2, settings.tol_rpm])
+    rpm_min, rpm_max = ac.governor_rpm_range()
 
     def residual(xv: np.ndarray) -> np.ndarray:
         alpha, elevator, third, blade = xv
         gamma = math.asin(vs_mps / tas_mps) if solve_throttle else third
         thr = third if solve_throttle else throttle
-        ac.set_initial_conditions(lat_rad=0.0, lon_rad=0.0, alt_m=alt_m, tas_mps=tas_mps,
-                                  heading_rad=0.0, alpha_rad=alpha, gamma_rad=gamma,
-                                  terrain_elevation_m=_TERRAIN_M)
-        ac.set("fcs/elevator-cmd-norm", elevator)
-        ac.set("fcs/aileron-cmd-norm", 0.0)
-        ac.set("fcs/rudder-cmd-norm", 0.0)
-        ac.set("fcs/throttle-cmd-norm[0]", thr)
-        ac.set("propulsion/engine[0]/blade-angle", blade)
-        ac.start_engine()  # a trial point at idle may have stalled the engine
-        ac.run_ic()
-        ac.settle_propulsion()
-        ac.run_ic()
-        rpm_req = 1646.0 + 617.0 * ac.get("fcs/advance-pos-norm[0]")
+        hold_state(ac, lat_rad=0.0, lon_rad=0.0, heading_rad=0.0, alt_m=alt_m, tas_mps=tas_mps,
+                   alpha_rad=alpha, gamma_rad=gamma, elevator_norm=elevator, throttle=thr,
+                   blade_deg=blade, terrain_elevation_m=_TERRAIN_M)
+        rpm_req = rpm_min + (rpm_max - rpm_min) * ac.get("fcs/advance-pos-norm[0]")
         return np.array([
             ac.get("accelerations/udot-ft_sec2") * M_PER_FT,
             ac.get("accelerations/wdot-ft_sec2") * M_PER_FT,

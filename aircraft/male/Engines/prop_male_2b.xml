@@ -3,7 +3,7 @@
      Two-blade variable-pitch pusher propeller of the MALE UAV; blade-element
      momentum theory, diameter 1.75 m, constant geometric pitch. -->
 <propeller name="MALE 2-blade variable-pitch pusher (BEM)">
-  <ixx unit="SLUG*FT2"> 0.8 </ixx>
+  <ixx unit="SLUG*FT2"> 1.5 </ixx>
   <diameter unit="IN"> 68.90 </diameter>
   <numblades> 2 </numblades>
   <gearratio> 2.43 </gearratio>

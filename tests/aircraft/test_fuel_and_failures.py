@@ -1,0 +1,97 @@
+"""Fuel bookkeeping closes; a leak, a power loss, an engine stop and turbulence do what
+they should."""
+
+import math
+
+import numpy as np
+import pytest
+
+from aircraft.flight import start_trimmed
+
+START = {"lat_rad": 0.75, "lon_rad": 0.05, "alt_m": 3000.0, "tas_mps": 40.0,
+         "heading_rad": 1.0, "fuel_kg": 250.0, "payload_kg": 204.0}
+
+
+def fly(ac, seconds: float, *, every_s: float = 1.0):
+    """Step `seconds` of simulated time, returning per-`every_s` states."""
+    per = round(every_s / ac.dt_s)
+    states = []
+    for _ in range(round(seconds / every_s)):
+        ac.step(per)
+        states.append(ac.state())
+    return states
+
+
+def test_fuel_bookkeeping_closes(ac):
+    start_trimmed(ac, **START)
+    fuel0 = ac.fuel_kg
+    integrated = 0.0
+    flow = ac.node("propulsion/engine[0]/fuel-flow-rate-pps")
+    for _ in range(600 * 120):  # ten minutes, every step
+        ac.step()
+        integrated += flow.get_double_value() * 0.45359237 * ac.dt_s
+    burned = fuel0 - ac.fuel_kg
+    assert burned > 1.0
+    assert integrated == pytest.approx(burned, rel=0.005)
+
+
+def test_leak_drains_the_tank_at_its_rate(ac):
+    start_trimmed(ac, **START)
+    fly(ac, 30)
+    f0, t0 = ac.fuel_kg, ac.time_s
+    ff0 = ac.state().fuel_flow_kg_s
+    ac.set_fuel_leak(tank=1, rate_kg_s=0.01)
+    states = fly(ac, 300)
+    burned = f0 - ac.fuel_kg
+    engine_kg = np.mean([s.fuel_flow_kg_s for s in states]) * (ac.time_s - t0)
+    assert burned - engine_kg == pytest.approx(0.01 * (ac.time_s - t0), rel=0.02)
+    assert states[-1].fuel_flow_kg_s == pytest.approx(ff0, rel=0.02)  # engine unaffected
+    assert ac.get("propulsion/tank[1]/contents-lbs") < ac.get("propulsion/tank[0]/contents-lbs")
+
+
+def test_partial_power_loss_costs_throttle_and_top_speed(ac):
+    start_trimmed(ac, **START)
+    fly(ac, 30)
+    thr_healthy = ac.state().throttle
+    ac.set_power_fraction(0.6)
+    s = fly(ac, 120)[-1]
+    assert s.throttle > thr_healthy + 0.03  # the airspeed loop asks for more to hold 40 m/s
+    assert abs(s.tas_mps - 40.0) < 1.0
+    ac.set_autopilot(tas_mps=70.0)  # full power: a weaker engine tops out lower
+    s = fly(ac, 300)[-1]
+    assert s.throttle == pytest.approx(0.98, abs=1e-6)
+    assert s.tas_mps < 52.0
+
+
+def test_engine_stop_kills_thrust(ac):
+    start_trimmed(ac, **START)
+    fly(ac, 10)
+    ac.stop_engine()
+    s = fly(ac, 60)[-1]
+    assert s.thrust_n < 50.0
+    assert s.fuel_flow_kg_s < 1e-4
+
+
+def test_wind_changes_ground_speed_not_airspeed(ac):
+    start_trimmed(ac, **{**START, "heading_rad": 0.0})
+    ac.set_wind_ned(-10.0, 0.0)  # 10 m/s from the north: a headwind
+    s = fly(ac, 120)[-1]
+    assert s.tas_mps == pytest.approx(40.0, abs=0.5)
+    assert s.v_north_mps == pytest.approx(30.0, abs=1.0)
+
+
+def _turbulent_track(ac, seed):
+    start_trimmed(ac, **START)
+    ac.set_turbulence(severity=3, wind_20ft_mps=15.0, seed=seed)
+    return np.array([[s.alt_m, s.tas_mps, s.roll_rad] for s in fly(ac, 60, every_s=0.5)])
+
+
+def test_seeded_turbulence_is_reproducible():
+    from aircraft.sim import Aircraft
+
+    a = _turbulent_track(Aircraft(), 7)
+    b = _turbulent_track(Aircraft(), 7)
+    c = _turbulent_track(Aircraft(), 8)
+    np.testing.assert_array_equal(a, b)
+    assert np.max(np.abs(a - c)) > 0.01
+    assert np.std(a[:, 2]) > math.radians(0.2)  # the turbulence is really there
