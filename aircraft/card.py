@@ -16,6 +16,8 @@ from aircraft.units import MPS_PER_KT
 MTOW_KG = EMPTY_MASS_KG + NOMINAL_PAYLOAD_KG + 300.0
 CARD_ALT_M = 3000.0
 CEILING_CLIMB_RATE_MPS = 0.5
+MAX_CONTINUOUS_THROTTLE = 0.98
+TAKE_OFF_THROTTLE = 1.0  # take-off boost, the 5-minute rating for take-off and initial climb
 
 
 @dataclass(frozen=True)
@@ -36,19 +38,20 @@ class PerformanceCard:
     ceiling_m: float
     climb_rate_sl_mps: float
     v_climb_sl_kt: float
+    climb_rate_sl_mct_mps: float
 
     def as_dict(self) -> dict[str, float]:
         """Plain dictionary with rounded values (the `--json` output)."""
         return {k: round(v, 3) for k, v in asdict(self).items()}
 
 
-def _best_climb(ac: Aircraft, alt_m: float, mass_kg: float, v_lo: float,
-                v_hi: float) -> tuple[float, float]:
-    """(best climb rate, its TAS) at max continuous power, by bounded scalar search."""
+def _best_climb(ac: Aircraft, alt_m: float, mass_kg: float, v_lo: float, v_hi: float,
+                throttle: float = MAX_CONTINUOUS_THROTTLE) -> tuple[float, float]:
+    """(best climb rate, its TAS) at `throttle`, by bounded scalar search over [v_lo, v_hi]."""
     def neg_climb(v: float) -> float:
         try:
             return -trim_at_mass(ac, tas_mps=v, alt_m=alt_m, mass_kg=mass_kg, vs_mps=None,
-                                 throttle=0.98).vs_mps
+                                 throttle=throttle).vs_mps
         except TrimFailure:
             return 10.0
     res = minimize_scalar(neg_climb, bounds=(v_lo, v_hi), method="bounded",
@@ -119,7 +122,8 @@ def compute_card(
     v_rng = range_speed(mass)
     endurance_h, _ = _mission_at_speed_rule(table, endurance_speed, fuel_kg, CARD_ALT_M)
     _, range_km = _mission_at_speed_rule(table, range_speed, fuel_kg, CARD_ALT_M)
-    climb_sl, v_climb = _best_climb(ac, 0.0, mass, vmin_sl, vmax_sl)
+    climb_sl, v_climb = _best_climb(ac, 0.0, mass, vmin_sl, vmax_sl, TAKE_OFF_THROTTLE)
+    climb_sl_mct, _ = _best_climb(ac, 0.0, mass, vmin_sl, vmax_sl)
     ceiling = _ceiling(ac, table, mass)
     return PerformanceCard(
         mass_kg=mass,
@@ -136,6 +140,7 @@ def compute_card(
         ceiling_m=ceiling,
         climb_rate_sl_mps=climb_sl,
         v_climb_sl_kt=v_climb / MPS_PER_KT,
+        climb_rate_sl_mct_mps=climb_sl_mct,
     )
 
 

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from aircraft.sim import Aircraft
 from aircraft.errors import TrimFailure
+from aircraft.sim import Aircraft
 from aircraft.trim import TrimPoint, hold_state, trim
 
 

@@ -121,6 +121,8 @@ def trim(
     settings = settings or TrimSettings()
     if (vs_mps is None) == (throttle is None):
         raise ValueError("give exactly one of vs_mps or throttle")
+    if throttle is not None and not 0.0 <= throttle <= 1.0:
+        raise ValueError(f"throttle {throttle} outside 0..1")
     ac.set_loading(fuel_kg=fuel_kg, payload_kg=payload_kg)
     ac.set_initial_conditions(lat_rad=0.0, lon_rad=0.0, alt_m=alt_m, tas_mps=tas_mps,
                               heading_rad=0.0, terrain_elevation_m=_TERRAIN_M)

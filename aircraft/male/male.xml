@@ -16,9 +16,9 @@
     sqrt(2 m g / (rho S CL_max)) = 28.5 m/s = 55 kt, inside the 50-60 kt class band.
   - Lift slope 5.5 /rad: Helmbold/DATCOM 2 pi A / (2 + sqrt(A^2 + 4)) = 5.75 /rad for
     A = 21.7, less ~5 % for fuselage and tail downwash; CL0 = 0.35 (cambered section).
-  - Drag polar CD = 0.045 + 0.021 (CL - 0.2)^2: induced factor 1/(pi e A) with e = 0.70
+  - Drag polar CD = 0.048 + 0.021 (CL - 0.2)^2: induced factor 1/(pi e A) with e = 0.70
     (inverted-V tail, fuselage, pusher interference); CD0 includes fixed gear, EO/IR turret
-    and SATCOM fairing.
+    (~0.4 m ball, CD.A ~ 0.065 m2), SATCOM fairing, antennas and engine cooling drag.
   - Pitch: static margin ~0.18 mac, Cm_alpha = -CL_alpha * 0.18 ~ -1.0 /rad; tail volume
     0.5 gives Cm_q ~ -15 and Cm_de ~ -1.1 /rad (ruddervators mixed as equivalent elevator
     and rudder).
@@ -306,11 +306,11 @@
 
     <axis name="DRAG">
       <function name="aero/force/drag_basic">
-        <description> Zero-lift drag CD0 = 0.045 </description>
+        <description> Zero-lift drag CD0 = 0.048 </description>
         <product>
           <property> aero/qbar-psf </property>
           <property> metrics/Sw-sqft </property>
-          <value> 0.045 </value>
+          <value> 0.048 </value>
         </product>
       </function>
       <function name="aero/force/drag_induced">

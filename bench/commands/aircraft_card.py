@@ -23,8 +23,9 @@ _ROWS = (
     ("endurance_h", "endurance, full fuel, best-endurance speed", "h"),
     ("range_km", "still-air range, full fuel, best-range speed", "km"),
     ("ceiling_m", "service ceiling (0.5 m/s)", "m"),
-    ("climb_rate_sl_mps", "best climb rate, sea level", "m/s"),
+    ("climb_rate_sl_mps", "best climb rate, sea level, take-off power", "m/s"),
     ("v_climb_sl_kt", "best-climb speed, sea level", "kt"),
+    ("climb_rate_sl_mct_mps", "best climb rate, sea level, max continuous", "m/s"),
 )
 
 

@@ -25,7 +25,9 @@
   <idlerpm> 1400 </idlerpm>
   <maxrpm> 5800 </maxrpm>
   <sparkfaildrop> 0.05 </sparkfaildrop>
-  <static-friction unit="HP"> 2.0 </static-friction>
+  <!-- friction of a stopped engine (2 hp) plus the accessory drive of a MALE installation:
+       alternator for ~2 kW of payload, SATCOM and avionics at ~70 % efficiency, pumps (3 hp) -->
+  <static-friction unit="HP"> 5.0 </static-friction>
   <volumetric-efficiency> 1.13 </volumetric-efficiency>
   <bsfc unit="LBS/HP*HR"> 0.36 </bsfc>
   <cooling-factor> 0.5 </cooling-factor>
