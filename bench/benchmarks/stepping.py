@@ -76,7 +76,7 @@ def main() -> None:
         print(json.dumps(res, sort_keys=True))
         return
     for key, value in res.items():
-        text = f"{value:,.1f}" if isinstance(value, float) and math.isfinite(value) else value
+        text = f"{value:,.6g}" if isinstance(value, float) and math.isfinite(value) else value
         print(f"{key:<48} {text}")
 
 

@@ -1,0 +1,101 @@
+"""Lateral guidance: nonlinear L1 path following along straight legs, with turn anticipation.
+
+The L1 law (Park, Deyst & How, "A new nonlinear guidance logic for trajectory tracking",
+AIAA GNC 2004) aims at a reference point on the path a distance L1 ahead and commands the
+lateral acceleration a = K V^2 sin(eta) / L1, eta being the angle from the ground velocity to
+the line of sight to that point (Park's K = 2). Linearised, x'' + K (V/L1) x' + K (V/L1)^2 x = 0;
+with K = 4 zeta^2 and L1 = zeta T V / pi the cross-track response has period T and damping
+zeta whatever the speed (the parametrisation fixed-wing autopilots use). Bank follows from a
+coordinated turn, phi = atan(a / g). Everything is planar, in the leg's ENU frame (metres).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+G0_MPS2 = 9.80665
+
+
+@dataclass(frozen=True)
+class L1Settings:
+    """Tuning of the L1 law; the period is that of the cross-track response."""
+
+    period_s: float = 20.0
+    damping: float = 0.75
+    bank_limit_rad: float = math.radians(25.0)
+
+    def __post_init__(self) -> None:
+        if not (self.period_s > 0 and 0 < self.damping <= 1.5):
+            raise ValueError(f"L1 period {self.period_s} s / damping {self.damping} invalid")
+        if not 0 < self.bank_limit_rad < math.radians(60):
+            raise ValueError(f"bank limit {self.bank_limit_rad} rad outside (0, 60 deg)")
+
+
+@dataclass(frozen=True)
+class LateralCommand:
+    """Output of one lateral update: bank set-point and where the aircraft is on the leg."""
+
+    bank_rad: float
+    xtrack_m: float  # positive: right of the path, looking along it
+    along_m: float  # distance travelled along the leg from its start
+    remaining_m: float  # along-track distance left to the leg's end
+
+
+def leg_geometry(start_en: np.ndarray, end_en: np.ndarray) -> tuple[np.ndarray, float]:
+    """Unit direction and length (m) of the horizontal leg from start to end."""
+    d = np.asarray(end_en[:2], float) - np.asarray(start_en[:2], float)
+    length = float(math.hypot(d[0], d[1]))
+    if length < 1.0:
+        raise ValueError(f"leg shorter than 1 m ({length:.3f} m)")
+    return d / length, length
+
+
+def l1_command(
+    pos_en: np.ndarray,
+    vel_en: np.ndarray,
+    start_en: np.ndarray,
+    end_en: np.ndarray,
+    settings: L1Settings,
+) -> LateralCommand:
+    """Bank set-point to follow the leg start->end from position pos_en with ground velocity
+    vel_en (both horizontal east/north, m and m/s)."""
+    direction, length = leg_geometry(start_en, end_en)
+    rel = np.asarray(pos_en[:2], float) - np.asarray(start_en[:2], float)
+    along = float(rel @ direction)
+    xtrack = float(direction[0] * rel[1] - direction[1] * rel[0]) * -1.0
+    speed = float(math.hypot(vel_en[0], vel_en[1]))
+    if speed < 1.0:
+        return LateralCommand(0.0, xtrack, along, length - along)
+    l1 = settings.damping * settings.period_s * speed / math.pi
+    # Reference point: where the circle of radius L1 round the aircraft crosses the path ahead;
+    # far from the path (|xtrack| >= L1) aim at the foot of the perpendicular plus nothing, i.e.
+    # head straight for the path at 90 deg.
+    ahead = math.sqrt(max(l1 * l1 - xtrack * xtrack, 0.0))
+    target = np.asarray(start_en[:2], float) + direction * (along + ahead)
+    los = target - np.asarray(pos_en[:2], float)
+    if float(np.hypot(los[0], los[1])) < 1e-9:
+        los = direction
+    cross = float(vel_en[0] * los[1] - vel_en[1] * los[0])
+    dot = float(vel_en[0] * los[0] + vel_en[1] * los[1])
+    eta = math.atan2(cross, dot)  # positive: line of sight to the left of the velocity
+    eta = max(-math.pi / 2, min(math.pi / 2, eta))
+    gain = 4.0 * settings.damping * settings.damping
+    accel = gain * speed * speed * math.sin(eta) / l1
+    bank = -math.atan(accel / G0_MPS2)  # a turn to the left is a negative bank
+    bank = max(-settings.bank_limit_rad, min(settings.bank_limit_rad, bank))
+    return LateralCommand(bank, xtrack, along, length - along)
+
+
+def turn_radius_m(ground_speed_mps: float, bank_rad: float) -> float:
+    """Radius of a coordinated level turn."""
+    return ground_speed_mps**2 / (G0_MPS2 * math.tan(bank_rad))
+
+
+def turn_lead_m(ground_speed_mps: float, course_change_rad: float, bank_rad: float) -> float:
+    """Along-track distance before a waypoint at which to start turning onto the next leg so
+    that the turn arc is tangent to both legs: R tan(dpsi / 2) (fly-by waypoint)."""
+    dpsi = abs(math.atan2(math.sin(course_change_rad), math.cos(course_change_rad)))
+    return turn_radius_m(ground_speed_mps, bank_rad) * math.tan(min(dpsi, math.radians(150)) / 2)
