@@ -7,7 +7,8 @@ straight ENU segment is the path the aircraft flies, and the laws stay planar an
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
 import numpy as np
 import pymap3d
@@ -20,12 +21,25 @@ class LocalFrame:
     lat0_deg: float
     lon0_deg: float
     h0_m: float = 0.0
+    _origin_ecef: tuple[float, float, float] = field(init=False, repr=False, compare=False)
+    _rows: tuple[tuple[float, float, float], ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # The ECEF origin and the ECEF->ENU rotation are fixed per frame: computed once, so that
+        # a per-tick conversion is one pymap3d geodetic->ECEF call and a 3x3 product.
+        x0, y0, z0 = pymap3d.geodetic2ecef(self.lat0_deg, self.lon0_deg, self.h0_m, deg=True)
+        phi, lam = math.radians(self.lat0_deg), math.radians(self.lon0_deg)
+        sp, cp, sl, cl = math.sin(phi), math.cos(phi), math.sin(lam), math.cos(lam)
+        rows = ((-sl, cl, 0.0), (-sp * cl, -sp * sl, cp), (cp * cl, cp * sl, sp))
+        object.__setattr__(self, "_origin_ecef", (float(x0), float(y0), float(z0)))
+        object.__setattr__(self, "_rows", rows)
 
     def to_enu(self, lat_deg: float, lon_deg: float, h_m: float) -> np.ndarray:
-        """Geodetic point -> (east, north, up) in metres."""
-        e, n, u = pymap3d.geodetic2enu(lat_deg, lon_deg, h_m, self.lat0_deg, self.lon0_deg,
-                                       self.h0_m, deg=True)
-        return np.array([e, n, u], dtype=float)
+        """Geodetic point -> (east, north, up) in metres (same as pymap3d.geodetic2enu)."""
+        x, y, z = pymap3d.geodetic2ecef(lat_deg, lon_deg, h_m, deg=True)
+        x0, y0, z0 = self._origin_ecef
+        dx, dy, dz = float(x) - x0, float(y) - y0, float(z) - z0
+        return np.array([r[0] * dx + r[1] * dy + r[2] * dz for r in self._rows])
 
     def to_geodetic(self, east_m: float, north_m: float, up_m: float) -> tuple[float, float, float]:
         """(east, north, up) -> (lat_deg, lon_deg, h_m)."""

@@ -39,3 +39,12 @@ def test_vectors_are_rotated_by_meridian_convergence():
     v = frame.vector_to_enu(0.0, 1.0, 0.0, at_lat_deg=lat, at_lon_deg=lon)
     convergence = math.radians(lon) * math.sin(math.radians(lat))
     assert math.atan2(-v[0], v[1]) == pytest.approx(convergence, rel=0.01)
+
+
+def test_fast_path_equals_pymap3d_geodetic2enu():
+    import pymap3d
+
+    frame = LocalFrame(47.0, -3.0, 100.0)
+    for lat, lon, h in ((47.5, -2.0, 3000.0), (46.2, -4.1, 0.0), (47.0, -3.0, 100.0)):
+        ref = pymap3d.geodetic2enu(lat, lon, h, 47.0, -3.0, 100.0, deg=True)
+        np.testing.assert_allclose(frame.to_enu(lat, lon, h), ref, atol=1e-6)

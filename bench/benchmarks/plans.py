@@ -1,0 +1,59 @@
+"""Reference flight plans for guidance measurements and tests, built on the performance
+table so that every leg is flyable (speed band, climb and descent rates)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+from aircraft.performance import PerformanceTable
+from guidance.flight_plan import FlightPlan, LegTarget, Waypoint, check_flyable
+from guidance.frames import LocalFrame
+from guidance.lateral import leg_geometry
+
+# ENU offsets (km) and altitudes (m) of the ten-waypoint plan: turns of 31-120 deg, altitude
+# changes of +-1,500 m, legs of 25-50 km
+TEN_WAYPOINTS_KM = (
+    (0.0, 0.0, 3000.0), (48.0, 0.0, 3000.0), (88.0, 24.0, 4500.0), (88.0, 72.0, 4500.0),
+    (56.0, 104.0, 3000.0), (8.0, 96.0, 3000.0), (-16.0, 56.0, 1500.0), (16.0, 32.0, 3000.0),
+    (40.0, 56.0, 3000.0), (48.3, 25.1, 3000.0),
+)
+
+
+def leg_lengths_m(waypoints: tuple[Waypoint, ...]) -> list[float]:
+    """Horizontal length of each leg in its start's ENU frame."""
+    out = []
+    for a, b in itertools.pairwise(waypoints):
+        frame = LocalFrame(a.lat_deg, a.lon_deg)
+        out.append(leg_geometry(np.zeros(3), frame.to_enu(b.lat_deg, b.lon_deg, 0.0))[1])
+    return out
+
+
+def turn_angles_deg(points_km=TEN_WAYPOINTS_KM) -> list[float]:
+    """Course changes at the inner waypoints (planar, for the record)."""
+    p = np.array(points_km)[:, :2]
+    courses = [math.atan2(*(p[i + 1] - p[i])) for i in range(len(p) - 1)]
+    return [math.degrees(math.atan2(math.sin(b - a), math.cos(b - a)))
+            for a, b in itertools.pairwise(courses)]
+
+
+def reference_plan(table: PerformanceTable, *, tas_mps: float = 46.0, mass_kg: float = 1000.0,
+                   origin=(43.0, 1.0), points_km=TEN_WAYPOINTS_KM, scale: float = 1.0,
+                   timed: bool = True) -> FlightPlan:
+    """Plan through `points_km` (scaled) at constant TAS; arrival times are those of still air
+    when `timed`; climb rates from the table's climb policy."""
+    frame = LocalFrame(*origin)
+    wps = tuple(Waypoint(f"WP{i}", *frame.to_geodetic(1e3 * scale * e, 1e3 * scale * n, 0.0)[:2],
+                         h) for i, (e, n, h) in enumerate(points_km))
+    lengths = leg_lengths_m(wps)
+    legs, t = [], 0.0
+    for i, length in enumerate(lengths):
+        t += length / tas_mps
+        climb = table.climb_rate_mps(tas_mps, max(wps[i].alt_m, wps[i + 1].alt_m), mass_kg)
+        legs.append(LegTarget(tas_mps=tas_mps, arrival_time_s=t if timed else None,
+                              climb_rate_mps=climb))
+    plan = FlightPlan(wps, tuple(legs))
+    check_flyable(plan, table, mass_kg=mass_kg, leg_lengths_m=lengths)
+    return plan

@@ -1,0 +1,96 @@
+"""The simulation loop: JSBSim steps at its own rate with the inner loops in XML, guidance
+updates at a few Hz, and a sample is recorded at the record rate. The loop owns the clock."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from aircraft.sim import Aircraft
+from aircraft.units import KG_PER_LB, M_PER_FT
+from guidance.guide import Guidance, GuidanceInput, Setpoints
+from guidance.tracking import TrackSample
+
+
+@dataclass(frozen=True)
+class FlightRecord:
+    """What a flight left behind: samples, waypoint arrivals, and how it ended."""
+
+    samples: tuple[TrackSample, ...]
+    arrivals: tuple[tuple[int, float], ...]
+    finished: bool
+    start_time_s: float
+    end_time_s: float
+    wall_s: float
+
+    @property
+    def realtime_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return (self.end_time_s - self.start_time_s) / max(self.wall_s, 1e-9)
+
+
+class _Io:
+    """Cached property nodes: the only JSBSim traffic of the loop."""
+
+    def __init__(self, ac: Aircraft):
+        n = ac.node
+        self.t = n("simulation/sim-time-sec")
+        self.lat = n("position/lat-geod-deg")
+        self.lon = n("position/long-gc-deg")
+        self.alt = n("position/h-sl-ft")
+        self.vn = n("velocities/v-north-fps")
+        self.ve = n("velocities/v-east-fps")
+        self.vt = n("velocities/vtrue-fps")
+        self.weight = n("inertia/weight-lbs")
+        self.fuel = n("propulsion/total-fuel-lbs")
+        self.roll_sp = n("ap/roll-setpoint-rad")
+        self.alt_sp = n("ap/altitude-setpoint-m")
+        self.climb = n("ap/climb-rate-max-mps")
+        self.descent = n("ap/descent-rate-max-mps")
+        self.tas_sp = n("ap/tas-setpoint-mps")
+
+    def read(self) -> GuidanceInput:
+        return GuidanceInput(
+            time_s=self.t.get_double_value(), lat_deg=self.lat.get_double_value(),
+            lon_deg=self.lon.get_double_value(), alt_m=self.alt.get_double_value() * M_PER_FT,
+            v_north_mps=self.vn.get_double_value() * M_PER_FT,
+            v_east_mps=self.ve.get_double_value() * M_PER_FT,
+            tas_mps=self.vt.get_double_value() * M_PER_FT,
+            mass_kg=self.weight.get_double_value() * KG_PER_LB)
+
+    def write(self, sp: Setpoints) -> None:
+        self.roll_sp.set_double_value(sp.bank_rad)
+        self.alt_sp.set_double_value(sp.altitude_m)
+        self.climb.set_double_value(sp.climb_rate_max_mps)
+        self.descent.set_double_value(sp.descent_rate_max_mps)
+        self.tas_sp.set_double_value(sp.tas_mps)
+
+
+def fly_plan(ac: Aircraft, guidance: Guidance, *, guidance_hz: float = 4.0,
+             record_hz: float = 1.0, max_time_s: float = 36 * 3600.0) -> FlightRecord:
+    """Fly `guidance`'s plan from the aircraft's current (airborne, autopilot-engaged) state
+    until the last waypoint is passed or `max_time_s` of simulated time have gone."""
+    steps_per_tick = max(1, round(1.0 / (guidance_hz * ac.dt_s)))
+    ticks_per_record = max(1, round(guidance_hz / record_hz))
+    io = _Io(ac)
+    ac.set("ap/heading-hold", 0)  # guidance commands bank
+    samples: list[TrackSample] = []
+    start = io.t.get_double_value()
+    wall0 = time.perf_counter()
+    tick = 0
+    sp = guidance.update(io.read())
+    io.write(sp)
+    while not sp.finished and io.t.get_double_value() - start < max_time_s:
+        ac.step(steps_per_tick)
+        s = io.read()
+        sp = guidance.update(s)
+        io.write(sp)
+        if tick % ticks_per_record == 0:
+            samples.append(TrackSample(
+                time_s=s.time_s, leg=sp.leg, xtrack_m=sp.xtrack_m, in_turn=sp.in_turn,
+                level=sp.level, alt_m=s.alt_m, alt_cmd_m=sp.altitude_m, tas_mps=s.tas_mps,
+                tas_cmd_mps=sp.tas_mps, fuel_kg=io.fuel.get_double_value() * KG_PER_LB))
+        tick += 1
+    return FlightRecord(samples=tuple(samples), arrivals=tuple(guidance.arrivals),
+                        finished=sp.finished, start_time_s=start,
+                        end_time_s=io.t.get_double_value(), wall_s=time.perf_counter() - wall0)

@@ -1,0 +1,109 @@
+"""The flight plan guidance flies: ordered 3-D waypoints and, per leg, a true airspeed and
+optionally a required time of arrival. Plain immutable data, validated once here."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+
+class FlightPlanError(ValueError):
+    """A flight plan that is malformed or that the aircraft cannot fly; names leg and reason."""
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """A fly-by waypoint; altitude above mean sea level."""
+
+    name: str
+    lat_deg: float
+    lon_deg: float
+    alt_m: float
+
+
+@dataclass(frozen=True)
+class LegTarget:
+    """What to fly on the leg ending at waypoint i+1: TAS, and optional arrival time there."""
+
+    tas_mps: float
+    arrival_time_s: float | None = None
+    climb_rate_mps: float = 2.5
+    descent_rate_mps: float = 2.5
+
+
+class Envelope(Protocol):
+    """What guidance needs to know of the aircraft to reject a plan before flight."""
+
+    def tas_limits_mps(self, alt_m: float, mass_kg: float) -> tuple[float, float]: ...
+
+    def max_climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float: ...
+
+
+@dataclass(frozen=True)
+class FlightPlan:
+    """Waypoints 0..n and legs 0..n-1 (leg i goes from waypoint i to waypoint i+1)."""
+
+    waypoints: tuple[Waypoint, ...]
+    legs: tuple[LegTarget, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.waypoints) < 2:
+            raise FlightPlanError("a flight plan needs at least two waypoints")
+        if len(self.legs) != len(self.waypoints) - 1:
+            raise FlightPlanError(
+                f"{len(self.waypoints)} waypoints need {len(self.waypoints) - 1} legs, "
+                f"got {len(self.legs)}")
+        for wp in self.waypoints:
+            if not (-90 <= wp.lat_deg <= 90 and -180 <= wp.lon_deg <= 360
+                    and math.isfinite(wp.alt_m) and -400 <= wp.alt_m <= 15000):
+                raise FlightPlanError(f"waypoint {wp.name}: position {wp} out of range")
+        last_time = -math.inf
+        for i, leg in enumerate(self.legs):
+            where = f"leg {self.waypoints[i].name}->{self.waypoints[i + 1].name}"
+            if not (leg.tas_mps > 0 and math.isfinite(leg.tas_mps)):
+                raise FlightPlanError(f"{where}: tas_mps must be positive, got {leg.tas_mps}")
+            if leg.climb_rate_mps <= 0 or leg.descent_rate_mps <= 0:
+                raise FlightPlanError(f"{where}: climb and descent rates must be positive")
+            if leg.arrival_time_s is not None:
+                if leg.arrival_time_s <= last_time:
+                    raise FlightPlanError(f"{where}: arrival time {leg.arrival_time_s} s is not "
+                                          f"after the previous one ({last_time} s)")
+                last_time = leg.arrival_time_s
+
+    @classmethod
+    def from_lists(cls, waypoints: Sequence[Waypoint], legs: Sequence[LegTarget]) -> FlightPlan:
+        """Build from any sequences."""
+        return cls(tuple(waypoints), tuple(legs))
+
+
+def check_flyable(plan: FlightPlan, envelope: Envelope, *, mass_kg: float,
+                  leg_lengths_m: Sequence[float]) -> None:
+    """Reject before flight a plan the aircraft cannot fly: a speed outside the TAS band at
+    either end of a leg, or an altitude change the climb (or descent) rate cannot achieve
+    within the leg at its speed. Raises FlightPlanError naming leg, value and limit."""
+    for i, (leg, length) in enumerate(zip(plan.legs, leg_lengths_m, strict=True)):
+        a, b = plan.waypoints[i], plan.waypoints[i + 1]
+        where = f"leg {a.name}->{b.name}"
+        for alt in (a.alt_m, b.alt_m):
+            lo, hi = envelope.tas_limits_mps(alt, mass_kg)
+            if not lo <= leg.tas_mps <= hi:
+                word = "too fast" if leg.tas_mps > hi else "too slow"
+                raise FlightPlanError(
+                    f"{where}: {word}: TAS {leg.tas_mps:.1f} m/s outside {lo:.1f}..{hi:.1f} m/s "
+                    f"at {alt:.0f} m")
+        dh = b.alt_m - a.alt_m
+        if dh > 0:
+            available = envelope.max_climb_rate_mps(leg.tas_mps, max(a.alt_m, b.alt_m), mass_kg)
+            if leg.climb_rate_mps > available:
+                raise FlightPlanError(
+                    f"{where}: too steep: climb rate {leg.climb_rate_mps:.2f} m/s exceeds "
+                    f"{available:.2f} m/s available at {leg.tas_mps:.1f} m/s")
+        rate = leg.climb_rate_mps if dh > 0 else leg.descent_rate_mps
+        needed_s = abs(dh) / rate
+        leg_s = length / leg.tas_mps
+        if needed_s > 0.9 * leg_s:  # altitude reached before the next waypoint, with margin
+            raise FlightPlanError(
+                f"{where}: too steep: {dh:+.0f} m at {rate:.2f} m/s takes {needed_s:.0f} s, "
+                f"the leg lasts {leg_s:.0f} s at {leg.tas_mps:.1f} m/s")

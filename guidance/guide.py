@@ -1,0 +1,163 @@
+"""Guidance for a whole flight plan: which leg is active, and the autopilot set-points.
+
+`Guidance.update` is called at the guidance rate with the aircraft state (read by the bench
+through the wrapper; guidance never touches JSBSim) and returns bank, altitude, climb/descent
+limits and TAS set-points, plus where the aircraft is on its leg. Its only state is the
+active leg and the filtered TAS command.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from guidance.flight_plan import Envelope, FlightPlan
+from guidance.frames import LocalFrame
+from guidance.lateral import L1Settings, l1_command, turn_lead_m
+from guidance.speed import RtaSettings, rta_tas_command
+from guidance.vertical import vertical_command
+
+
+@dataclass(frozen=True)
+class GuidanceInput:
+    """Aircraft state as guidance needs it (SI, geodetic degrees)."""
+
+    time_s: float
+    lat_deg: float
+    lon_deg: float
+    alt_m: float
+    v_north_mps: float
+    v_east_mps: float
+    tas_mps: float
+    mass_kg: float
+
+
+@dataclass(frozen=True)
+class Setpoints:
+    """Autopilot set-points for this guidance step, and the tracking state behind them."""
+
+    bank_rad: float
+    altitude_m: float
+    climb_rate_max_mps: float
+    descent_rate_max_mps: float
+    tas_mps: float
+    leg: int
+    xtrack_m: float
+    along_m: float
+    remaining_m: float
+    in_turn: bool
+    level: bool
+    reached: int | None  # waypoint whose closest approach was detected at this step
+    finished: bool
+
+
+@dataclass(frozen=True)
+class _Leg:
+    frame: LocalFrame
+    end_en: np.ndarray
+    lead_m: float  # along-track distance before the end at which to turn onto the next leg
+    lead_in_m: float  # the same for the turn onto this leg, at its start
+
+
+class Guidance:
+    """Flies `plan` leg by leg; one instance per flight."""
+
+    def __init__(self, plan: FlightPlan, *, l1: L1Settings | None = None,
+                 rta: RtaSettings | None = None, envelope: Envelope | None = None,
+                 turn_speed_mps: float | None = None):
+        self.plan = plan
+        self.l1 = l1 or L1Settings()
+        self.rta = rta or RtaSettings()
+        self.envelope = envelope
+        wps = plan.waypoints
+        frames = [LocalFrame(w.lat_deg, w.lon_deg, 0.0) for w in wps[:-1]]
+        ends = [f.to_enu(wps[i + 1].lat_deg, wps[i + 1].lon_deg, 0.0) for i, f in
+                enumerate(frames)]
+        courses_out = [math.atan2(e[0], e[1]) for e in ends]
+        # course of leg i at its end, seen in the frame of leg i+1
+        courses_in = []
+        for i in range(len(frames) - 1):
+            start_i = frames[i + 1].to_enu(wps[i].lat_deg, wps[i].lon_deg, 0.0)
+            courses_in.append(math.atan2(-start_i[0], -start_i[1]))
+        legs = []
+        for i, (frame, end) in enumerate(zip(frames, ends, strict=True)):
+            speed = turn_speed_mps or plan.legs[i].tas_mps
+            lead = 0.0
+            if i + 1 < len(frames):
+                lead = turn_lead_m(speed, courses_out[i + 1] - courses_in[i],
+                                   self.l1.bank_limit_rad * 0.8)
+            lead_in = legs[-1].lead_m if legs else 0.0
+            legs.append(_Leg(frame, end, lead, lead_in))
+        self._legs = tuple(legs)
+        self.leg = 0
+        self.finished = False
+        self._tas_cmd = plan.legs[0].tas_mps
+        self._last_time: float | None = None
+        self._passing: int | None = None  # waypoint just turned at, until closest approach
+        self._passing_d = math.inf
+        self._last_remaining = math.inf
+        self.arrivals: list[tuple[int, float]] = []  # (waypoint index, time of arrival)
+        self._captured_leg = (-1, False)  # (leg, its altitude reached)
+
+    def update(self, s: GuidanceInput) -> Setpoints:
+        """Set-points for the state `s`; switches legs at the turn-anticipation point."""
+        reached = None
+        cmd, leg = self._track(s)
+        if self._passing is not None:
+            # closest approach to the waypoint just turned at: the origin of this leg's frame
+            d = math.hypot(cmd.along_m, cmd.xtrack_m)
+            if d > self._passing_d:
+                reached = self._passing
+                self.arrivals.append((reached, self._last_time))
+                self._passing = None
+            else:
+                self._passing_d = d
+        if not self.finished and self.leg + 1 < len(self._legs) and cmd.remaining_m <= leg.lead_m:
+            if self._passing is not None:  # a very short leg: close the pending arrival now
+                self.arrivals.append((self._passing, s.time_s))
+            self.leg += 1
+            self._passing, self._passing_d = self.leg, math.inf
+            cmd, leg = self._track(s)
+            self._last_remaining = cmd.remaining_m
+        elif not self.finished and self.leg + 1 == len(self._legs) and cmd.remaining_m <= 0.0:
+            # last waypoint: interpolate the instant the along-track distance reached zero
+            t0 = self._last_time if self._last_time is not None else s.time_s
+            frac = self._last_remaining / max(self._last_remaining - cmd.remaining_m, 1e-9)
+            reached = self.leg + 1
+            self.arrivals.append((reached, t0 + frac * (s.time_s - t0)))
+            self.finished = True
+        self._last_remaining = cmd.remaining_m
+        target = self.plan.legs[self.leg]
+        end_wp = self.plan.waypoints[self.leg + 1]
+        if self.leg != self._captured_leg[0]:
+            start_alt = self.plan.waypoints[self.leg].alt_m
+            self._captured_leg = (self.leg, start_alt == end_wp.alt_m)
+        vert = vertical_command(target, end_wp, s.alt_m, captured=self._captured_leg[1])
+        self._captured_leg = (self.leg, vert.captured)
+        dt = 0.0 if self._last_time is None else s.time_s - self._last_time
+        self._last_time = s.time_s
+        limits = (self.envelope.tas_limits_mps(s.alt_m, s.mass_kg) if self.envelope
+                  else (0.8 * target.tas_mps, 1.2 * target.tas_mps))
+        gs = math.hypot(s.v_north_mps, s.v_east_mps)
+        self._tas_cmd = rta_tas_command(
+            planned_tas_mps=target.tas_mps, arrival_time_s=target.arrival_time_s,
+            now_s=s.time_s, remaining_m=cmd.remaining_m, tas_mps=s.tas_mps,
+            ground_speed_mps=gs, previous_cmd_mps=self._tas_cmd, dt_s=dt, limits_mps=limits,
+            settings=self.rta)
+        in_turn = cmd.remaining_m < leg.lead_m or cmd.along_m < 2.0 * leg.lead_in_m
+        return Setpoints(
+            bank_rad=cmd.bank_rad, altitude_m=vert.altitude_m,
+            climb_rate_max_mps=vert.climb_rate_max_mps,
+            descent_rate_max_mps=vert.descent_rate_max_mps, tas_mps=self._tas_cmd,
+            leg=self.leg, xtrack_m=cmd.xtrack_m, along_m=cmd.along_m,
+            remaining_m=cmd.remaining_m, in_turn=in_turn, level=vert.captured, reached=reached,
+            finished=self.finished)
+
+    def _track(self, s: GuidanceInput):
+        leg = self._legs[self.leg]
+        pos = leg.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
+        vel = leg.frame.vector_to_enu(s.v_east_mps, s.v_north_mps, 0.0, at_lat_deg=s.lat_deg,
+                                      at_lon_deg=s.lon_deg)
+        return l1_command(pos, vel, np.zeros(3), leg.end_en, self.l1), leg
