@@ -79,10 +79,13 @@ class FlightPlan:
 
 
 def check_flyable(plan: FlightPlan, envelope: Envelope, *, mass_kg: float,
-                  leg_lengths_m: Sequence[float]) -> None:
+                  leg_lengths_m: Sequence[float],
+                  ground_speeds_mps: Sequence[float] | None = None) -> None:
     """Reject before flight a plan the aircraft cannot fly: a speed outside the TAS band at
     either end of a leg, or an altitude change the climb (or descent) rate cannot achieve
-    within the leg at its speed. Raises FlightPlanError naming leg, value and limit."""
+    within the leg (its duration from the ground speed in the known wind, else the TAS).
+    Raises FlightPlanError naming leg, value and limit."""
+    speeds = ground_speeds_mps or [leg.tas_mps for leg in plan.legs]
     for i, (leg, length) in enumerate(zip(plan.legs, leg_lengths_m, strict=True)):
         a, b = plan.waypoints[i], plan.waypoints[i + 1]
         where = f"leg {a.name}->{b.name}"
@@ -102,8 +105,8 @@ def check_flyable(plan: FlightPlan, envelope: Envelope, *, mass_kg: float,
                     f"{available:.2f} m/s available at {leg.tas_mps:.1f} m/s")
         rate = leg.climb_rate_mps if dh > 0 else leg.descent_rate_mps
         needed_s = abs(dh) / rate
-        leg_s = length / leg.tas_mps
+        leg_s = length / speeds[i]
         if needed_s > 0.9 * leg_s:  # altitude reached before the next waypoint, with margin
             raise FlightPlanError(
                 f"{where}: too steep: {dh:+.0f} m at {rate:.2f} m/s takes {needed_s:.0f} s, "
-                f"the leg lasts {leg_s:.0f} s at {leg.tas_mps:.1f} m/s")
+                f"the leg lasts {leg_s:.0f} s at {speeds[i]:.1f} m/s ground speed")

@@ -132,8 +132,7 @@ class Guidance:
         target = self.plan.legs[self.leg]
         end_wp = self.plan.waypoints[self.leg + 1]
         if self.leg != self._captured_leg[0]:
-            start_alt = self.plan.waypoints[self.leg].alt_m
-            self._captured_leg = (self.leg, start_alt == end_wp.alt_m)
+            self._captured_leg = (self.leg, False)
         vert = vertical_command(target, end_wp, s.alt_m, captured=self._captured_leg[1])
         self._captured_leg = (self.leg, vert.captured)
         dt = 0.0 if self._last_time is None else s.time_s - self._last_time

@@ -89,13 +89,19 @@ def main() -> None:
         rec, report = fly_case(table, plan)
         out["calm"] = {**summary(rec, report), "legs": [asdict(r) for r in report]}
     if "wind" in cases:
+        # the same waypoints, planned for the known wind (times from ground speed); scaled 1.4x
+        # so that the 1,500 m climbs fit their legs in a 30 kt tailwind
         for frm in range(0, 360, 45):
-            out[f"wind30kt_from{frm:03d}"] = summary(*fly_case(table, plan, wind_kt=30.0,
+            windy = reference_plan(table, scale=1.4, wind_mps=30.0 * MPS_PER_KT,
+                                   wind_from_rad=math.radians(frm))
+            out[f"wind30kt_from{frm:03d}"] = summary(*fly_case(table, windy, wind_kt=30.0,
                                                                wind_from_deg=frm))
     if "turbulence" in cases:
         out["turbulence_moderate"] = summary(*fly_case(table, plan, turbulence=3, seed=5))
+        windy = reference_plan(table, scale=1.4, wind_mps=30.0 * MPS_PER_KT,
+                               wind_from_rad=math.radians(270.0))
         out["wind30kt_from270_turbulence"] = summary(*fly_case(
-            table, plan, wind_kt=30.0, wind_from_deg=270.0, turbulence=3, seed=6))
+            table, windy, wind_kt=30.0, wind_from_deg=270.0, turbulence=3, seed=6))
     if "speed" in cases:
         out["speed"] = speed_case(table)
     if args.json:

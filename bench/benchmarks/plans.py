@@ -39,21 +39,40 @@ def turn_angles_deg(points_km=TEN_WAYPOINTS_KM) -> list[float]:
             for a, b in itertools.pairwise(courses)]
 
 
+def ground_speed_mps(tas_mps: float, course_rad: float, wind_from_rad: float,
+                     wind_mps: float) -> float:
+    """Wind triangle: ground speed along `course_rad` flying `tas_mps` in a wind blowing
+    from `wind_from_rad` at `wind_mps` (crab angle to hold the course)."""
+    rel = wind_from_rad - course_rad
+    head = wind_mps * math.cos(rel)  # headwind component
+    cross = wind_mps * math.sin(rel)
+    if abs(cross) >= tas_mps:
+        raise ValueError(f"crosswind {cross:.1f} m/s exceeds TAS {tas_mps:.1f} m/s")
+    return math.sqrt(tas_mps**2 - cross**2) - head
+
+
 def reference_plan(table: PerformanceTable, *, tas_mps: float = 46.0, mass_kg: float = 1000.0,
                    origin=(43.0, 1.0), points_km=TEN_WAYPOINTS_KM, scale: float = 1.0,
-                   timed: bool = True) -> FlightPlan:
-    """Plan through `points_km` (scaled) at constant TAS; arrival times are those of still air
-    when `timed`; climb rates from the table's climb policy."""
+                   timed: bool = True, wind_mps: float = 0.0,
+                   wind_from_rad: float = 0.0) -> FlightPlan:
+    """Plan through `points_km` (scaled) at constant TAS; when `timed`, arrival times are the
+    planner's in the known wind (ground speed from the wind triangle); climb rates from the
+    table's climb policy. Checked flyable in that wind."""
     frame = LocalFrame(*origin)
     wps = tuple(Waypoint(f"WP{i}", *frame.to_geodetic(1e3 * scale * e, 1e3 * scale * n, 0.0)[:2],
                          h) for i, (e, n, h) in enumerate(points_km))
     lengths = leg_lengths_m(wps)
+    speeds = []
+    for a, b in itertools.pairwise(wps):
+        end = LocalFrame(a.lat_deg, a.lon_deg).to_enu(b.lat_deg, b.lon_deg, 0.0)
+        speeds.append(ground_speed_mps(tas_mps, math.atan2(end[0], end[1]), wind_from_rad,
+                                       wind_mps))
     legs, t = [], 0.0
     for i, length in enumerate(lengths):
-        t += length / tas_mps
+        t += length / speeds[i]
         climb = table.climb_rate_mps(tas_mps, max(wps[i].alt_m, wps[i + 1].alt_m), mass_kg)
         legs.append(LegTarget(tas_mps=tas_mps, arrival_time_s=t if timed else None,
                               climb_rate_mps=climb))
     plan = FlightPlan(wps, tuple(legs))
-    check_flyable(plan, table, mass_kg=mass_kg, leg_lengths_m=lengths)
+    check_flyable(plan, table, mass_kg=mass_kg, leg_lengths_m=lengths, ground_speeds_mps=speeds)
     return plan
