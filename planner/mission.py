@@ -1,0 +1,243 @@
+"""Mission graph G(N, A, W): typed nodes, partition with disjunctive subsets, objectives, zones."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+
+from planner.geometry import bypass_arc_m, course_unit, sphere_chord_params
+
+
+class NodeType(Enum):
+    """Waypoint types of the paper; IW is the start of a replan (a position, not a waypoint)."""
+
+    TOW = "TOW"
+    ENU = "ENU"
+    EXU = "EXU"
+    ENO = "ENO"
+    EXO = "EXO"
+    TW = "TW"
+    LW = "LW"
+    IW = "IW"
+
+
+@dataclass(frozen=True)
+class Node:
+    """A waypoint: local ENU position (m) and arrival time window (s, mission clock)."""
+
+    id: str
+    type: NodeType
+    pos_m: tuple[float, float, float]
+    window_s: tuple[float, float] = (-math.inf, math.inf)
+    in_station_range: bool = False  # an EXO in ground-station range transmits on arrival
+
+    def __post_init__(self) -> None:
+        if len(self.pos_m) != 3 or not all(math.isfinite(x) for x in self.pos_m):
+            raise ValueError(f"node {self.id}: pos_m must be 3 finite metres, got {self.pos_m}")
+        lo, hi = self.window_s
+        if not lo <= hi:
+            raise ValueError(f"node {self.id}: window_s {self.window_s} has start after end")
+
+
+@dataclass(frozen=True)
+class Subset:
+    """A member W_i of the partition; disjunctive subsets are entered and left at most once."""
+
+    id: str
+    node_ids: tuple[str, ...]
+    disjunctive: bool
+    successors: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        if not self.node_ids:
+            raise ValueError(f"subset {self.id}: no nodes")
+
+
+@dataclass(frozen=True)
+class Objective:
+    """Observation of an area: leg ENO (entry subset) → EXO (exit subset) inside window_s."""
+
+    id: str
+    profit: float
+    entry_subset: str
+    exit_subset: str
+    window_s: tuple[float, float] = (-math.inf, math.inf)
+
+    def __post_init__(self) -> None:
+        if not self.profit >= 0:
+            raise ValueError(f"objective {self.id}: profit must be >= 0, got {self.profit}")
+        if not self.window_s[0] <= self.window_s[1]:
+            raise ValueError(f"objective {self.id}: window_s {self.window_s} is empty")
+
+
+@dataclass(frozen=True)
+class DangerZone:
+    """Half-ball on the ground: centre (m, up = ground height), radius (m), kill rate λ (1/s)."""
+
+    id: str
+    centre_m: tuple[float, float, float]
+    radius_m: float
+    kill_rate_per_s: float
+
+    def __post_init__(self) -> None:
+        if not self.radius_m > 0:
+            raise ValueError(f"zone {self.id}: radius_m must be > 0, got {self.radius_m}")
+        if not self.kill_rate_per_s >= 0:
+            raise ValueError(f"zone {self.id}: kill_rate_per_s must be >= 0")
+
+
+@dataclass(frozen=True)
+class Costs:
+    """Criterion weights: system price, fuel cost per kg, time cost per s (same money unit)."""
+
+    price: float = 1.0e6
+    fuel_per_kg: float = 10.0
+    time_per_s: float = 1.0
+
+    def __post_init__(self) -> None:
+        if min(self.price, self.fuel_per_kg, self.time_per_s) < 0:
+            raise ValueError(f"costs must be >= 0, got {self}")
+
+
+@dataclass(frozen=True)
+class ArcTable:
+    """Precomputed geometry of every arc i→j (arrays indexed by node index; zones on last axis)."""
+
+    exists: np.ndarray  # (N, N) bool
+    ground_m: np.ndarray  # horizontal length
+    dz_m: np.ndarray  # altitude change (up positive)
+    course: np.ndarray  # (N, N, 2) horizontal unit vector (east, north)
+    zone_frac: np.ndarray  # (N, N, K) fraction of the leg inside each zone
+    bypass_ground_m: np.ndarray  # ground length with every fully crossed zone bypassed (nan: none)
+    bypass_zone_frac: np.ndarray  # (N, N, K) danger fractions left on the bypass variant
+
+
+def _arc_table(nodes, zones, succ_nodes) -> ArcTable:
+    n, k = len(nodes), len(zones)
+    pos = np.array([nd.pos_m for nd in nodes], dtype=float)
+    exists = np.zeros((n, n), dtype=bool)
+    for i, js in enumerate(succ_nodes):
+        exists[i, list(js)] = True
+    np.fill_diagonal(exists, False)
+    ground = np.linalg.norm(pos[None, :, :2] - pos[:, None, :2], axis=2)
+    exists &= ground > 0.0
+    dz = pos[None, :, 2] - pos[:, None, 2]
+    course = np.zeros((n, n, 2))
+    frac = np.zeros((n, n, k))
+    by_ground = np.full((n, n), np.nan)
+    by_frac = np.zeros((n, n, k))
+    for i, j in zip(*np.nonzero(exists), strict=True):
+        course[i, j] = course_unit(pos[i], pos[j])
+        length3 = float(np.linalg.norm(pos[j] - pos[i]))
+        extra, crossed = 0.0, False
+        for z, zone in enumerate(zones):
+            tt = sphere_chord_params(pos[i], pos[j], np.asarray(zone.centre_m), zone.radius_m)
+            if tt is None:
+                continue
+            frac[i, j, z] = tt[1] - tt[0]
+            if tt[0] > 0.0 and tt[1] < 1.0:  # both ends outside: bypass possible (paper §3.2)
+                chord = frac[i, j, z] * length3
+                extra += bypass_arc_m(chord, zone.radius_m) - frac[i, j, z] * ground[i, j]
+                crossed = True
+            else:
+                by_frac[i, j, z] = frac[i, j, z]
+        if crossed:
+            by_ground[i, j] = ground[i, j] + extra
+            by_frac[i, j] *= ground[i, j] / by_ground[i, j]
+    return ArcTable(exists, ground, dz, course, frac, by_ground, by_frac)
+
+
+@dataclass(frozen=True)
+class Mission:
+    """The planning problem's data; derived index maps and the arc table are built on creation."""
+
+    nodes: tuple[Node, ...]
+    subsets: tuple[Subset, ...]
+    objectives: tuple[Objective, ...] = ()
+    zones: tuple[DangerZone, ...] = ()
+    wind_mps: tuple[float, float] = (0.0, 0.0)  # (east, north) air-mass velocity
+    costs: Costs = field(default_factory=Costs)
+    reserve_fuel_kg: float = 0.0
+    index: dict = field(init=False, repr=False, compare=False)
+    subset_of: np.ndarray = field(init=False, repr=False, compare=False)
+    succ_nodes: tuple = field(init=False, repr=False, compare=False)
+    windows_s: np.ndarray = field(init=False, repr=False, compare=False)
+    arcs: ArcTable = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        ids = [nd.id for nd in self.nodes]
+        if len(set(ids)) != len(ids):
+            raise ValueError("node ids must be unique")
+        index = {nid: i for i, nid in enumerate(ids)}
+        sub_ids = [s.id for s in self.subsets]
+        if len(set(sub_ids)) != len(sub_ids):
+            raise ValueError("subset ids must be unique")
+        sub_index = {sid: i for i, sid in enumerate(sub_ids)}
+        subset_of = np.full(len(ids), -1)
+        for si, s in enumerate(self.subsets):
+            for nid in s.node_ids:
+                if nid not in index:
+                    raise ValueError(f"subset {s.id}: unknown node {nid!r}")
+                if subset_of[index[nid]] >= 0:
+                    raise ValueError(f"node {nid} is in two subsets: W must be a partition")
+                subset_of[index[nid]] = si
+            for t in s.successors:
+                if t not in sub_index:
+                    raise ValueError(f"subset {s.id}: unknown successor subset {t!r}")
+        missing = [ids[i] for i in np.nonzero(subset_of < 0)[0]]
+        if missing:
+            raise ValueError(f"nodes in no subset (W must be a partition): {missing}")
+        if not any(nd.type is NodeType.LW for nd in self.nodes):
+            raise ValueError("mission has no landing waypoint (LW)")
+        windows = np.array([nd.window_s for nd in self.nodes], dtype=float).reshape(-1, 2)
+        for ob in self.objectives:
+            for key, want in ((ob.entry_subset, NodeType.ENO), (ob.exit_subset, NodeType.EXO)):
+                if key not in sub_index:
+                    raise ValueError(f"objective {ob.id}: unknown subset {key!r}")
+                for nid in self.subsets[sub_index[key]].node_ids:
+                    if self.nodes[index[nid]].type is not want:
+                        raise ValueError(f"objective {ob.id}: {nid} in {key} is not {want.value}")
+                    i = index[nid]
+                    windows[i, 0] = max(windows[i, 0], ob.window_s[0])
+                    windows[i, 1] = min(windows[i, 1], ob.window_s[1])
+            if ob.exit_subset not in self.subsets[sub_index[ob.entry_subset]].successors:
+                raise ValueError(f"objective {ob.id}: exit subset is not a successor of entry")
+        if self.reserve_fuel_kg < 0:
+            raise ValueError("reserve_fuel_kg must be >= 0")
+        succ = []
+        for i in range(len(ids)):
+            s = self.subsets[subset_of[i]]
+            js = [index[nid] for t in s.successors for nid in self.subsets[sub_index[t]].node_ids]
+            succ.append(tuple(j for j in js if j != i))
+        object.__setattr__(self, "index", index)
+        object.__setattr__(self, "subset_of", subset_of)
+        object.__setattr__(self, "succ_nodes", tuple(succ))
+        object.__setattr__(self, "windows_s", windows)
+        object.__setattr__(self, "arcs", _arc_table(self.nodes, self.zones, succ))
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes |N|."""
+        return len(self.nodes)
+
+    def node(self, node_id: str) -> Node:
+        """The node with this id."""
+        return self.nodes[self.index[node_id]]
+
+    def objective_of_leg(self, i: int, j: int) -> int:
+        """Index of the objective observed by leg i→j (ENO→EXO of one area), or -1."""
+        if self.nodes[i].type is not NodeType.ENO or self.nodes[j].type is not NodeType.EXO:
+            return -1
+        si, sj = self.subsets[self.subset_of[i]].id, self.subsets[self.subset_of[j]].id
+        for k, ob in enumerate(self.objectives):
+            if ob.entry_subset == si and ob.exit_subset == sj:
+                return k
+        return -1
+
+    def transmits(self, j: int) -> bool:
+        """Whether arriving at node j transmits pending observations (TW, or EXO in range)."""
+        nd = self.nodes[j]
+        return nd.type is NodeType.TW or (nd.type is NodeType.EXO and nd.in_station_range)

@@ -1,0 +1,68 @@
+"""Plan, planning state and status values (plain immutable data)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+
+class Status(Enum):
+    """Outcome of a speed optimisation or a search; infeasible is a status, not an exception."""
+
+    OPTIMAL = "optimal"  # search finished: best plan proven within the pruning rule
+    FEASIBLE = "feasible"  # a plan exists, search stopped by its budget
+    NOT_WORTH_FLYING = "not_worth_flying"  # admissible paths exist but none has g < BOUND
+    NO_LANDING_REACHABLE = "no_landing_reachable"
+    FUEL_SHORT = "fuel_short"
+    WINDOW_UNREACHABLE = "window_unreachable"
+    SPEED_BAND_EMPTY = "speed_band_empty"
+
+
+@dataclass(frozen=True)
+class PlanState:
+    """Where planning starts: IW node id, time (s), fuel and mass (kg), survival, profits."""
+
+    node_id: str
+    time_s: float = 0.0
+    fuel_kg: float = 300.0
+    mass_kg: float = 1000.0
+    p_alive: float = 1.0
+    banked_profit: float = 0.0
+    pending: frozenset[str] = frozenset()  # objectives observed, not yet transmitted
+    done: frozenset[str] = frozenset()  # objectives transmitted
+    used_subsets: frozenset[str] = frozenset()  # disjunctive subsets already entered and left
+    observing: str | None = None  # objective whose observation leg is in progress (mid-leg IW)
+
+    def __post_init__(self) -> None:
+        if not (0.0 <= self.p_alive <= 1.0):
+            raise ValueError(f"p_alive must be in [0, 1], got {self.p_alive}")
+        if not (self.fuel_kg >= 0 and self.mass_kg > self.fuel_kg):
+            raise ValueError(f"need 0 <= fuel_kg < mass_kg, got {self.fuel_kg}, {self.mass_kg}")
+        if not math.isfinite(self.time_s):
+            raise ValueError("time_s must be finite")
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One step of a path: destination node index and whether the bypass variant v′ is flown."""
+
+    node: int
+    bypass: bool = False
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Ordered node ids (a bypassed arrival is marked with a trailing ′) and leg durations (s)."""
+
+    node_ids: tuple[str, ...]
+    bypass: tuple[bool, ...]
+    durations_s: tuple[float, ...]
+    g: float
+    profit: float
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """Node ids with ′ on bypassed arrivals, as the paper writes EXU2′."""
+        pairs = zip(self.node_ids[1:], self.bypass, strict=True)
+        return (self.node_ids[0], *(nid + ("'" if b else "") for nid, b in pairs))
