@@ -11,9 +11,17 @@ from numpy.typing import ArrayLike
 G0_MPS2 = 9.80665  # standard gravity (physical constant, not a tuning value)
 
 
-def isa_density_kg_m3(alt_m: ArrayLike) -> np.ndarray:
+def isa_density_kg_m3(alt_m: ArrayLike) -> np.ndarray | float:
     """ISA density (kg/m³) in the troposphere and lower stratosphere, altitude in metres."""
+    if isinstance(alt_m, (float, int)):
+        h = float(alt_m)
+        if h <= 11000.0:
+            return 1.225 * ((288.15 - 0.0065 * h) / 288.15) ** 4.255876
+        rho_11 = 1.225 * (216.65 / 288.15) ** 4.255876
+        return rho_11 * math.exp(-(h - 11000.0) * G0_MPS2 / (287.053 * 216.65))
     h = np.asarray(alt_m, dtype=float)
+    if np.all(h <= 11000.0):
+        return 1.225 * ((288.15 - 0.0065 * h) / 288.15) ** 4.255876
     t_k = np.maximum(288.15 - 0.0065 * h, 216.65)
     rho_tropo = 1.225 * (t_k / 288.15) ** 4.255876
     rho_11 = 1.225 * (216.65 / 288.15) ** 4.255876
@@ -75,11 +83,13 @@ class AnalyticPerformance:
 
     def tas_limits_mps(self, alt_m: float, mass_kg: float) -> tuple[float, float]:
         """Level-flight TAS band (m/s): 1.2·V_stall to the speed where drag power = η·P_max."""
-        rho = float(isa_density_kg_m3(alt_m))
+        alt_m, mass_kg = float(alt_m), float(mass_kg)
+        rho = isa_density_kg_m3(alt_m)
         w = mass_kg * G0_MPS2
         v_stall = math.sqrt(2.0 * w / (rho * self.wing_area_m2 * self.cl_max))
         v_min = self.min_speed_factor * v_stall
-        p_avail = self.prop_efficiency * float(self.max_power_w(alt_m))
+        p_avail = self.prop_efficiency * self.max_shaft_power_w * min(
+            1.0, rho / isa_density_kg_m3(self.critical_alt_m))
         a = 0.5 * rho * self.wing_area_m2 * self.cd0
         b = 2.0 * self.k_induced * w**2 / (rho * self.wing_area_m2)
         if a * v_min**3 + b / v_min >= p_avail:
@@ -122,12 +132,14 @@ class AnalyticPerformance:
 
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Nominal climb rate, reduced to a fraction of the excess-power rate when that is lower."""
+        alt_m, tas_mps, mass_kg = float(alt_m), float(tas_mps), float(mass_kg)
         w = mass_kg * G0_MPS2
-        excess = self.prop_efficiency * float(self.max_power_w(alt_m)) - float(
-            self.drag_power_w(tas_mps, alt_m, mass_kg)
-        )
-        return float(max(0.0, min(self.nominal_climb_rate_mps,
-                                  self.climb_power_fraction * excess / w)))
+        rho = isa_density_kg_m3(alt_m)
+        p_max = self.max_shaft_power_w * min(1.0, rho / isa_density_kg_m3(self.critical_alt_m))
+        drag_p = (0.5 * rho * self.wing_area_m2 * self.cd0 * tas_mps**3
+                  + 2.0 * self.k_induced * w**2 / (rho * self.wing_area_m2 * tas_mps))
+        excess = self.prop_efficiency * p_max - drag_p
+        return max(0.0, min(self.nominal_climb_rate_mps, self.climb_power_fraction * excess / w))
 
     def descent_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Nominal descent rate (m/s, positive down)."""

@@ -1,4 +1,9 @@
-"""Frank-Wolfe speed optimisation of a path (paper §3.1): away-step or pairwise, with its gap."""
+"""Frank-Wolfe speed optimisation of a path (paper §3.1): away-step or pairwise, with its gap.
+
+Atoms are vertices of the chain polytope, each stored with the linear objective c that produced
+it, so that a warm start (parent's atoms, or atoms after a re-freeze of the bounds) re-creates
+exact vertices of the new polytope by calling the combinatorial LMO again.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +15,8 @@ from planner.criterion import value_grad
 from planner.lmo import ChainPolytope, linear_minimiser
 from planner.path_problem import SpeedProblem
 
+Atoms = tuple[tuple[np.ndarray, float], ...]  # (objective c that yields the vertex, weight)
+
 
 @dataclass(frozen=True)
 class FWResult:
@@ -20,23 +27,42 @@ class FWResult:
     fuel_kg: float
     gap: float
     iterations: int
+    atoms: Atoms
+
+
+def _rebuild(poly: ChainPolytope, atoms: Atoms) -> dict[bytes, list]:
+    out: dict[bytes, list] = {}
+    total = sum(w for _, w in atoms)
+    for c, w in atoms:
+        v = linear_minimiser(poly, c)
+        k = v.tobytes()
+        if k in out:
+            out[k][1] += w / total
+        else:
+            out[k] = [v, w / total, c]
+    return out
 
 
 def frank_wolfe(
     prob: SpeedProblem,
     poly: ChainPolytope,
-    x0_s: np.ndarray,
     *,
+    atoms: Atoms | None = None,
+    start_s: np.ndarray | None = None,
     fuel_multiplier: float = 0.0,
     variant: str = "away",
     gap_rel_tol: float = 1e-8,
     max_iter: int = 2000,
 ) -> FWResult:
-    """Minimise g + μ·fuel over the chain polytope from a feasible x0 (atoms start at x0)."""
+    """Minimise g + μ·fuel over the chain polytope; start from atoms, else from LMO(∇g(start))."""
     if variant not in ("away", "pairwise", "vanilla"):
         raise ValueError(f"unknown Frank-Wolfe variant {variant!r}")
-    x = np.array(x0_s, dtype=float)
-    atoms: dict[bytes, list] = {x.tobytes(): [x.copy(), 1.0]}
+    if not atoms:
+        x_ref = 0.5 * (poly.lo_s + poly.hi_s) if start_s is None else start_s
+        _, g_ref, _ = value_grad(prob, x_ref, fuel_multiplier=fuel_multiplier)
+        atoms = ((g_ref, 1.0),)
+    act = _rebuild(poly, atoms)
+    x = sum(a[1] * a[0] for a in act.values())
     f, grad, fuel = value_grad(prob, x, fuel_multiplier=fuel_multiplier)
     lip = None
     gap = np.inf
@@ -46,18 +72,18 @@ def frank_wolfe(
         gap = float(grad @ (x - s))
         if gap <= gap_rel_tol * max(1.0, abs(f)):
             break
-        d_fw = s - x
         if variant == "vanilla":
-            d, gmax, mode, vkey = d_fw, 1.0, "fw", None
+            d, gmax, mode, vkey = s - x, 1.0, "fw", None
         else:
-            vkey = max(atoms, key=lambda k: float(grad @ atoms[k][0]))
-            v, wv = atoms[vkey]
+            vkey = max(act, key=lambda k: float(grad @ act[k][0]))
+            v, wv = act[vkey][0], act[vkey][1]
             if variant == "pairwise":
                 d, gmax, mode = s - v, wv, "pw"
-            elif gap >= float(grad @ (v - x)) or len(atoms) == 1:
-                d, gmax, mode = d_fw, 1.0, "fw"
+            elif gap >= float(grad @ (v - x)) or len(act) == 1:
+                d, gmax, mode = s - x, 1.0, "fw"
             else:
                 d, gmax, mode = x - v, wv / max(1.0 - wv, 1e-300), "away"
+        c_s = grad
         slope = float(grad @ d)
         dd = float(d @ d)
         if slope >= 0 or dd == 0.0:
@@ -66,40 +92,39 @@ def frank_wolfe(
             eps = 1e-4 * gmax
             _, g2, _ = value_grad(prob, x + eps * d, fuel_multiplier=fuel_multiplier)
             lip = max(float((g2 - grad) @ d) / (eps * dd), 1e-12)
-        while True:  # backtracking on the quadratic upper model (adaptive step)
+        while True:  # backtracking on the quadratic upper model (adaptive step size)
             gamma = min(-slope / (lip * dd), gmax)
             xn = x + gamma * d
             fn, gn, fueln = value_grad(prob, xn, fuel_multiplier=fuel_multiplier)
-            if fn <= f + gamma * slope + 0.5 * gamma**2 * lip * dd + 1e-12 * abs(f):
+            if fn <= f + gamma * slope + 0.5 * gamma**2 * lip * dd + 1e-13 * abs(f) or lip > 1e30:
                 break
             lip *= 2.0
-            if lip > 1e30:
-                break
         lip *= 0.6
         x, f, grad, fuel = xn, fn, gn, fueln
-        _update_atoms(atoms, mode, gamma, gmax, s, vkey)
-    return FWResult(x, f, fuel, max(gap, 0.0), it)
+        _update(act, mode, gamma, gmax, s, c_s, vkey)
+    out_atoms = tuple((a[2], a[1]) for a in act.values())
+    return FWResult(x, f, fuel, max(gap, 0.0), it, out_atoms)
 
 
-def _update_atoms(atoms: dict, mode: str, gamma: float, gmax: float, s: np.ndarray, vkey) -> None:
+def _update(act: dict, mode: str, gamma: float, gmax: float, s: np.ndarray, c: np.ndarray,
+            vkey) -> None:
     skey = s.tobytes()
     if mode == "fw":
-        for a in atoms.values():
-            a[1] *= 1.0 - gamma
-        atoms.setdefault(skey, [s.copy(), 0.0])[1] += gamma
         if gamma >= 1.0:
-            atoms.clear()
-            atoms[skey] = [s.copy(), 1.0]
+            act.clear()
+        for a in act.values():
+            a[1] *= 1.0 - gamma
+        act.setdefault(skey, [s.copy(), 0.0, c.copy()])[1] += gamma
     elif mode == "away":
-        for a in atoms.values():
+        for a in act.values():
             a[1] *= 1.0 + gamma
-        atoms[vkey][1] -= gamma
+        act[vkey][1] -= gamma
         if gamma >= gmax:
-            del atoms[vkey]
+            del act[vkey]
     else:  # pairwise: move weight γ from v to s
-        atoms[vkey][1] -= gamma
-        atoms.setdefault(skey, [s.copy(), 0.0])[1] += gamma
+        act[vkey][1] -= gamma
+        act.setdefault(skey, [s.copy(), 0.0, c.copy()])[1] += gamma
         if gamma >= gmax:
-            del atoms[vkey]
-    for k in [k for k, a in atoms.items() if a[1] <= 1e-14]:
-        del atoms[k]
+            del act[vkey]
+    for k in [k for k, a in act.items() if a[1] <= 1e-14]:
+        del act[k]

@@ -48,16 +48,29 @@ def chain_polytope(
     return ChainPolytope(lo_s, hi_s, big_l, big_u, False)
 
 
-def feasible_near(poly: ChainPolytope, target_s: np.ndarray) -> np.ndarray:
-    """A feasible duration vector close to target_s (forward clip of arrival times)."""
-    if poly.box_only:
-        return np.clip(target_s, poly.lo_s, poly.hi_s)
+def feasible_near(poly: ChainPolytope, target_s: np.ndarray, *, snap_s: float = 1e-3) -> np.ndarray:
+    """A feasible duration vector close to target_s; values within snap_s of a bound are put on it.
+
+    Snapping puts a warm start exactly on the face it nearly touches, so that Frank-Wolfe's
+    atoms (which start at this point) do not have to be shed geometrically to reach that face.
+    """
+    def snap(v: float, a: float, b: float) -> float:
+        v = min(max(v, a), max(a, b))
+        if v - a < snap_s:
+            return a
+        if b - v < snap_s:
+            return b
+        return v
+
     out = np.empty(len(target_s))
     s = 0.0
     for j in range(len(target_s)):
-        a = max(poly.arr_lo_s[j], s + poly.lo_s[j])
-        b = min(poly.arr_hi_s[j], s + poly.hi_s[j])
-        nxt = min(max(s + target_s[j], a), max(a, b))
+        a = s + poly.lo_s[j]
+        b = s + poly.hi_s[j]
+        nxt = snap(s + target_s[j], a, b)
+        if not poly.box_only:
+            a2, b2 = max(poly.arr_lo_s[j], a), min(poly.arr_hi_s[j], b)
+            nxt = snap(nxt, a2, b2)
         out[j] = nxt - s
         s = nxt
     return out

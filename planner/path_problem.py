@@ -111,6 +111,8 @@ def freeze(
     state: PlanState,
     perf: PerformanceModel,
     durations_s: np.ndarray | None,
+    *,
+    band_margin: float = 1e-4,
 ) -> tuple[SpeedProblem | None, Status]:
     """Freeze mass, climb time and speed band at reference durations (None: mid-band speeds)."""
     n = len(data.ground_m)
@@ -121,9 +123,10 @@ def freeze(
     for k in range(n):
         a0, a1 = float(data.alt_start_m[k]), float(data.alt_end_m[k])
         m_mid = m_start - 0.5 * ref_fuel[k]
-        vmin0, vmax0 = perf.tas_limits_mps(a0, m_mid)
-        vmin1, vmax1 = perf.tas_limits_mps(a1, m_mid)
-        vmin, vmax = max(vmin0, vmin1), min(vmax0, vmax1)
+        vmin0, vmax0 = perf.tas_limits_mps(a0, m_start)  # heaviest point of the leg binds
+        vmin1, vmax1 = perf.tas_limits_mps(a1, m_start)
+        vmin = max(vmin0, vmin1) * (1.0 + band_margin)
+        vmax = min(vmax0, vmax1) * (1.0 - band_margin)
         if not vmax > vmin or not vmax > abs(data.cross_mps[k]):
             return None, Status.SPEED_BAND_EMPTY
         gmax = float(ground_speed_mps(np.array(vmax), data.along_mps[k], data.cross_mps[k]))
@@ -134,20 +137,26 @@ def freeze(
         gmin = max(gmin, 1e-3 * gmax)
         lo[k], hi[k] = data.ground_m[k] / gmax, data.ground_m[k] / gmin
         t_ref = 0.5 * (lo[k] + hi[k]) if durations_s is None else float(durations_s[k])
-        v_ref = float(np.hypot(data.ground_m[k] / t_ref - data.along_mps[k], data.cross_mps[k]))
         dz = a1 - a0
         alt_c[k] = 0.5 * (a0 + a1)
-        if dz > 0:
-            rate = perf.climb_rate_mps(v_ref, alt_c[k], m_mid)
-            if not rate > 0:
+        if dz != 0:
+            rate_fn = perf.climb_rate_mps if dz > 0 else perf.descent_rate_mps
+
+            def slack(t_s: float, k=k, rate_fn=rate_fn, alt=alt_c[k], m=m_start, dz=dz) -> float:
+                v = float(np.hypot(data.ground_m[k] / t_s - data.along_mps[k], data.cross_mps[k]))
+                r = rate_fn(v, alt, m)
+                return t_s - abs(dz) / r if r > 0 else -np.inf
+
+            t_min = _shortest_leg_with_climb(slack, lo[k], hi[k])
+            if t_min is None:
                 return None, Status.SPEED_BAND_EMPTY
-            vs[k], climb[k] = rate, dz / rate
-        elif dz < 0:
-            rate = perf.descent_rate_mps(v_ref, alt_c[k], m_mid)
-            vs[k], climb[k] = -rate, -dz / rate
-        lo[k] = max(lo[k], climb[k])
-        if lo[k] > hi[k]:
-            return None, Status.SPEED_BAND_EMPTY
+            lo[k] = min(t_min * (1.0 + band_margin), hi[k])
+            t_use = min(max(t_ref, lo[k]), hi[k])
+            v_use = float(np.hypot(data.ground_m[k] / t_use - data.along_mps[k],
+                                   data.cross_mps[k]))
+            rate = rate_fn(v_use, alt_c[k], m_start)
+            vs[k] = rate if dz > 0 else -rate
+            climb[k] = abs(dz) / rate
         mass[k] = m_mid
         if durations_s is not None:
             t = np.array([min(max(t_ref, lo[k]), hi[k])])
@@ -162,6 +171,22 @@ def freeze(
     c = mission.costs
     return SpeedProblem(data, perf, mass, climb, vs, alt_c, lo, hi, state.p_alive, c.price,
                         c.fuel_per_kg, c.time_per_s, budget), Status.OPTIMAL
+
+
+def _shortest_leg_with_climb(slack, lo_s: float, hi_s: float, *, iters: int = 30) -> float | None:
+    """Smallest duration in [lo, hi] whose speed still completes the altitude change (bisection)."""
+    if slack(hi_s) < 0:
+        return None
+    if slack(lo_s) >= 0:
+        return lo_s
+    a, b = lo_s, hi_s
+    for _ in range(iters):
+        mid = 0.5 * (a + b)
+        if slack(mid) >= 0:
+            b = mid
+        else:
+            a = mid
+    return b
 
 
 def refreeze_needed(a: SpeedProblem, b: SpeedProblem, *, rel_tol: float) -> bool:

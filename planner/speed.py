@@ -7,8 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from planner.criterion import Breakdown, breakdown
-from planner.frank_wolfe import frank_wolfe
-from planner.lmo import chain_polytope, feasible_near
+from planner.frank_wolfe import Atoms, FWResult, frank_wolfe
+from planner.lmo import chain_polytope
 from planner.mission import Mission
 from planner.path_problem import PathData, SpeedProblem, freeze, path_data, refreeze_needed
 from planner.performance import PerformanceModel
@@ -28,6 +28,16 @@ class SpeedSolution:
     fuel_multiplier: float = 0.0
     data: PathData | None = None
     problem: SpeedProblem | None = None
+    atoms: Atoms = ()
+
+
+def extend_atoms(atoms: Atoms) -> Atoms:
+    """Warm start for a path one leg longer: each parent vertex with the new leg at lo and at hi."""
+    out = []
+    for c, w in atoms:
+        out.append((np.append(c, 1.0), 0.5 * w))
+        out.append((np.append(c, -1.0), 0.5 * w))
+    return tuple(out)
 
 
 def optimise_speeds(
@@ -36,6 +46,7 @@ def optimise_speeds(
     perf: PerformanceModel,
     legs: tuple[Leg, ...],
     *,
+    warm_atoms: Atoms = (),
     warm_s: np.ndarray | None = None,
     variant: str = "away",
     gap_rel_tol: float = 1e-8,
@@ -49,18 +60,16 @@ def optimise_speeds(
     prob, st = freeze(data, mission, state, perf, warm_s)
     if prob is None:
         return SpeedSolution(st, data=data)
+    atoms = warm_atoms
     x = warm_s
     total_iter = 0
     mu = 0.0
-    res = None
+    opts = dict(variant=variant, gap_rel_tol=gap_rel_tol, max_iter=max_iter)
     for _ in range(refreeze_max + 1):
         poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
         if poly is None:
             return SpeedSolution(Status.WINDOW_UNREACHABLE, data=data)
-        target = 0.5 * (prob.lo_s + prob.hi_s) if x is None else x
-        x0 = feasible_near(poly, target)
-        opts = dict(variant=variant, gap_rel_tol=gap_rel_tol, max_iter=max_iter)
-        res = frank_wolfe(prob, poly, x0, fuel_multiplier=0.0, **opts)
+        res = frank_wolfe(prob, poly, atoms=atoms, start_s=x, **opts)
         total_iter += res.iterations
         mu = 0.0
         if res.fuel_kg > prob.fuel_budget_kg:
@@ -68,7 +77,7 @@ def optimise_speeds(
             total_iter += it
             if res is None:
                 return SpeedSolution(Status.FUEL_SHORT, data=data, iterations=total_iter)
-        x = res.durations_s
+        x, atoms, solved_on = res.durations_s, res.atoms, prob
         new, st = freeze(data, mission, state, perf, x)
         if new is None:
             return SpeedSolution(st, data=data)
@@ -76,32 +85,33 @@ def optimise_speeds(
         prob = new
         if not moved:
             break
-    x = np.minimum(np.maximum(x, prob.lo_s), prob.hi_s)
-    terms = breakdown(prob, x)
-    return SpeedSolution(Status.OPTIMAL, x, terms.g, terms, res.gap, total_iter, mu, data, prob)
+    terms = breakdown(solved_on, x)
+    return SpeedSolution(Status.OPTIMAL, x, terms.g, terms, res.gap, total_iter, mu, data,
+                         solved_on, atoms)
 
 
-def _fuel_bisection(prob, poly, res0, opts, fuel_tol_kg):
-    """Smallest μ ≥ 0 whose Lagrangian minimiser meets the fuel budget (fuel decreasing in μ)."""
+def _fuel_bisection(
+    prob: SpeedProblem, poly, res0: FWResult, opts: dict, fuel_tol_kg: float
+) -> tuple[FWResult | None, float, int]:
+    """Smallest μ ≥ 0 whose Lagrangian minimiser meets the fuel budget (fuel decreases in μ)."""
     budget = prob.fuel_budget_kg
     lo_mu, hi_mu = 0.0, max(1.0, prob.fuel_cost_per_kg)
-    x = res0.durations_s
+    atoms = res0.atoms
     its = 0
-    best = None
     while True:
-        r = frank_wolfe(prob, poly, x, fuel_multiplier=hi_mu, **opts)
+        r = frank_wolfe(prob, poly, atoms=atoms, fuel_multiplier=hi_mu, **opts)
         its += r.iterations
         if r.fuel_kg <= budget:
             best = r
             break
         if hi_mu > 1e12:
             return None, hi_mu, its
-        lo_mu, hi_mu, x = hi_mu, hi_mu * 10.0, r.durations_s
+        lo_mu, hi_mu, atoms = hi_mu, hi_mu * 10.0, r.atoms
     for _ in range(60):
         if best.fuel_kg >= budget - fuel_tol_kg:
             break
         mid = 0.5 * (lo_mu + hi_mu)
-        r = frank_wolfe(prob, poly, best.durations_s, fuel_multiplier=mid, **opts)
+        r = frank_wolfe(prob, poly, atoms=best.atoms, fuel_multiplier=mid, **opts)
         its += r.iterations
         if r.fuel_kg <= budget:
             best, hi_mu = r, mid

@@ -61,8 +61,8 @@ def two_area_mission(
 def random_chain_mission(rng: np.random.Generator, *, n_legs: int, zones: int = 0,
                          windows: bool = False) -> Mission:
     """A single chain TOW → P1 → … → LW with random positions, altitudes, zones and windows."""
-    pts = np.cumsum(rng.uniform([5e3, -8e3, 0], [25e3, 8e3, 0], size=(n_legs + 1, 3)), axis=0)
-    pts[:, 2] = rng.choice([1000.0, 2000.0, 3000.0], size=n_legs + 1)
+    pts = np.cumsum(rng.uniform([15e3, -10e3, 0], [40e3, 10e3, 0], size=(n_legs + 1, 3)), axis=0)
+    pts[:, 2] = 2500.0 + np.cumsum(rng.choice([-500.0, 0.0, 500.0], size=n_legs + 1))
     names = ["TOW"] + [f"P{i}" for i in range(1, n_legs)] + ["LW"]
     types = [NodeType.TOW] + [NodeType.TW] * (n_legs - 1) + [NodeType.LW]
     t_mean = np.cumsum(np.linalg.norm(np.diff(pts[:, :2], axis=0), axis=1) / 45.0)
@@ -78,7 +78,7 @@ def random_chain_mission(rng: np.random.Generator, *, n_legs: int, zones: int = 
     zs = []
     for z in range(zones):
         c = pts[rng.integers(1, n_legs + 1)] * 0.5 + pts[rng.integers(0, n_legs)] * 0.5
-        zs.append(DangerZone(f"Z{z}", (c[0], c[1], 0.0), rng.uniform(4e3, 9e3),
+        zs.append(DangerZone(f"Z{z}", (c[0], c[1], 0.0), rng.uniform(5e3, 12e3),
                              rng.uniform(1e-5, 1e-4)))
     return Mission(tuple(nodes), subsets, (), tuple(zs), (0.0, 0.0),
                    Costs(price=1.0e6, fuel_per_kg=10.0, time_per_s=1.0))

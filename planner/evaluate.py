@@ -1,0 +1,202 @@
+"""Independent evaluator: recomputes a plan's geometry, fuel, survival, profits and violations.
+
+It shares no code with the optimiser's fast path: zone exposure by sampling the leg, airspeed by
+vector wind triangle, fuel by sub-stepped integration with mass decreasing, windows re-derived.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from itertools import pairwise
+
+import numpy as np
+from scipy.optimize import brentq
+
+from planner.mission import Mission, NodeType
+from planner.performance import PerformanceModel
+from planner.plan import Plan, PlanState
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Criterion g (money) and its terms; violations name the measured value and the limit."""
+
+    g: float
+    profit: float  # profit collected (transmitted), undiscounted
+    expected_profit: float  # Σ profit · P_alive at transmission
+    expected_loss: float
+    fuel_kg: float
+    duration_s: float
+    p_alive_end: float
+    arrival_s: tuple[float, ...]
+    violations: tuple[str, ...]
+
+    @property
+    def feasible(self) -> bool:
+        """No hard constraint violated."""
+        return not self.violations
+
+
+def _inside_fraction(p: np.ndarray, q: np.ndarray, centre: np.ndarray, r: float, n: int) -> float:
+    """Fraction of segment p→q inside the ball: sign scan of |x(t) − c| − r, roots by brentq."""
+    def h(t: float) -> float:
+        return float(np.linalg.norm(p + t * (q - p) - centre)) - r
+
+    ts = np.linspace(0.0, 1.0, n + 1)
+    hs = np.array([h(t) for t in ts])
+    cuts = [0.0]
+    for a, b, ha, hb in zip(ts[:-1], ts[1:], hs[:-1], hs[1:], strict=True):
+        if ha * hb < 0:
+            cuts.append(brentq(h, a, b, xtol=1e-13))
+    cuts.append(1.0)
+    inside = 0.0
+    for a, b in pairwise(cuts):
+        if h(0.5 * (a + b)) < 0:
+            inside += b - a
+    return inside
+
+
+def _ground_length_and_exposure(mission, i, j, bypass, samples):
+    p = np.asarray(mission.nodes[i].pos_m, dtype=float)
+    q = np.asarray(mission.nodes[j].pos_m, dtype=float)
+    ground = math.hypot(q[0] - p[0], q[1] - p[1])
+    length3 = float(np.linalg.norm(q - p))
+    parts = []
+    for z in mission.zones:
+        c = np.asarray(z.centre_m, dtype=float)
+        frac = _inside_fraction(p, q, c, z.radius_m, samples)
+        ends_out = np.linalg.norm(p - c) > z.radius_m and np.linalg.norm(q - c) > z.radius_m
+        parts.append((z, frac, ends_out))
+    if bypass:
+        for z, frac, ends_out in parts:
+            if ends_out and frac > 0:
+                chord = frac * length3
+                ground += 2.0 * z.radius_m * math.asin(min(1.0, chord / (2.0 * z.radius_m)))
+                ground -= frac * math.hypot(q[0] - p[0], q[1] - p[1])
+        kept = [(z, frac) for z, frac, ends_out in parts if not ends_out]
+        base = math.hypot(q[0] - p[0], q[1] - p[1])
+        expo = sum(z.kill_rate_per_s * frac * base / ground for z, frac in kept)
+    else:
+        expo = sum(z.kill_rate_per_s * frac for z, frac, _ in parts)
+    return ground, expo, p, q
+
+
+def _windows(mission: Mission) -> list[tuple[float, float]]:
+    sub_of = {nid: s.id for s in mission.subsets for nid in s.node_ids}
+    out = []
+    for nd in mission.nodes:
+        lo, hi = nd.window_s
+        for ob in mission.objectives:
+            if sub_of[nd.id] in (ob.entry_subset, ob.exit_subset):
+                lo, hi = max(lo, ob.window_s[0]), min(hi, ob.window_s[1])
+        out.append((lo, hi))
+    return out
+
+
+def evaluate(
+    mission: Mission,
+    perf: PerformanceModel,
+    state: PlanState,
+    plan: Plan,
+    *,
+    samples: int = 200,
+    fuel_substeps: int = 16,
+    rel_tol: float = 1e-6,
+) -> Evaluation:
+    """Recompute everything about plan flown from state; infeasibility is reported, not raised."""
+    viol: list[str] = []
+    idx = [mission.index[n] for n in plan.node_ids]
+    if plan.node_ids[0] != state.node_id:
+        viol.append(f"plan starts at {plan.node_ids[0]}, state is at {state.node_id}")
+    wins = _windows(mission)
+    sub_of = {nid: s for s in mission.subsets for nid in s.node_ids}
+    wind = np.asarray(mission.wind_mps, dtype=float)
+    t, mass, fuel_used, expo_total = state.time_s, state.mass_kg, 0.0, 0.0
+    pending, seen = set(state.pending), set(state.pending) | set(state.done)
+    profit_of = {o.id: o.profit for o in mission.objectives}
+    collected, expected = 0.0, 0.0
+    arrivals = [t]
+    entered: list[str] = []
+    for k, (i, j) in enumerate(pairwise(idx)):
+        a_id, b_id = mission.nodes[i].id, mission.nodes[j].id
+        s_i = sub_of[a_id]
+        if sub_of[b_id].id not in s_i.successors:
+            viol.append(f"leg {a_id}->{b_id}: {sub_of[b_id].id} is not a successor of {s_i.id}")
+        entered.append(sub_of[b_id].id)
+        dur = float(plan.durations_s[k])
+        ground, expo_rate, p, q = _ground_length_and_exposure(
+            mission, i, j, plan.bypass[k], samples)
+        u = (q[:2] - p[:2]) / math.hypot(*(q[:2] - p[:2]))
+        air = (ground / dur) * u - wind
+        tas = float(np.hypot(*air))
+        for alt in (p[2], q[2]):
+            vmin, vmax = perf.tas_limits_mps(float(alt), mass)
+            if tas < vmin * (1 - rel_tol) or tas > vmax * (1 + rel_tol):
+                viol.append(f"leg {a_id}->{b_id}: tas {tas:.3f} m/s outside [{vmin:.3f}, "
+                            f"{vmax:.3f}] at {alt:.0f} m")
+        dz = float(q[2] - p[2])
+        alt_c = 0.5 * float(p[2] + q[2])
+        if dz > 0:
+            vs = perf.climb_rate_mps(tas, alt_c, mass)
+        elif dz < 0:
+            vs = -perf.descent_rate_mps(tas, alt_c, mass)
+        else:
+            vs = 0.0
+        climb_s = abs(dz) / abs(vs) if vs != 0 else (0.0 if dz == 0 else math.inf)
+        if climb_s > dur * (1 + rel_tol):
+            viol.append(f"leg {a_id}->{b_id}: altitude change needs {climb_s:.1f} s, "
+                        f"leg lasts {dur:.1f} s")
+            climb_s = dur
+        for phase_s, alt, rate in ((climb_s, alt_c, vs), (dur - climb_s, float(q[2]), 0.0)):
+            h = phase_s / fuel_substeps
+            for _ in range(fuel_substeps):  # midpoint rule on dm/dt = −ff(m)
+                f1 = float(np.asarray(perf.fuel_flow_kg_s(np.array([tas]), alt, mass, rate))[0])
+                m_mid = mass - 0.5 * h * f1
+                f2 = float(np.asarray(perf.fuel_flow_kg_s(np.array([tas]), alt, m_mid, rate))[0])
+                mass -= h * f2
+                fuel_used += h * f2
+        t += dur
+        expo_total += expo_rate * dur
+        arrivals.append(t)
+        lo, hi = wins[j]
+        if t < lo - 1e-6 or t > hi + 1e-6:
+            viol.append(f"arrival at {b_id} at {t:.3f} s outside window [{lo}, {hi}] s")
+        nd_a, nd_b = mission.nodes[i], mission.nodes[j]
+        obs = None
+        for ob in mission.objectives:
+            if (nd_a.type is NodeType.ENO and nd_b.type is NodeType.EXO
+                    and s_i.id == ob.entry_subset and sub_of[b_id].id == ob.exit_subset):
+                obs = ob.id
+            if k == 0 and state.observing == ob.id and sub_of[b_id].id == ob.exit_subset:
+                obs = ob.id
+        if obs is not None and obs not in seen:
+            seen.add(obs)
+            pending.add(obs)
+        if nd_b.type is NodeType.TW or (nd_b.type is NodeType.EXO and nd_b.in_station_range):
+            p_tx = state.p_alive * math.exp(-expo_total)
+            for o in pending:
+                collected += profit_of[o]
+                expected += profit_of[o] * p_tx
+            pending.clear()
+    # disjunctive subsets: entered at most once over the whole mission (state's used ones count)
+    for s in mission.subsets:
+        if not s.disjunctive:
+            continue
+        runs = sum(1 for k, e in enumerate(entered)
+                   if e == s.id and (k == 0 or entered[k - 1] != e))
+        start_in = sub_of[state.node_id].id == s.id
+        if runs + (s.id in state.used_subsets) + (start_in and runs > 0) > 1:
+            viol.append(f"disjunctive subset {s.id} entered more than once")
+    if mission.nodes[idx[-1]].type is not NodeType.LW:
+        viol.append(f"plan ends at {plan.node_ids[-1]}, not at a landing waypoint")
+    fuel_left = state.fuel_kg - fuel_used
+    if fuel_left < mission.reserve_fuel_kg - 1e-6:
+        viol.append(f"fuel left {fuel_left:.3f} kg below reserve {mission.reserve_fuel_kg} kg")
+    p_end = state.p_alive * math.exp(-expo_total)
+    c = mission.costs
+    loss = c.price * (state.p_alive - p_end)
+    duration = t - state.time_s
+    g = -expected + loss + c.fuel_per_kg * fuel_used + c.time_per_s * duration
+    return Evaluation(g, collected, expected, loss, fuel_used, duration, p_end, tuple(arrivals),
+                      tuple(viol))
