@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -49,6 +49,7 @@ class AnalyticPerformance:
     nominal_descent_rate_mps: float = 2.0
     fuel_flow_factor: float = 1.0
     broadcasts_arguments: bool = True  # alt, mass and vs may be arrays shaped like tas
+    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("wing_area_m2", "cd0", "cl_max", "bsfc_kg_per_kwh", "prop_efficiency",
@@ -66,20 +67,25 @@ class AnalyticPerformance:
         ratio = rho / isa_density_kg_m3(self.critical_alt_m)
         return self.max_shaft_power_w * np.minimum(1.0, ratio)
 
+    def _coeffs(self, alt_m, mass_kg, vs_mps):
+        """(a, b, W·vs) of P_shaft·η = a·v³ + b/v + W·vs; the last arrays seen are reused."""
+        hit = self._cache.get("coeffs")
+        if hit is not None and hit[0] is alt_m and hit[1] is mass_kg and hit[2] is vs_mps:
+            return hit[3]
+        rho = isa_density_kg_m3(alt_m)
+        w = np.asarray(mass_kg, dtype=float) * G0_MPS2
+        out = (0.5 * rho * self.wing_area_m2 * self.cd0,
+               2.0 * self.k_induced * w**2 / (rho * self.wing_area_m2),
+               w * np.asarray(vs_mps, dtype=float))
+        if isinstance(alt_m, np.ndarray):  # arrays are not mutated by the planner once frozen
+            self._cache["coeffs"] = (alt_m, mass_kg, vs_mps, out)
+        return out
+
     def drag_power_w(self, tas_mps: ArrayLike, alt_m: ArrayLike, mass_kg: ArrayLike) -> np.ndarray:
         """Power required for level flight (W) = D·V with the parabolic polar."""
         v = np.asarray(tas_mps, dtype=float)
-        rho = isa_density_kg_m3(alt_m)
-        w = np.asarray(mass_kg, dtype=float) * G0_MPS2
-        a = 0.5 * rho * self.wing_area_m2 * self.cd0
-        b = 2.0 * self.k_induced * w**2 / (rho * self.wing_area_m2)
+        a, b, _ = self._coeffs(alt_m, mass_kg, 0.0)
         return a * v**3 + b / v
-
-    def _shaft_w(self, tas_mps, alt_m, mass_kg, vs_mps):
-        w = np.asarray(mass_kg, dtype=float) * G0_MPS2
-        return (self.drag_power_w(tas_mps, alt_m, mass_kg) + w * np.asarray(vs_mps)) / (
-            self.prop_efficiency
-        )
 
     def tas_limits_mps(self, alt_m: float, mass_kg: float) -> tuple[float, float]:
         """Level-flight TAS band (m/s): 1.2·V_stall to the speed where drag power = η·P_max."""
@@ -114,7 +120,9 @@ class AnalyticPerformance:
         self, tas_mps: ArrayLike, alt_m: float, mass_kg: float, vs_mps: float = 0.0
     ) -> np.ndarray:
         """Fuel flow (kg/s) = BSFC · smooth-max(shaft power, idle power)."""
-        shaft, _ = self._floored(self._shaft_w(tas_mps, alt_m, mass_kg, vs_mps))
+        v = np.asarray(tas_mps, dtype=float)
+        a, b, wvs = self._coeffs(alt_m, mass_kg, vs_mps)
+        shaft, _ = self._floored((a * v**3 + b / v + wvs) / self.prop_efficiency)
         return self._bsfc_kg_per_j() * shaft
 
     def fuel_flow_slope(
@@ -122,12 +130,9 @@ class AnalyticPerformance:
     ) -> np.ndarray:
         """d(fuel flow)/d(tas) in kg/s per m/s."""
         v = np.asarray(tas_mps, dtype=float)
-        rho = isa_density_kg_m3(alt_m)
-        w = np.asarray(mass_kg, dtype=float) * G0_MPS2
-        a = 0.5 * rho * self.wing_area_m2 * self.cd0
-        b = 2.0 * self.k_induced * w**2 / (rho * self.wing_area_m2)
+        a, b, wvs = self._coeffs(alt_m, mass_kg, vs_mps)
+        _, dfloor = self._floored((a * v**3 + b / v + wvs) / self.prop_efficiency)
         dp = (3.0 * a * v**2 - b / v**2) / self.prop_efficiency
-        _, dfloor = self._floored(self._shaft_w(tas_mps, alt_m, mass_kg, vs_mps))
         return self._bsfc_kg_per_j() * dp * dfloor
 
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:

@@ -35,8 +35,7 @@ def value_grad(
     d = prob.data
     tas, dv = tas_from_duration(d.ground_m, durations_s, d.along_mps, d.cross_mps)
     fuel, dfuel = leg_fuel_kg(prob.perf, durations_s, tas, dv, climb_s=prob.climb_s,
-                              vs_mps=prob.vs_mps, alt_climb_m=prob.alt_climb_m,
-                              alt_level_m=d.alt_end_m, mass_kg=prob.mass_kg)
+                              alt2_m=prob.alt2_m, mass2_kg=prob.mass2_kg, vs2_mps=prob.vs2_mps)
     e = d.exposure_per_s
     p = prob.p_alive0 * np.exp(-np.cumsum(e * durations_s))
     wprof = d.tx_profit * p
@@ -54,8 +53,7 @@ def breakdown(prob: SpeedProblem, durations_s: np.ndarray) -> Breakdown:
     d = prob.data
     tas, dv = tas_from_duration(d.ground_m, durations_s, d.along_mps, d.cross_mps)
     fuel, _ = leg_fuel_kg(prob.perf, durations_s, tas, dv, climb_s=prob.climb_s,
-                          vs_mps=prob.vs_mps, alt_climb_m=prob.alt_climb_m,
-                          alt_level_m=d.alt_end_m, mass_kg=prob.mass_kg)
+                          alt2_m=prob.alt2_m, mass2_kg=prob.mass2_kg, vs2_mps=prob.vs2_mps)
     p = prob.p_alive0 * np.exp(-np.cumsum(d.exposure_per_s * durations_s))
     prof = float((d.tx_profit * p).sum())
     loss = prob.price * (prob.p_alive0 - float(p[-1]))

@@ -53,6 +53,8 @@ def frank_wolfe(
     variant: str = "away",
     gap_rel_tol: float = 1e-8,
     max_iter: int = 2000,
+    stall_iters: int = 50,
+    stall_rel: float = 1e-12,
 ) -> FWResult:
     """Minimise g + μ·fuel over the chain polytope; start from atoms, else from LMO(∇g(start))."""
     if variant not in ("away", "pairwise", "vanilla"):
@@ -67,6 +69,7 @@ def frank_wolfe(
     lip = None
     gap = np.inf
     it = 0
+    history = [f]  # objective values, to stop when progress over stall_iters steps is nil
     for it in range(1, max_iter + 1):  # noqa: B007
         s = linear_minimiser(poly, grad)
         gap = float(grad @ (x - s))
@@ -102,6 +105,9 @@ def frank_wolfe(
         lip *= 0.6
         x, f, grad, fuel = xn, fn, gn, fueln
         _update(act, mode, gamma, gmax, s, c_s, vkey)
+        history.append(f)
+        if len(history) > stall_iters and history[-stall_iters - 1] - f <= stall_rel * abs(f):
+            break
     out_atoms = tuple((a[2], a[1]) for a in act.values())
     return FWResult(x, f, fuel, max(gap, 0.0), it, out_atoms)
 

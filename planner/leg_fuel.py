@@ -32,20 +32,20 @@ def leg_fuel_kg(
     dtas_dt: np.ndarray,
     *,
     climb_s: np.ndarray,
-    vs_mps: np.ndarray,
-    alt_climb_m: np.ndarray,
-    alt_level_m: np.ndarray,
-    mass_kg: np.ndarray,
+    alt2_m: np.ndarray,
+    mass2_kg: np.ndarray,
+    vs2_mps: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Fuel per leg (kg) with frozen mass and climb time, and its derivative w.r.t. duration (kg/s).
 
-    Vertical profile: climb/descent at vs_mps for climb_s at the leg's TAS, then level flight.
+    Vertical profile: climb/descent for climb_s at the leg's TAS, then level flight. The phase
+    arrays (alt2_m, mass2_kg, vs2_mps) stack the climb phase of every leg, then the level phase.
     """
-    ffc = flows(perf, tas_mps, alt_climb_m, mass_kg, vs_mps)
-    ffl = flows(perf, tas_mps, alt_level_m, mass_kg, np.zeros_like(vs_mps))
-    sc = flows(perf, tas_mps, alt_climb_m, mass_kg, vs_mps, slope=True)
-    sl = flows(perf, tas_mps, alt_level_m, mass_kg, np.zeros_like(vs_mps), slope=True)
+    n = len(duration_s)
+    v2 = np.concatenate([tas_mps, tas_mps])
+    ff = flows(perf, v2, alt2_m, mass2_kg, vs2_mps)
+    sl = flows(perf, v2, alt2_m, mass2_kg, vs2_mps, slope=True)
     level_s = duration_s - climb_s
-    fuel = ffc * climb_s + ffl * level_s
-    dfuel = (sc * climb_s + sl * level_s) * dtas_dt + ffl
+    fuel = ff[:n] * climb_s + ff[n:] * level_s
+    dfuel = (sl[:n] * climb_s + sl[n:] * level_s) * dtas_dt + ff[n:]
     return fuel, dfuel

@@ -98,6 +98,14 @@ class SpeedProblem:
     fuel_cost_per_kg: float
     time_cost_per_s: float
     fuel_budget_kg: float
+    alt2_m: np.ndarray = None  # climb then level phase of every leg, stacked (2n) for one call
+    mass2_kg: np.ndarray = None
+    vs2_mps: np.ndarray = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "alt2_m", np.concatenate([self.alt_climb_m, self.data.alt_end_m]))
+        object.__setattr__(self, "mass2_kg", np.concatenate([self.mass_kg, self.mass_kg]))
+        object.__setattr__(self, "vs2_mps", np.concatenate([self.vs_mps, np.zeros(self.n)]))
 
     @property
     def n(self) -> int:
@@ -162,9 +170,9 @@ def freeze(
             t = np.array([min(max(t_ref, lo[k]), hi[k])])
             v, dv = tas_from_duration(data.ground_m[k:k + 1], t, data.along_mps[k:k + 1],
                                       data.cross_mps[k:k + 1])
-            f, _ = leg_fuel_kg(perf, t, v, dv, climb_s=climb[k:k + 1], vs_mps=vs[k:k + 1],
-                               alt_climb_m=alt_c[k:k + 1], alt_level_m=data.alt_end_m[k:k + 1],
-                               mass_kg=np.array([m_mid]))
+            f, _ = leg_fuel_kg(perf, t, v, dv, climb_s=climb[k:k + 1],
+                               alt2_m=np.array([alt_c[k], data.alt_end_m[k]]),
+                               mass2_kg=np.array([m_mid, m_mid]), vs2_mps=np.array([vs[k], 0.0]))
             mass[k] = m_start - 0.5 * float(f[0])
             m_start -= float(f[0])
     budget = state.fuel_kg - mission.reserve_fuel_kg

@@ -82,3 +82,69 @@ def random_chain_mission(rng: np.random.Generator, *, n_legs: int, zones: int = 
                              rng.uniform(1e-5, 1e-4)))
     return Mission(tuple(nodes), subsets, (), tuple(zs), (0.0, 0.0),
                    Costs(price=1.0e6, fuel_per_kg=10.0, time_per_s=1.0))
+
+
+def random_small_mission(rng: np.random.Generator, *, n_objectives: int = 2, zones: int = 1,
+                         windows: bool = False) -> Mission:
+    """Random paper-like mission small enough for exhaustive enumeration."""
+    km = 1000.0
+    alt = 3000.0
+    nodes = [Node("TOW", NodeType.TOW, (-40 * km, rng.uniform(-10, 10) * km, 2500.0))]
+    subsets = []
+    n_enu = int(rng.integers(1, 3))
+    enu = [f"ENU{i}" for i in range(n_enu)]
+    for i, nid in enumerate(enu):
+        nodes.append(Node(nid, NodeType.ENU, (5 * km, (-15 + 30 * i) * km * (n_enu > 1), alt)))
+    objectives = []
+    obj_subsets = []
+    need_tw = False
+    for k in range(n_objectives):
+        c = np.array([rng.uniform(25, 70), rng.uniform(-35, 35)]) * km
+        eno = f"ENO{k}"
+        nodes.append(Node(eno, NodeType.ENO, (c[0] - 5 * km, c[1], alt)))
+        exos = []
+        for e in range(int(rng.integers(1, 3))):
+            in_range = bool(rng.random() < 0.6)
+            need_tw |= not in_range
+            exo = f"EXO{k}{e}"
+            off = rng.uniform(-6, 6) * km
+            nodes.append(Node(exo, NodeType.EXO, (c[0] + 5 * km, c[1] + off, alt),
+                              in_station_range=in_range))
+            exos.append(exo)
+        win = (-math.inf, math.inf)
+        if windows and rng.random() < 0.5:
+            start = rng.uniform(1000, 3000)
+            win = (start, start + rng.uniform(600, 3000))
+        objectives.append(Objective(f"O{k}", float(rng.uniform(5e3, 5e4)), f"W_ENO{k}",
+                                    f"W_EXO{k}", win))
+        obj_subsets.append((f"W_ENO{k}", (eno,), f"W_EXO{k}", tuple(exos)))
+    tw = []
+    if need_tw or rng.random() < 0.3:
+        tw = ["TW1"]
+        nodes.append(Node("TW1", NodeType.TW, (rng.uniform(10, 40) * km,
+                                                rng.uniform(-20, 20) * km, alt)))
+    n_exu = int(rng.integers(1, 3))
+    exu = [f"EXU{i}" for i in range(n_exu)]
+    for i, nid in enumerate(exu):
+        nodes.append(Node(nid, NodeType.EXU, (10 * km, (-25 + 50 * i) * km * (n_exu > 1), alt)))
+    n_lw = int(rng.integers(1, 3))
+    lw = [f"LW{i}" for i in range(n_lw)]
+    for i, nid in enumerate(lw):
+        nodes.append(Node(nid, NodeType.LW, (-45 * km, (-20 + 40 * i) * km * (n_lw > 1), 2500.0)))
+    eno_ids = [o[0] for o in obj_subsets]
+    rest = [*eno_ids, *(["W_TW"] if tw else []), "W_EXU"]
+    subsets.append(Subset("W_TOW", ("TOW",), True, ("W_ENU",)))
+    subsets.append(Subset("W_ENU", tuple(enu), False, tuple(rest)))
+    for k, (wen, en, wex, ex) in enumerate(obj_subsets):
+        subsets.append(Subset(wen, en, True, (wex,)))
+        others = [e for i, e in enumerate(eno_ids) if i != k]
+        subsets.append(Subset(wex, ex, True, (*others, *(["W_TW"] if tw else []), "W_EXU")))
+    if tw:
+        subsets.append(Subset("W_TW", tuple(tw), False, (*eno_ids, "W_EXU")))
+    subsets.append(Subset("W_EXU", tuple(exu), False, ("W_LW",)))
+    subsets.append(Subset("W_LW", tuple(lw), False, ()))
+    zs = tuple(DangerZone(f"DG{z}", (rng.uniform(0, 60) * km, rng.uniform(-30, 30) * km, 0.0),
+                          rng.uniform(5, 12) * km, float(rng.uniform(1e-5, 6e-5)))
+               for z in range(zones))
+    return Mission(tuple(nodes), tuple(subsets), tuple(objectives), zs, (0.0, 0.0),
+                   Costs(price=1.0e6, fuel_per_kg=100.0, time_per_s=0.2), reserve_fuel_kg=20.0)

@@ -1,0 +1,297 @@
+"""The paper's search (§3.1): lists P and Q, BOUND from 0, speeds optimised at every node.
+
+Variants plug in through a Strategy: F (fast first admissible path), B (bypass children v′),
+H1–H4 (estimates h), E1/E2 (pruning), R1–R4 (how children enter P). Anytime: a budget in developed
+nodes or in wall time stops the loop and returns the best plan so far.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from planner.criterion import breakdown
+from planner.heuristics import HeuristicTables, build_tables, estimate
+from planner.lmo import chain_polytope, feasible_near
+from planner.mission import Mission, NodeType
+from planner.path_problem import freeze, path_data
+from planner.performance import PerformanceModel
+from planner.plan import Leg, Plan, PlanState, Status
+from planner.speed import SpeedSolution, extend_atoms, optimise_speeds
+from planner.strategy import Strategy, parse_strategy
+
+
+@dataclass(frozen=True)
+class SearchStats:
+    """Table 1 figures: first admissible and best (time s, g), end time (s), effort counters."""
+
+    first_time_s: float = math.nan
+    first_g: float = math.nan
+    best_time_s: float = math.nan
+    best_g: float = math.nan
+    end_time_s: float = math.nan
+    nodes_developed: int = 0
+    fw_calls: int = 0
+    fw_iterations: int = 0
+    completed: bool = False  # P emptied: the result is final for this variant
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """Status, best plan (None when no admissible plan), statistics and a reason for failures."""
+
+    status: Status
+    plan: Plan | None
+    stats: SearchStats
+    reason: str = ""
+    strategy: str = ""
+
+
+@dataclass
+class _Node:
+    legs: tuple[Leg, ...]
+    sol: SpeedSolution | None
+    g: float
+    h: float
+    used: frozenset[int]  # disjunctive subsets entered (indices), state's included
+    visited: frozenset[int]
+
+
+@dataclass
+class _Ctx:
+    mission: Mission
+    state: PlanState
+    perf: PerformanceModel
+    strat: Strategy
+    tables: HeuristicTables
+    fw_opts: dict
+    t0: float
+    bound: float
+    best: _Node | None = None
+    stats: dict = field(default_factory=dict)
+    lw_failures: dict = field(default_factory=dict)
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
+
+
+def _children(ctx: _Ctx, node: _Node):
+    m = ctx.mission
+    u = node.legs[-1].node if node.legs else m.index[ctx.state.node_id]
+    su = int(m.subset_of[u])
+    for j in m.succ_nodes[u]:
+        if j in node.visited:
+            continue
+        sj = int(m.subset_of[j])
+        if sj != su and sj in node.used:
+            continue
+        used = node.used | ({sj} if m.subsets[sj].disjunctive else set())
+        yield Leg(j), used
+        if ctx.strat.bypass and math.isfinite(m.arcs.bypass_ground_m[u, j]):
+            yield Leg(j, True), used
+
+
+def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozenset[int]) -> float:
+    m = ctx.mission
+    node = legs[-1].node if legs else m.index[ctx.state.node_id]
+    observed = sol.data.observed if sol is not None else ctx.state.pending | ctx.state.done
+    sub_ids = {s.id: i for i, s in enumerate(m.subsets)}
+    here = int(m.subset_of[node])
+    avail = tuple(k for k, ob in enumerate(m.objectives)
+                  if ob.id not in observed and sub_ids[ob.exit_subset] not in used
+                  and (sub_ids[ob.entry_subset] not in used or sub_ids[ob.entry_subset] == here))
+    pend_ids = sol.data.untransmitted if sol is not None else ctx.state.pending
+    profit = {ob.id: ob.profit for ob in m.objectives}
+    pending = sum(profit[o] for o in pend_ids)
+    p0 = ctx.state.p_alive
+    if sol is None:
+        p_cur = p_max = p_min = p0
+    else:
+        e = sol.data.exposure_per_s
+        p_cur = sol.terms.p_alive_end
+        p_max = p0 * math.exp(-float(e @ sol.problem.lo_s))
+        p_min = p0 * math.exp(-float(e @ sol.problem.hi_s))
+    return estimate(ctx.strat.heuristic, m, ctx.tables, node=node, available=avail,
+                    pending_profit=pending, p_alive=p_cur, p_alive_max=p_max, p_alive_min=p_min)
+
+
+def _offer_landing(ctx: _Ctx, child: _Node) -> None:
+    if child.g < ctx.bound:
+        ctx.bound = child.g
+        ctx.best = child
+        now = ctx.elapsed()
+        if "first_time_s" not in ctx.stats:
+            ctx.stats["first_time_s"], ctx.stats["first_g"] = now, child.g
+        ctx.stats["best_time_s"], ctx.stats["best_g"] = now, child.g
+
+
+def _optimise(ctx: _Ctx, legs, warm) -> SpeedSolution:
+    ctx.stats["fw_calls"] = ctx.stats.get("fw_calls", 0) + 1
+    sol = optimise_speeds(ctx.mission, ctx.state, ctx.perf, legs, warm_atoms=warm, **ctx.fw_opts)
+    ctx.stats["fw_iterations"] = ctx.stats.get("fw_iterations", 0) + sol.iterations
+    return sol
+
+
+def _fast_first(ctx: _Ctx, root: _Node) -> None:
+    """Method F: depth-first on fixed-speed estimates, limited developments, then optimise."""
+    m = ctx.mission
+    developed = 0
+
+    def estimate_g(legs):
+        data = path_data(m, ctx.state, legs)
+        prob, _ = freeze(data, m, ctx.state, ctx.perf, None)
+        if prob is None:
+            return None
+        poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
+        if poly is None:
+            return None
+        gs = ctx.tables.econ_tas_mps + data.along_mps
+        target = data.ground_m / np.maximum(gs, 1.0)
+        t = feasible_near(poly, target)
+        terms = breakdown(prob, t)
+        if terms.fuel_kg > prob.fuel_budget_kg:
+            return None
+        return terms.g
+
+    def rec(node: _Node) -> bool:
+        nonlocal developed
+        if developed >= ctx.strat.f_max_developments:
+            return False
+        developed += 1
+        cands = []
+        for leg, used in _children(ctx, node):
+            legs = (*node.legs, leg)
+            g_est = estimate_g(legs)
+            if g_est is None:
+                continue
+            child = _Node(legs, None, g_est, 0.0, used, node.visited | {leg.node})
+            child.h = _h(ctx, legs, None, used) if m.nodes[leg.node].type is not NodeType.LW else 0
+            cands.append(child)
+        cands.sort(key=lambda c: c.g + c.h)
+        for child in cands:
+            if m.nodes[child.legs[-1].node].type is NodeType.LW:
+                sol = _optimise(ctx, child.legs, ())
+                if sol.status is Status.OPTIMAL and sol.g < ctx.bound:
+                    child.sol, child.g = sol, sol.g
+                    _offer_landing(ctx, child)
+                    return True
+                continue
+            if rec(child):
+                return True
+        return False
+
+    rec(root)
+
+
+def search(
+    mission: Mission,
+    state: PlanState,
+    perf: PerformanceModel,
+    strategy: Strategy | str = "FH2E1R4",
+    *,
+    budget_nodes: int | None = None,
+    budget_s: float | None = None,
+    bound0: float = 0.0,
+    fw_gap_rel_tol: float = 1e-6,
+    final_gap_rel_tol: float = 1e-9,
+    fw_max_iter: int = 500,
+    fw_variant: str = "pairwise",
+) -> SearchResult:
+    """Best plan from state to a landing waypoint under the strategy, anytime within the budgets."""
+    strat = parse_strategy(strategy) if isinstance(strategy, str) else strategy
+    t0 = time.perf_counter()
+    tables = build_tables(mission, state, perf, bypass=strat.bypass)
+    fw_opts = dict(gap_rel_tol=fw_gap_rel_tol, max_iter=fw_max_iter, variant=fw_variant)
+    ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0)
+    sub_ids = {s.id: i for i, s in enumerate(mission.subsets)}
+    start = mission.index[state.node_id]
+    used0 = frozenset(sub_ids[s] for s in state.used_subsets)
+    if mission.subsets[mission.subset_of[start]].disjunctive:
+        used0 |= {int(mission.subset_of[start])}
+    root = _Node((), None, 0.0, 0.0, used0, frozenset({start}))
+    root.h = _h(ctx, (), None, used0)
+    if strat.fast_first:
+        _fast_first(ctx, root)
+    counter = itertools.count()
+    heap_mode = strat.ordering in (3, 4)
+    p_list: list = [(strat.key(root.g, root.h), next(counter), root)] if heap_mode else [root]
+    developed = 0
+    completed = False
+    while True:
+        if not p_list:
+            completed = True
+            break
+        if budget_nodes is not None and developed >= budget_nodes:
+            break
+        if budget_s is not None and ctx.elapsed() >= budget_s:
+            break
+        u = heapq.heappop(p_list)[2] if heap_mode else p_list.pop()
+        if u.legs and strat.prunes(u.g, u.h, ctx.bound):
+            continue
+        developed += 1
+        kids = []
+        for leg, used in _children(ctx, u):
+            legs = (*u.legs, leg)
+            warm = extend_atoms(u.sol.atoms) if u.sol is not None else ()
+            sol = _optimise(ctx, legs, warm)
+            is_lw = mission.nodes[leg.node].type is NodeType.LW
+            if sol.status is not Status.OPTIMAL:
+                if is_lw:
+                    ctx.lw_failures[sol.status] = ctx.lw_failures.get(sol.status, 0) + 1
+                continue
+            child = _Node(legs, sol, sol.g, 0.0, used, u.visited | {leg.node})
+            if is_lw:
+                ctx.lw_failures["reached"] = ctx.lw_failures.get("reached", 0) + 1
+                _offer_landing(ctx, child)
+                continue
+            child.h = _h(ctx, legs, sol, used)
+            if strat.prunes(child.g, child.h, ctx.bound):
+                continue
+            kids.append(child)
+        if heap_mode:
+            for c in kids:
+                heapq.heappush(p_list, (strat.key(c.g, c.h), next(counter), c))
+        else:
+            kids.sort(key=lambda c: strat.key(c.g, c.h), reverse=True)
+            p_list.extend(kids)  # best child ends on top of the stack
+    st = ctx.stats
+    stats = SearchStats(st.get("first_time_s", math.nan), st.get("first_g", math.nan),
+                        st.get("best_time_s", math.nan), st.get("best_g", math.nan),
+                        ctx.elapsed(), developed, st.get("fw_calls", 0),
+                        st.get("fw_iterations", 0), completed)
+    if ctx.best is None:
+        status, reason = _failure(ctx)
+        return SearchResult(status, None, stats, reason, strat.name)
+    best = ctx.best
+    polished = optimise_speeds(mission, state, perf, best.legs, warm_atoms=best.sol.atoms,
+                               gap_rel_tol=final_gap_rel_tol, max_iter=20 * fw_max_iter,
+                               variant=fw_variant)
+    if polished.status is Status.OPTIMAL and polished.g <= best.sol.g:
+        best = _Node(best.legs, polished, polished.g, 0.0, best.used, best.visited)
+    return SearchResult(Status.OPTIMAL if completed else Status.FEASIBLE, _plan(ctx, best),
+                        stats, "", strat.name)
+
+
+def _failure(ctx: _Ctx) -> tuple[Status, str]:
+    f = ctx.lw_failures
+    if f.get("reached"):
+        return Status.NOT_WORTH_FLYING, (f"{f['reached']} landing paths are admissible but none "
+                                         f"has g below BOUND {ctx.bound:g}")
+    if not f:
+        return Status.NO_LANDING_REACHABLE, "no path from the start reaches a landing waypoint"
+    worst = max((k for k in f if isinstance(k, Status)), key=lambda k: f[k])
+    detail = ", ".join(f"{k.value}: {v}" for k, v in f.items() if isinstance(k, Status))
+    return worst, f"every path to a landing waypoint is infeasible ({detail})"
+
+
+def _plan(ctx: _Ctx, node: _Node) -> Plan:
+    m = ctx.mission
+    ids = (ctx.state.node_id, *(m.nodes[lg.node].id for lg in node.legs))
+    sol = node.sol
+    return Plan(ids, tuple(lg.bypass for lg in node.legs), tuple(float(t) for t in sol.durations_s),
+                float(sol.g), float(sol.data.tx_profit.sum()))
