@@ -75,6 +75,7 @@ class _Ctx:
     best: _Node | None = None
     stats: dict = field(default_factory=dict)
     lw_failures: dict = field(default_factory=dict)
+    other_failures: dict = field(default_factory=dict)
 
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
@@ -241,8 +242,8 @@ def search(
             sol = _optimise(ctx, legs, warm)
             is_lw = mission.nodes[leg.node].type is NodeType.LW
             if sol.status is not Status.OPTIMAL:
-                if is_lw:
-                    ctx.lw_failures[sol.status] = ctx.lw_failures.get(sol.status, 0) + 1
+                book = ctx.lw_failures if is_lw else ctx.other_failures
+                book[sol.status] = book.get(sol.status, 0) + 1
                 continue
             child = _Node(legs, sol, sol.g, 0.0, used, u.visited | {leg.node})
             if is_lw:
@@ -282,11 +283,14 @@ def _failure(ctx: _Ctx) -> tuple[Status, str]:
     if f.get("reached"):
         return Status.NOT_WORTH_FLYING, (f"{f['reached']} landing paths are admissible but none "
                                          f"has g below BOUND {ctx.bound:g}")
-    if not f:
+    start = ctx.mission.index[ctx.state.node_id]
+    book = {k: v for k, v in f.items() if isinstance(k, Status)} or ctx.other_failures
+    if not book or not math.isfinite(ctx.tables.dist_to_lw_m[start]):
         return Status.NO_LANDING_REACHABLE, "no path from the start reaches a landing waypoint"
-    worst = max((k for k in f if isinstance(k, Status)), key=lambda k: f[k])
-    detail = ", ".join(f"{k.value}: {v}" for k, v in f.items() if isinstance(k, Status))
-    return worst, f"every path to a landing waypoint is infeasible ({detail})"
+    worst = max(book, key=lambda k: book[k])
+    detail = ", ".join(f"{k.value}: {v}" for k, v in book.items())
+    where = "to a landing waypoint" if book is not ctx.other_failures else "explored"
+    return worst, f"every path {where} is infeasible (speed sub-problems: {detail})"
 
 
 def _plan(ctx: _Ctx, node: _Node) -> Plan:
