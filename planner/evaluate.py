@@ -31,6 +31,9 @@ class Evaluation:
     p_alive_end: float
     arrival_s: tuple[float, ...]
     violations: tuple[str, ...]
+    mass_end_kg: float = math.nan
+    pending: frozenset[str] = frozenset()  # observed, not transmitted at the plan's end
+    transmitted: frozenset[str] = frozenset()  # transmitted along the plan
 
     @property
     def feasible(self) -> bool:
@@ -103,6 +106,7 @@ def evaluate(
     samples: int = 200,
     fuel_substeps: int = 16,
     rel_tol: float = 1e-6,
+    require_landing: bool = True,
 ) -> Evaluation:
     """Recompute everything about plan flown from state; infeasibility is reported, not raised."""
     viol: list[str] = []
@@ -116,6 +120,7 @@ def evaluate(
     pending, seen = set(state.pending), set(state.pending) | set(state.done)
     profit_of = {o.id: o.profit for o in mission.objectives}
     collected, expected = 0.0, 0.0
+    sent: set[str] = set()
     arrivals = [t]
     entered: list[str] = []
     for k, (i, j) in enumerate(pairwise(idx)):
@@ -178,6 +183,7 @@ def evaluate(
             for o in pending:
                 collected += profit_of[o]
                 expected += profit_of[o] * p_tx
+                sent.add(o)
             pending.clear()
     # disjunctive subsets: entered at most once over the whole mission (state's used ones count)
     for s in mission.subsets:
@@ -188,7 +194,7 @@ def evaluate(
         start_in = sub_of[state.node_id].id == s.id
         if runs + (s.id in state.used_subsets) + (start_in and runs > 0) > 1:
             viol.append(f"disjunctive subset {s.id} entered more than once")
-    if mission.nodes[idx[-1]].type is not NodeType.LW:
+    if require_landing and mission.nodes[idx[-1]].type is not NodeType.LW:
         viol.append(f"plan ends at {plan.node_ids[-1]}, not at a landing waypoint")
     fuel_left = state.fuel_kg - fuel_used
     if fuel_left < mission.reserve_fuel_kg - 1e-6:
@@ -199,4 +205,4 @@ def evaluate(
     duration = t - state.time_s
     g = -expected + loss + c.fuel_per_kg * fuel_used + c.time_per_s * duration
     return Evaluation(g, collected, expected, loss, fuel_used, duration, p_end, tuple(arrivals),
-                      tuple(viol))
+                      tuple(viol), mass, frozenset(pending), frozenset(sent))

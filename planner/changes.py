@@ -1,0 +1,86 @@
+"""Mission changes that trigger a replan: threat, objective, window, wind, degraded aircraft."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from planner.mission import DangerZone, Mission, Node, Objective, Subset
+from planner.performance import PerformanceModel
+
+
+def add_threat(mission: Mission, zone: DangerZone) -> Mission:
+    """The mission with one more danger zone (arc geometry recomputed)."""
+    return dataclasses.replace(mission, zones=(*mission.zones, zone))
+
+
+def set_wind(mission: Mission, wind_mps: tuple[float, float]) -> Mission:
+    """The mission with a new constant wind (east, north) in m/s."""
+    return dataclasses.replace(mission, wind_mps=(float(wind_mps[0]), float(wind_mps[1])))
+
+
+def set_window(mission: Mission, node_id: str, window_s: tuple[float, float]) -> Mission:
+    """The mission with a new arrival window (s) on one node."""
+    nodes = tuple(dataclasses.replace(n, window_s=window_s) if n.id == node_id else n
+                  for n in mission.nodes)
+    return dataclasses.replace(mission, nodes=nodes)
+
+
+def add_objective(
+    mission: Mission,
+    objective: Objective,
+    *,
+    entry: tuple[Node, ...],
+    exit: tuple[Node, ...],
+    reachable_from: tuple[str, ...],
+    leads_to: tuple[str, ...],
+) -> Mission:
+    """The mission with a new objective area: its ENO/EXO subsets, linked into S(W)."""
+    w_in = Subset(objective.entry_subset, tuple(n.id for n in entry), True,
+                  (objective.exit_subset,))
+    w_out = Subset(objective.exit_subset, tuple(n.id for n in exit), True, leads_to)
+    subsets = tuple(dataclasses.replace(s, successors=(*s.successors, w_in.id))
+                    if s.id in reachable_from else s for s in mission.subsets)
+    return dataclasses.replace(mission, nodes=(*mission.nodes, *entry, *exit),
+                               subsets=(*subsets, w_in, w_out),
+                               objectives=(*mission.objectives, objective))
+
+
+@dataclass(frozen=True)
+class DegradedPerformance:
+    """A performance model after a failure: maximum speed and fuel flow scaled (e.g. 0.8, 1.2)."""
+
+    base: PerformanceModel
+    max_tas_factor: float = 1.0
+    fuel_flow_factor: float = 1.0
+
+    @property
+    def broadcasts_arguments(self) -> bool:
+        """Same broadcasting ability as the base model."""
+        return bool(getattr(self.base, "broadcasts_arguments", False))
+
+    def tas_limits_mps(self, alt_m: float, mass_kg: float) -> tuple[float, float]:
+        """Base band with its maximum scaled."""
+        lo, hi = self.base.tas_limits_mps(alt_m, mass_kg)
+        return lo, hi * self.max_tas_factor
+
+    def fuel_flow_kg_s(self, tas_mps: ArrayLike, alt_m, mass_kg, vs_mps=0.0) -> np.ndarray:
+        """Base fuel flow scaled (kg/s)."""
+        return self.fuel_flow_factor * np.asarray(
+            self.base.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps))
+
+    def fuel_flow_slope(self, tas_mps: ArrayLike, alt_m, mass_kg, vs_mps=0.0) -> np.ndarray:
+        """Base slope scaled (kg/s per m/s)."""
+        return self.fuel_flow_factor * np.asarray(
+            self.base.fuel_flow_slope(tas_mps, alt_m, mass_kg, vs_mps))
+
+    def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """Base climb rate (m/s)."""
+        return self.base.climb_rate_mps(tas_mps, alt_m, mass_kg)
+
+    def descent_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """Base descent rate (m/s)."""
+        return self.base.descent_rate_mps(tas_mps, alt_m, mass_kg)
