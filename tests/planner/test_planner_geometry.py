@@ -1,0 +1,84 @@
+"""Leg geometry against independent references: sampling, a numerical geodesic, closed forms."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from planner.geometry import bypass_arc_m, sphere_chord_params
+from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Subset
+from planner.path_problem import path_data
+from planner.plan import Leg, PlanState
+
+coords = st.floats(-20_000.0, 20_000.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.tuples(coords, coords, st.floats(0, 5000)), st.tuples(coords, coords, st.floats(0, 5000)),
+       st.floats(1000.0, 15_000.0))
+def test_chord_parameters_match_dense_sampling(p, q, r):
+    p, q, c = np.array(p), np.array(q), np.zeros(3)
+    if np.linalg.norm(q - p) < 1.0:
+        return
+    t = (np.arange(20_000) + 0.5) / 20_000
+    inside = np.linalg.norm(p[None] + t[:, None] * (q - p)[None] - c, axis=1) < r
+    tt = sphere_chord_params(p, q, c, r)
+    frac = 0.0 if tt is None else tt[1] - tt[0]
+    assert abs(frac - inside.mean()) <= 2e-4
+
+
+def numerical_geodesic_m(a: np.ndarray, b: np.ndarray, r: float, *, segments: int = 40,
+                         sweeps: int = 12000) -> float:
+    """Length of a curve-shortening relaxation on the sphere, started off the great circle."""
+    t = np.linspace(0, 1, segments + 1)[1:-1, None]
+    off = np.cross(a, b)
+    off = off / np.linalg.norm(off)
+    pts = (1 - t) * a + t * b + 0.4 * r * np.sin(np.pi * t) * off  # a bent start
+    pts = r * pts / np.linalg.norm(pts, axis=1, keepdims=True)
+    for _ in range(sweeps):  # each vertex to the mid-point of its neighbours, back on the sphere
+        full = np.vstack([a, pts, b])
+        mid = 0.5 * (full[:-2] + full[2:])
+        pts = r * mid / np.linalg.norm(mid, axis=1, keepdims=True)
+    full = np.vstack([a, pts, b])
+    return float(np.sum(np.linalg.norm(np.diff(full, axis=0), axis=1)))
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.floats(0.05, 2.5), st.floats(2000.0, 12_000.0), st.floats(0, 2 * math.pi))
+def test_bypass_arc_matches_numerical_geodesic(alpha, r, phi):
+    a = r * np.array([1.0, 0.0, 0.0])
+    b = r * np.array([math.cos(alpha), math.sin(alpha) * math.cos(phi),
+                      math.sin(alpha) * math.sin(phi)])
+    d = float(np.linalg.norm(b - a))
+    geo = numerical_geodesic_m(a, b, r)
+    assert abs(bypass_arc_m(d, r) - geo) <= 2e-3 * geo, (bypass_arc_m(d, r), geo)
+    assert math.isclose(bypass_arc_m(d, r), r * alpha, rel_tol=1e-9)
+
+
+def one_leg_mission(start_xy, end_xy, zone_r=8000.0, lam=1e-4):
+    nodes = (Node("TOW", NodeType.TOW, (*start_xy, 3000.0)),
+             Node("LW", NodeType.LW, (*end_xy, 3000.0)))
+    subsets = (Subset("A", ("TOW",), True, ("B",)), Subset("B", ("LW",), False, ()))
+    zone = DangerZone("Z", (0.0, 0.0, 0.0), zone_r, lam)
+    return Mission(nodes, subsets, (), (zone,), (0.0, 0.0), Costs())
+
+
+def test_bypass_variant_removes_the_danger_and_adds_the_arc():
+    m = one_leg_mission((-20_000.0, 1000.0), (20_000.0, 1000.0))
+    direct = path_data(m, PlanState("TOW"), (Leg(1),))
+    detour = path_data(m, PlanState("TOW"), (Leg(1, True),))
+    assert direct.exposure_per_s[0] > 0 and detour.exposure_per_s[0] == 0.0
+    # chord of the sphere at 3,000 m height and 1,000 m offset, replaced by the arc R·α
+    rho = math.sqrt(8000.0**2 - 3000.0**2 - 1000.0**2)
+    d = 2 * rho
+    expected = 40_000.0 - d + 8000.0 * math.acos((2 * 8000.0**2 - d**2) / (2 * 8000.0**2))
+    assert math.isclose(detour.ground_m[0], expected, rel_tol=1e-9)
+
+
+def test_no_bypass_from_inside_the_zone():
+    m = one_leg_mission((-1000.0, 0.0), (20_000.0, 0.0))
+    assert m.arcs.zone_frac[0, 1, 0] > 0
+    assert math.isnan(m.arcs.bypass_ground_m[0, 1])
