@@ -148,3 +148,42 @@ def random_small_mission(rng: np.random.Generator, *, n_objectives: int = 2, zon
                for z in range(zones))
     return Mission(tuple(nodes), tuple(subsets), tuple(objectives), zs, (0.0, 0.0),
                    Costs(price=1.0e6, fuel_per_kg=100.0, time_per_s=0.2), reserve_fuel_kg=20.0)
+
+
+def paper_size_mission() -> Mission:
+    """About the paper's size (Fig. 3): 2 objective areas with 3 entries/3 exits, 25 nodes."""
+    km = 1000.0
+    alt = 3000.0
+    nodes = [Node("TOW", NodeType.TOW, (-30 * km, 0.0, 500.0))]
+    enu = [Node(f"ENU{i}", NodeType.ENU, (20 * km, y * km, alt))
+           for i, y in enumerate((-15, 0, 15))]
+    a1 = [Node(f"ENO1{i}", NodeType.ENO, (48 * km, (18 + 4 * i) * km, alt)) for i in range(3)]
+    x1 = [Node(f"EXO1{i}", NodeType.EXO, (62 * km, (16 + 6 * i) * km, alt), in_station_range=True)
+          for i in range(3)]
+    a2 = [Node(f"ENO2{i}", NodeType.ENO, (52 * km, (-30 + 4 * i) * km, alt)) for i in range(3)]
+    x2 = [Node(f"EXO2{i}", NodeType.EXO, (68 * km, (-34 + 6 * i) * km, alt)) for i in range(3)]
+    tw = [Node("TW1", NodeType.TW, (45 * km, -5 * km, alt)),
+          Node("TW2", NodeType.TW, (35 * km, 5 * km, alt))]
+    exu = [Node(f"EXU{i}", NodeType.EXU, (25 * km, y * km, alt))
+           for i, y in enumerate((-25, 0, 25))]
+    lw = [Node(f"LW{i}", NodeType.LW, (-40 * km, y * km, 400.0))
+          for i, y in enumerate((-20, 0, 20))]
+    nodes += enu + a1 + x1 + a2 + x2 + tw + exu + lw
+    ids = lambda ns: tuple(n.id for n in ns)  # noqa: E731
+    subsets = (
+        Subset("W_TOW", ("TOW",), True, ("W_ENU",)),
+        Subset("W_ENU", ids(enu), False, ("W_ENO1", "W_ENO2", "W_TW", "W_EXU")),
+        Subset("W_ENO1", ids(a1), True, ("W_EXO1",)),
+        Subset("W_EXO1", ids(x1), True, ("W_ENO2", "W_TW", "W_EXU")),
+        Subset("W_ENO2", ids(a2), True, ("W_EXO2",)),
+        Subset("W_EXO2", ids(x2), True, ("W_ENO1", "W_TW", "W_EXU")),
+        Subset("W_TW", ids(tw), False, ("W_ENO1", "W_ENO2", "W_EXU")),
+        Subset("W_EXU", ids(exu), False, ("W_LW",)),
+        Subset("W_LW", ids(lw), False, ()),
+    )
+    objectives = (Objective("O1", 30_000.0, "W_ENO1", "W_EXO1"),
+                  Objective("O2", 40_000.0, "W_ENO2", "W_EXO2"))
+    zones = (DangerZone("DG1", (40 * km, 20 * km, 0.0), 8 * km, 2e-5),
+             DangerZone("DG2", (40 * km, -20 * km, 0.0), 7 * km, 3e-5))
+    return Mission(tuple(nodes), subsets, objectives, zones, (0.0, 0.0),
+                   Costs(price=1.0e6, fuel_per_kg=100.0, time_per_s=0.2), reserve_fuel_kg=20.0)

@@ -1,0 +1,95 @@
+"""Planner benchmarks (not a test): python tests/planner/bench_planner.py [--quick]."""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+
+import numpy as np
+from planner_fixtures import paper_size_mission, random_chain_mission, two_area_mission
+from speed_reference import cvxpy_reference
+
+from planner.analytic_performance import AnalyticPerformance
+from planner.changes import add_threat
+from planner.frank_wolfe import frank_wolfe
+from planner.lmo import chain_polytope
+from planner.mission import Costs, DangerZone
+from planner.path_problem import freeze, path_data
+from planner.plan import Leg, PlanState
+from planner.replan import state_after
+from planner.report import compare_variants, table1_text
+from planner.search import search
+from planner.speed import optimise_speeds
+from planner.strategy import PAPER_VARIANTS
+
+PERF = AnalyticPerformance()
+PERF_POLAR = AnalyticPerformance(idle_shaft_power_w=0.0, idle_blend_w=1e-9)  # = cvxpy's model
+STATE = PlanState("TOW", fuel_kg=250.0, mass_kg=900.0)
+
+
+def best_of(fn, repeats=5):
+    out = None
+    t_best = np.inf
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = fn()
+        t_best = min(t_best, time.perf_counter() - t)
+    return t_best, out
+
+
+def bench_speed():
+    rng = np.random.default_rng(42)
+    m = random_chain_mission(rng, n_legs=10, windows=True)
+    nodes = tuple(dataclasses.replace(n, pos_m=(n.pos_m[0], n.pos_m[1], 3000.0)) for n in m.nodes)
+    m = dataclasses.replace(m, nodes=nodes, costs=Costs(1e6, 100.0, 0.2))
+    legs = tuple(Leg(i) for i in range(1, m.n_nodes))
+    data = path_data(m, STATE, legs)
+    prob, _ = freeze(data, m, STATE, PERF_POLAR, None)
+    poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
+    t_fw, res = best_of(lambda: frank_wolfe(prob, poly, variant="pairwise", gap_rel_tol=1e-6))
+    t_cp, (ref, _, _) = best_of(lambda: cvxpy_reference(prob, PERF_POLAR), repeats=3)
+    t_full, sol = best_of(lambda: optimise_speeds(m, STATE, PERF, legs, gap_rel_tol=1e-6))
+    warm = optimise_speeds(m, STATE, PERF, legs[:-1], gap_rel_tol=1e-6)
+    from planner.speed import extend_atoms
+    t_warm, _ = best_of(lambda: optimise_speeds(m, STATE, PERF, legs, gap_rel_tol=1e-6,
+                                                warm_atoms=extend_atoms(warm.atoms)))
+    print(f"10-leg path: inner FW {t_fw * 1e3:.2f} ms ({res.iterations} it, gap {res.gap:.2e}), "
+          f"cvxpy {t_cp * 1e3:.1f} ms, ratio cvxpy/FW {t_cp / t_fw:.1f}; "
+          f"rel. diff {(res.value - ref) / abs(ref):+.1e}")
+    print(f"  optimise_speeds with refreezes: cold {t_full * 1e3:.2f} ms, "
+          f"warm from parent {t_warm * 1e3:.2f} ms ({sol.iterations} it)")
+
+
+def bench_search(quick: bool):
+    missions = [("two-area (13 nodes)", two_area_mission())]
+    if "--paper-size" in sys.argv:
+        missions.append(("paper-size (25 nodes)", paper_size_mission()))
+    for name, m in missions:
+        m = dataclasses.replace(m, costs=Costs(1e6, 100.0, 0.2))
+        print(f"\n{name}: Table 1 analogue (budget 60 s per variant)")
+        rows = compare_variants(m, STATE, PERF, PAPER_VARIANTS if not quick else ("FH3E2R4",),
+                                budget_s=60.0)
+        print(table1_text(rows))
+        for r in rows:
+            print(f"  {r['algorithm']:9s} {r['status']:9s} {' '.join(r['path'])}")
+
+
+def bench_replan():
+    m = dataclasses.replace(two_area_mission(), costs=Costs(1e6, 100.0, 0.2))
+    plan = search(m, STATE, PERF, "FH2E1R4").plan
+    s = state_after(m, PERF, STATE, plan, 5)
+    nxt = m.node(plan.node_ids[6]).pos_m
+    m2 = add_threat(m, DangerZone("NEW", (nxt[0], nxt[1], 0.0), 4000.0, 1e-3))
+    t, r = best_of(lambda: search(m2, s, PERF, "FH2E1R4", budget_nodes=0))
+    t2, r2 = best_of(lambda: search(m2, s, PERF, "FBH2E1R4"), repeats=1)
+    print(f"\nclose-threat replan after {plan.node_ids[5]}: F only {t * 1e3:.2f} ms -> "
+          f"{' '.join(r.plan.labels)} g={r.plan.g:.1f}; full FBH2E1R4 {t2 * 1e3:.0f} ms -> "
+          f"{' '.join(r2.plan.labels)} g={r2.plan.g:.1f}")
+
+
+if __name__ == "__main__":
+    quick = "--quick" in sys.argv
+    bench_speed()
+    bench_replan()
+    bench_search(quick)
