@@ -22,7 +22,7 @@ from planner.mission import Mission, NodeType
 from planner.path_problem import freeze, path_data
 from planner.performance import PerformanceModel
 from planner.plan import Leg, Plan, PlanState, Status
-from planner.speed import SpeedSolution, extend_atoms, optimise_speeds
+from planner.speed import SpeedSolution, optimise_speeds
 from planner.strategy import Strategy, parse_strategy
 
 
@@ -131,9 +131,9 @@ def _offer_landing(ctx: _Ctx, child: _Node) -> None:
         ctx.stats["best_time_s"], ctx.stats["best_g"] = now, child.g
 
 
-def _optimise(ctx: _Ctx, legs, warm) -> SpeedSolution:
+def _optimise(ctx: _Ctx, legs, parent: SpeedSolution | None) -> SpeedSolution:
     ctx.stats["fw_calls"] = ctx.stats.get("fw_calls", 0) + 1
-    sol = optimise_speeds(ctx.mission, ctx.state, ctx.perf, legs, warm_atoms=warm, **ctx.fw_opts)
+    sol = optimise_speeds(ctx.mission, ctx.state, ctx.perf, legs, parent=parent, **ctx.fw_opts)
     ctx.stats["fw_iterations"] = ctx.stats.get("fw_iterations", 0) + sol.iterations
     return sol
 
@@ -176,7 +176,7 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
         cands.sort(key=lambda c: c.g + c.h)
         for child in cands:
             if m.nodes[child.legs[-1].node].type is NodeType.LW:
-                sol = _optimise(ctx, child.legs, ())
+                sol = _optimise(ctx, child.legs, None)
                 if sol.status is Status.OPTIMAL and sol.g < ctx.bound:
                     child.sol, child.g = sol, sol.g
                     _offer_landing(ctx, child)
@@ -238,8 +238,7 @@ def search(
         kids = []
         for leg, used in _children(ctx, u):
             legs = (*u.legs, leg)
-            warm = extend_atoms(u.sol.atoms) if u.sol is not None else ()
-            sol = _optimise(ctx, legs, warm)
+            sol = _optimise(ctx, legs, u.sol)
             is_lw = mission.nodes[leg.node].type is NodeType.LW
             if sol.status is not Status.OPTIMAL:
                 book = ctx.lw_failures if is_lw else ctx.other_failures

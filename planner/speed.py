@@ -31,13 +31,25 @@ class SpeedSolution:
     atoms: Atoms = ()
 
 
-def extend_atoms(atoms: Atoms) -> Atoms:
-    """Warm start for a path one leg longer: each parent vertex with the new leg at lo and at hi."""
+def extend_atoms(atoms: Atoms, fraction_hi: float = 0.5) -> Atoms:
+    """Warm start for a path one leg longer: each parent vertex with the new leg at lo and at hi.
+
+    fraction_hi is the weight put on the new leg's upper duration bound (0 → all at lo).
+    """
     out = []
     for c, w in atoms:
-        out.append((np.append(c, 1.0), 0.5 * w))
-        out.append((np.append(c, -1.0), 0.5 * w))
+        if fraction_hi < 1.0:
+            out.append((np.append(c, 1.0), (1.0 - fraction_hi) * w))
+        if fraction_hi > 0.0:
+            out.append((np.append(c, -1.0), fraction_hi * w))
     return tuple(out)
+
+
+def _child_warm_start(parent: SpeedSolution, data: PathData) -> np.ndarray:
+    """Parent durations plus the new leg flown at the parent's last airspeed (s)."""
+    v = float(parent.terms.tas_mps[-1])
+    gs = data.along_mps[-1] + np.sqrt(max(v * v - data.cross_mps[-1] ** 2, 1.0))
+    return np.append(parent.durations_s, data.ground_m[-1] / max(gs, 1.0))
 
 
 def optimise_speeds(
@@ -48,6 +60,7 @@ def optimise_speeds(
     *,
     warm_atoms: Atoms = (),
     warm_s: np.ndarray | None = None,
+    parent: SpeedSolution | None = None,
     variant: str = "away",
     gap_rel_tol: float = 1e-8,
     max_iter: int = 2000,
@@ -55,12 +68,21 @@ def optimise_speeds(
     refreeze_tol: float = 1e-6,
     fuel_tol_kg: float = 1e-4,
 ) -> SpeedSolution:
-    """Frank-Wolfe on the path; the fuel budget enters through a bisected Lagrange multiplier."""
+    """Frank-Wolfe on the path; the fuel budget enters through a bisected Lagrange multiplier.
+
+    parent: the solution of the path without its last leg, to warm-start masses and atoms.
+    """
     data = path_data(mission, state, legs)
+    if parent is not None and parent.durations_s is not None and warm_s is None:
+        warm_s = _child_warm_start(parent, data)
     prob, st = freeze(data, mission, state, perf, warm_s)
     if prob is None:
         return SpeedSolution(st, data=data)
     atoms = warm_atoms
+    if parent is not None and parent.atoms and not atoms:
+        lo, hi = prob.lo_s[-1], prob.hi_s[-1]
+        frac = float(np.clip((warm_s[-1] - lo) / (hi - lo), 0.0, 1.0)) if hi > lo else 0.0
+        atoms = extend_atoms(parent.atoms, frac)
     x = warm_s
     total_iter = 0
     mu = 0.0
