@@ -8,6 +8,7 @@ exact vertices of the new polytope by calling the combinatorial LMO again.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 
@@ -28,6 +29,20 @@ class FWResult:
     gap: float
     iterations: int
     atoms: Atoms
+
+
+def box_decomposition(poly: ChainPolytope, x_s: np.ndarray) -> Atoms:
+    """x (clipped to the box) as a convex combination of ≤ n+1 box vertices (staircase)."""
+    width = poly.hi_s - poly.lo_s
+    u = np.where(width > 0, (np.clip(x_s, poly.lo_s, poly.hi_s) - poly.lo_s)
+                 / np.where(width > 0, width, 1.0), 0.0)
+    levels = np.unique(np.concatenate([[0.0, 1.0], u]))[::-1]  # 1 = θ_0 > θ_1 > … > 0
+    atoms = []
+    for hi_level, lo_level in pairwise(levels):
+        w = float(hi_level - lo_level)
+        if w > 0:  # vertex: coordinates with u ≥ hi_level at hi, others at lo
+            atoms.append((np.where(u >= hi_level, -1.0, 1.0), w))
+    return tuple(atoms)
 
 
 def _rebuild(poly: ChainPolytope, atoms: Atoms) -> dict[bytes, list]:
@@ -59,6 +74,8 @@ def frank_wolfe(
     """Minimise g + μ·fuel over the chain polytope; start from atoms, else from LMO(∇g(start))."""
     if variant not in ("away", "pairwise", "vanilla"):
         raise ValueError(f"unknown Frank-Wolfe variant {variant!r}")
+    if not atoms and start_s is not None and poly.box_only:
+        atoms = box_decomposition(poly, start_s)
     if not atoms:
         x_ref = 0.5 * (poly.lo_s + poly.hi_s) if start_s is None else start_s
         _, g_ref, _ = value_grad(prob, x_ref, fuel_multiplier=fuel_multiplier)

@@ -60,6 +60,7 @@ class _Node:
     h: float
     used: frozenset[int]  # disjunctive subsets entered (indices), state's included
     visited: frozenset[int]
+    warm_s: np.ndarray | None = None  # F: fixed-speed durations to start the optimisation from
 
 
 @dataclass
@@ -131,9 +132,10 @@ def _offer_landing(ctx: _Ctx, child: _Node) -> None:
         ctx.stats["best_time_s"], ctx.stats["best_g"] = now, child.g
 
 
-def _optimise(ctx: _Ctx, legs, parent: SpeedSolution | None) -> SpeedSolution:
+def _optimise(ctx: _Ctx, legs, parent: SpeedSolution | None, *, warm_s=None) -> SpeedSolution:
     ctx.stats["fw_calls"] = ctx.stats.get("fw_calls", 0) + 1
-    sol = optimise_speeds(ctx.mission, ctx.state, ctx.perf, legs, parent=parent, **ctx.fw_opts)
+    sol = optimise_speeds(ctx.mission, ctx.state, ctx.perf, legs, parent=parent, warm_s=warm_s,
+                          **ctx.fw_opts)
     ctx.stats["fw_iterations"] = ctx.stats.get("fw_iterations", 0) + sol.iterations
     return sol
 
@@ -157,7 +159,7 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
         terms = breakdown(prob, t)
         if terms.fuel_kg > prob.fuel_budget_kg:
             return None
-        return terms.g
+        return terms.g, t
 
     def rec(node: _Node) -> bool:
         nonlocal developed
@@ -167,16 +169,17 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
         cands = []
         for leg, used in _children(ctx, node):
             legs = (*node.legs, leg)
-            g_est = estimate_g(legs)
-            if g_est is None:
+            est = estimate_g(legs)
+            if est is None:
                 continue
-            child = _Node(legs, None, g_est, 0.0, used, node.visited | {leg.node})
+            child = _Node(legs, None, est[0], 0.0, used, node.visited | {leg.node})
+            child.warm_s = est[1]
             child.h = _h(ctx, legs, None, used) if m.nodes[leg.node].type is not NodeType.LW else 0
             cands.append(child)
         cands.sort(key=lambda c: c.g + c.h)
         for child in cands:
             if m.nodes[child.legs[-1].node].type is NodeType.LW:
-                sol = _optimise(ctx, child.legs, None)
+                sol = _optimise(ctx, child.legs, None, warm_s=child.warm_s)
                 if sol.status is Status.OPTIMAL and sol.g < ctx.bound:
                     child.sol, child.g = sol, sol.g
                     _offer_landing(ctx, child)

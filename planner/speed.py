@@ -91,7 +91,7 @@ def optimise_speeds(
         poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
         if poly is None:
             return SpeedSolution(Status.WINDOW_UNREACHABLE, data=data)
-        res = frank_wolfe(prob, poly, atoms=atoms, start_s=x, **opts)
+        res = frank_wolfe(prob, poly, atoms=atoms, start_s=x, **opts)  # x: warm durations
         total_iter += res.iterations
         mu = 0.0
         if res.fuel_kg > prob.fuel_budget_kg:
