@@ -65,7 +65,7 @@ def optimise_speeds(
     gap_rel_tol: float = 1e-8,
     max_iter: int = 2000,
     refreeze_max: int = 3,
-    refreeze_tol: float = 1e-6,
+    refreeze_tol: float = 1e-5,
     fuel_tol_kg: float = 1e-4,
 ) -> SpeedSolution:
     """Frank-Wolfe on the path; the fuel budget enters through a bisected Lagrange multiplier.
@@ -78,6 +78,11 @@ def optimise_speeds(
     prob, st = freeze(data, mission, state, perf, warm_s)
     if prob is None:
         return SpeedSolution(st, data=data)
+    if warm_s is None:  # start from mid-band speeds with the masses those speeds imply
+        warm_s = 0.5 * (prob.lo_s + prob.hi_s)
+        prob, st = freeze(data, mission, state, perf, warm_s)
+        if prob is None:
+            return SpeedSolution(st, data=data)
     atoms = warm_atoms
     if parent is not None and parent.atoms and not atoms:
         lo, hi = prob.lo_s[-1], prob.hi_s[-1]
