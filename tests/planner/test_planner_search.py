@@ -136,3 +136,10 @@ def test_unreachable_landing_window_is_a_status():
                   for n in m.nodes)
     r = search(dataclasses.replace(m, nodes=nodes), STATE, PERF, "FH2E1R4")
     assert r.status is Status.WINDOW_UNREACHABLE, r.reason
+
+
+def test_wall_time_budget_returns_the_best_so_far():
+    m = two_area_mission()
+    r = search(m, STATE, PERF, "FH2E1R4", budget_s=0.05, **FAST)
+    assert not r.stats.completed and r.stats.end_time_s < 1.0
+    assert r.status is Status.FEASIBLE and evaluate(m, PERF, STATE, r.plan).feasible
