@@ -46,6 +46,7 @@ def box_decomposition(poly: ChainPolytope, x_s: np.ndarray) -> Atoms:
 
 
 def _rebuild(poly: ChainPolytope, atoms: Atoms) -> dict[bytes, list]:
+    """Vertices of this polytope for the stored objectives (one LMO per atom), weights kept."""
     out: dict[bytes, list] = {}
     total = sum(w for _, w in atoms)
     for c, w in atoms:

@@ -99,7 +99,7 @@ def linear_minimiser(poly: ChainPolytope, c: np.ndarray) -> np.ndarray:
     ys = [d[-1] * xs[0], d[-1] * xs[1]]
     argmins = [0.0] * n
     for j in range(n - 1, -1, -1):
-        m = min(range(len(ys)), key=ys.__getitem__)
+        m = ys.index(min(ys))
         argmins[j] = xs[m]
         if j == 0:
             break
