@@ -50,15 +50,14 @@ def bench_speed():
     t_fw, res = best_of(lambda: frank_wolfe(prob, poly, variant="pairwise", gap_rel_tol=1e-6))
     t_cp, (ref, _, _) = best_of(lambda: cvxpy_reference(prob, PERF_POLAR), repeats=3)
     t_full, sol = best_of(lambda: optimise_speeds(m, STATE, PERF, legs, gap_rel_tol=1e-6))
-    warm = optimise_speeds(m, STATE, PERF, legs[:-1], gap_rel_tol=1e-6)
-    from planner.speed import extend_atoms
-    t_warm, _ = best_of(lambda: optimise_speeds(m, STATE, PERF, legs, gap_rel_tol=1e-6,
-                                                warm_atoms=extend_atoms(warm.atoms)))
+    parent = optimise_speeds(m, STATE, PERF, legs[:-1], gap_rel_tol=1e-6)
+    t_warm, warm = best_of(lambda: optimise_speeds(m, STATE, PERF, legs, gap_rel_tol=1e-6,
+                                                   parent=parent))
     print(f"10-leg path: inner FW {t_fw * 1e3:.2f} ms ({res.iterations} it, gap {res.gap:.2e}), "
           f"cvxpy {t_cp * 1e3:.1f} ms, ratio cvxpy/FW {t_cp / t_fw:.1f}; "
           f"rel. diff {(res.value - ref) / abs(ref):+.1e}")
     print(f"  optimise_speeds with refreezes: cold {t_full * 1e3:.2f} ms, "
-          f"warm from parent {t_warm * 1e3:.2f} ms ({sol.iterations} it)")
+          f"({sol.iterations} it), warm from parent {t_warm * 1e3:.2f} ms ({warm.iterations} it)")
 
 
 def bench_search(quick: bool):
