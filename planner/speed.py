@@ -1,0 +1,149 @@
+"""optimise_speeds: durations of all legs of a path minimising g under every hard constraint."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.criterion import Breakdown, breakdown
+from planner.frank_wolfe import Atoms, FWResult, frank_wolfe
+from planner.lmo import chain_polytope
+from planner.mission import Mission
+from planner.path_problem import PathData, SpeedProblem, freeze, path_data, refreeze_needed
+from planner.performance import PerformanceModel
+from planner.plan import Leg, PlanState, Status
+
+
+@dataclass(frozen=True)
+class SpeedSolution:
+    """Optimised durations (s) with g, diagnostics (FW gap, iterations) and the fuel multiplier."""
+
+    status: Status
+    durations_s: np.ndarray | None = None
+    g: float = np.inf
+    terms: Breakdown | None = None
+    gap: float = np.inf
+    iterations: int = 0
+    fuel_multiplier: float = 0.0
+    data: PathData | None = None
+    problem: SpeedProblem | None = None
+    atoms: Atoms = ()
+
+
+def extend_atoms(atoms: Atoms, fraction_hi: float = 0.5) -> Atoms:
+    """Warm start for a path one leg longer: each parent vertex with the new leg at lo and at hi.
+
+    fraction_hi is the weight put on the new leg's upper duration bound (0 → all at lo).
+    """
+    out = []
+    for c, w in atoms:
+        if fraction_hi < 1.0:
+            out.append((np.append(c, 1.0), (1.0 - fraction_hi) * w))
+        if fraction_hi > 0.0:
+            out.append((np.append(c, -1.0), fraction_hi * w))
+    return tuple(out)
+
+
+def _child_warm_start(parent: SpeedSolution, data: PathData) -> np.ndarray:
+    """Parent durations plus the new leg flown at the parent's last airspeed (s)."""
+    v = float(parent.terms.tas_mps[-1])
+    gs = data.along_mps[-1] + np.sqrt(max(v * v - data.cross_mps[-1] ** 2, 1.0))
+    return np.append(parent.durations_s, data.ground_m[-1] / max(gs, 1.0))
+
+
+def optimise_speeds(
+    mission: Mission,
+    state: PlanState,
+    perf: PerformanceModel,
+    legs: tuple[Leg, ...],
+    *,
+    warm_atoms: Atoms = (),
+    warm_s: np.ndarray | None = None,
+    parent: SpeedSolution | None = None,
+    variant: str = "away",
+    gap_rel_tol: float = 1e-8,
+    max_iter: int = 2000,
+    refreeze_max: int = 3,
+    refreeze_tol: float = 1e-5,
+    fuel_tol_kg: float = 1e-4,
+) -> SpeedSolution:
+    """Frank-Wolfe on the path; the fuel budget enters through a bisected Lagrange multiplier.
+
+    parent: the solution of the path without its last leg, to warm-start masses and atoms.
+    """
+    data = path_data(mission, state, legs)
+    if parent is not None and parent.durations_s is not None and warm_s is None:
+        warm_s = _child_warm_start(parent, data)
+    prob, st = freeze(data, mission, state, perf, warm_s)
+    if prob is None:
+        return SpeedSolution(st, data=data)
+    if warm_s is None:  # start from mid-band speeds with the masses those speeds imply
+        warm_s = 0.5 * (prob.lo_s + prob.hi_s)
+        prob, st = freeze(data, mission, state, perf, warm_s)
+        if prob is None:
+            return SpeedSolution(st, data=data)
+    atoms = warm_atoms
+    if parent is not None and parent.atoms and not atoms:
+        lo, hi = prob.lo_s[-1], prob.hi_s[-1]
+        frac = float(np.clip((warm_s[-1] - lo) / (hi - lo), 0.0, 1.0)) if hi > lo else 0.0
+        atoms = extend_atoms(parent.atoms, frac)
+    x = warm_s
+    total_iter = 0
+    mu = 0.0
+    opts = dict(variant=variant, gap_rel_tol=gap_rel_tol, max_iter=max_iter)
+    for _ in range(refreeze_max + 1):
+        poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
+        if poly is None:
+            return SpeedSolution(Status.WINDOW_UNREACHABLE, data=data)
+        res = frank_wolfe(prob, poly, atoms=atoms, start_s=x, **opts)  # x: warm durations
+        total_iter += res.iterations
+        mu = 0.0
+        if res.fuel_kg > prob.fuel_budget_kg:
+            res, mu, it = _fuel_bisection(prob, poly, res, opts, fuel_tol_kg)
+            total_iter += it
+            if res is None:
+                return SpeedSolution(Status.FUEL_SHORT, data=data, iterations=total_iter)
+        x, atoms, solved_on = res.durations_s, res.atoms, prob
+        new, st = freeze(data, mission, state, perf, x)
+        if new is None:
+            return SpeedSolution(st, data=data)
+        moved = refreeze_needed(new, prob, rel_tol=refreeze_tol)
+        prob = new
+        if not moved:
+            break
+    terms = breakdown(solved_on, x)
+    return SpeedSolution(Status.OPTIMAL, x, terms.g, terms, res.gap, total_iter, mu, data,
+                         solved_on, atoms)
+
+
+def _fuel_bisection(
+    prob: SpeedProblem, poly, res0: FWResult, opts: dict, fuel_tol_kg: float
+) -> tuple[FWResult | None, float, int]:
+    """Smallest μ ≥ 0 whose Lagrangian minimiser meets the fuel budget (fuel decreases in μ)."""
+    budget = prob.fuel_budget_kg
+    lo_mu, hi_mu = 0.0, max(1.0, prob.fuel_cost_per_kg)
+    atoms = res0.atoms
+    its = 0
+    while True:
+        r = frank_wolfe(prob, poly, atoms=atoms, fuel_multiplier=hi_mu, **opts)
+        its += r.iterations
+        if r.fuel_kg <= budget:
+            best = r
+            break
+        if hi_mu > 1e12:
+            return None, hi_mu, its
+        lo_mu, hi_mu, atoms = hi_mu, hi_mu * 10.0, r.atoms
+    for _ in range(60):
+        if best.fuel_kg >= budget - fuel_tol_kg:
+            break
+        mid = 0.5 * (lo_mu + hi_mu)
+        r = frank_wolfe(prob, poly, atoms=best.atoms, fuel_multiplier=mid, **opts)
+        its += r.iterations
+        if r.fuel_kg <= budget:
+            best, hi_mu = r, mid
+        else:
+            lo_mu = mid
+        if hi_mu - lo_mu <= 1e-9 * hi_mu:
+            break
+    return best, hi_mu, its
