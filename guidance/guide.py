@@ -59,6 +59,7 @@ class _Leg:
     end_en: np.ndarray
     lead_m: float  # along-track distance before the end at which to turn onto the next leg
     lead_in_m: float  # the same for the turn onto this leg, at its start
+    half_arc_m: float  # path length from the turn start to the arc's mid-point (the arrival)
 
 
 class Guidance:
@@ -84,12 +85,15 @@ class Guidance:
         legs = []
         for i, (frame, end) in enumerate(zip(frames, ends, strict=True)):
             speed = turn_speed_mps or plan.legs[i].tas_mps
-            lead = 0.0
+            lead = half_arc = 0.0
             if i + 1 < len(frames):
-                lead = turn_lead_m(speed, courses_out[i + 1] - courses_in[i],
-                                   self.l1.bank_limit_rad * 0.8)
+                dpsi = courses_out[i + 1] - courses_in[i]
+                dpsi = abs(math.atan2(math.sin(dpsi), math.cos(dpsi)))
+                lead = turn_lead_m(speed, dpsi, self.l1.bank_limit_rad * 0.8)
+                if dpsi > 1e-6:
+                    half_arc = lead / math.tan(min(dpsi, math.radians(150)) / 2) * dpsi / 2
             lead_in = legs[-1].lead_m if legs else 0.0
-            legs.append(_Leg(frame, end, lead, lead_in))
+            legs.append(_Leg(frame, end, lead, lead_in, half_arc))
         self._legs = tuple(legs)
         self.leg = 0
         self.finished = False
@@ -140,9 +144,12 @@ class Guidance:
         limits = (self.envelope.tas_limits_mps(s.alt_m, s.mass_kg) if self.envelope
                   else (0.8 * target.tas_mps, 1.2 * target.tas_mps))
         gs = math.hypot(s.v_north_mps, s.v_east_mps)
+        # a fly-by waypoint is passed at the middle of its turn: the distance to go is along
+        # the leg to the turn start, then half the arc
+        to_go = max(cmd.remaining_m - leg.lead_m, 0.0) + leg.half_arc_m
         self._tas_cmd = rta_tas_command(
             planned_tas_mps=target.tas_mps, arrival_time_s=target.arrival_time_s,
-            now_s=s.time_s, remaining_m=cmd.remaining_m, tas_mps=s.tas_mps,
+            now_s=s.time_s, remaining_m=to_go, tas_mps=s.tas_mps,
             ground_speed_mps=gs, previous_cmd_mps=self._tas_cmd, dt_s=dt, limits_mps=limits,
             settings=self.rta)
         in_turn = cmd.remaining_m < leg.lead_m or cmd.along_m < 2.0 * leg.lead_in_m
