@@ -10,6 +10,7 @@ valid. Implements the planner's `PerformanceModel` protocol.
 
 from __future__ import annotations
 
+import bisect
 import csv
 from dataclasses import dataclass
 from pathlib import Path
@@ -67,11 +68,12 @@ def _fill_along_axis0(values: np.ndarray, x: np.ndarray) -> np.ndarray:
     return out
 
 
-def _bracket(axis: np.ndarray, value: float) -> tuple[int, float]:
-    """Index i and weight w so that value = (1-w) axis[i] + w axis[i+1], clamped to the axis."""
-    v = min(max(value, axis[0]), axis[-1])
-    i = int(min(np.searchsorted(axis, v, side="right") - 1, axis.size - 2))
-    return i, float((v - axis[i]) / (axis[i + 1] - axis[i]))
+def _bracket(axis: tuple[float, ...], value: float) -> tuple[int, float]:
+    """Index i and weight w so that value = (1-w) axis[i] + w axis[i+1], clamped to the axis.
+    Pure Python on a tuple: called per guidance step with scalars, where numpy is slow."""
+    v = min(max(float(value), axis[0]), axis[-1])
+    i = min(bisect.bisect_right(axis, v) - 1, len(axis) - 2)
+    return i, (v - axis[i]) / (axis[i + 1] - axis[i])
 
 
 @dataclass(frozen=True)
@@ -123,6 +125,8 @@ class PerformanceTable:
         ff = np.moveaxis(_fill_along_axis0(np.moveaxis(ff, 3, 0), ax.vs), 0, 3)
         ff = _fill_along_axis0(ff, ax.tas)
         self._axes = ax
+        self._alt_axis, self._mass_axis, self._vs_axis = (tuple(float(v) for v in a)
+                                                          for a in (ax.alt, ax.mass, ax.vs))
         self._spline = PchipInterpolator(ax.tas, ff, axis=0)
         self._dspline = self._spline.derivative()
         vs_max = np.full(shape[:3], np.nan)
@@ -144,9 +148,9 @@ class PerformanceTable:
     def _blend(self, grid_values: np.ndarray, alt_m: float, mass_kg: float,
                vs_mps: float) -> np.ndarray:
         """Trilinear blend over (alt, mass, vs) of arrays shaped (..., alt, mass, vs)."""
-        ia, wa = _bracket(self._axes.alt, alt_m)
-        im, wm = _bracket(self._axes.mass, mass_kg)
-        iv, wv = _bracket(self._axes.vs, vs_mps)
+        ia, wa = _bracket(self._alt_axis, alt_m)
+        im, wm = _bracket(self._mass_axis, mass_kg)
+        iv, wv = _bracket(self._vs_axis, vs_mps)
         out = 0.0
         for da, fa in ((0, 1 - wa), (1, wa)):
             for dm, fm in ((0, 1 - wm), (1, wm)):
@@ -155,8 +159,8 @@ class PerformanceTable:
         return np.asarray(out)
 
     def _bilinear(self, table: np.ndarray, alt_m: float, mass_kg: float) -> float:
-        ia, wa = _bracket(self._axes.alt, alt_m)
-        im, wm = _bracket(self._axes.mass, mass_kg)
+        ia, wa = _bracket(self._alt_axis, alt_m)
+        im, wm = _bracket(self._mass_axis, mass_kg)
         return float((1 - wa) * ((1 - wm) * table[ia, im] + wm * table[ia, im + 1])
                      + wa * ((1 - wm) * table[ia + 1, im] + wm * table[ia + 1, im + 1]))
 
@@ -185,8 +189,8 @@ class PerformanceTable:
     def max_climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Climb rate at max continuous power (negative where level flight is impossible)."""
         col = self._vs_max_spline(float(tas_mps))
-        ia, wa = _bracket(self._axes.alt, alt_m)
-        im, wm = _bracket(self._axes.mass, mass_kg)
+        ia, wa = _bracket(self._alt_axis, alt_m)
+        im, wm = _bracket(self._mass_axis, mass_kg)
         return float((1 - wa) * ((1 - wm) * col[ia, im] + wm * col[ia, im + 1])
                      + wa * ((1 - wm) * col[ia + 1, im] + wm * col[ia + 1, im + 1]))
 

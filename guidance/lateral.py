@@ -61,26 +61,30 @@ def l1_command(
     settings: L1Settings,
 ) -> LateralCommand:
     """Bank set-point to follow the leg start->end from position pos_en with ground velocity
-    vel_en (both horizontal east/north, m and m/s)."""
-    direction, length = leg_geometry(start_en, end_en)
-    rel = np.asarray(pos_en[:2], float) - np.asarray(start_en[:2], float)
-    along = float(rel @ direction)
-    xtrack = float(direction[0] * rel[1] - direction[1] * rel[0]) * -1.0
-    speed = float(math.hypot(vel_en[0], vel_en[1]))
+    vel_en (both horizontal east/north, m and m/s). Scalar arithmetic: it runs every
+    guidance step."""
+    sx, sy = float(start_en[0]), float(start_en[1])
+    dx, dy = float(end_en[0]) - sx, float(end_en[1]) - sy
+    length = math.hypot(dx, dy)
+    if length < 1.0:
+        raise ValueError(f"leg shorter than 1 m ({length:.3f} m)")
+    ux, uy = dx / length, dy / length
+    rx, ry = float(pos_en[0]) - sx, float(pos_en[1]) - sy
+    along = rx * ux + ry * uy
+    xtrack = -(ux * ry - uy * rx)  # positive: right of the path
+    vx, vy = float(vel_en[0]), float(vel_en[1])
+    speed = math.hypot(vx, vy)
     if speed < 1.0:
         return LateralCommand(0.0, xtrack, along, length - along)
     l1 = settings.damping * settings.period_s * speed / math.pi
-    # Reference point: where the circle of radius L1 round the aircraft crosses the path ahead;
-    # far from the path (|xtrack| >= L1) aim at the foot of the perpendicular plus nothing, i.e.
-    # head straight for the path at 90 deg.
+    # Reference point: where the circle of radius L1 round the aircraft crosses the path
+    # ahead; farther than L1 from the path, the foot of the perpendicular (a 90 deg intercept).
     ahead = math.sqrt(max(l1 * l1 - xtrack * xtrack, 0.0))
-    target = np.asarray(start_en[:2], float) + direction * (along + ahead)
-    los = target - np.asarray(pos_en[:2], float)
-    if float(np.hypot(los[0], los[1])) < 1e-9:
-        los = direction
-    cross = float(vel_en[0] * los[1] - vel_en[1] * los[0])
-    dot = float(vel_en[0] * los[0] + vel_en[1] * los[1])
-    eta = math.atan2(cross, dot)  # positive: line of sight to the left of the velocity
+    lx = sx + ux * (along + ahead) - float(pos_en[0])
+    ly = sy + uy * (along + ahead) - float(pos_en[1])
+    if math.hypot(lx, ly) < 1e-9:
+        lx, ly = ux, uy
+    eta = math.atan2(vx * ly - vy * lx, vx * lx + vy * ly)  # positive: target to the left
     eta = max(-math.pi / 2, min(math.pi / 2, eta))
     gain = 4.0 * settings.damping * settings.damping
     accel = gain * speed * speed * math.sin(eta) / l1
