@@ -10,6 +10,7 @@ from aircraft.performance import PerformanceTable
 from bench.benchmarks.guidance_tracking import fly_case
 from bench.benchmarks.plans import leg_lengths_m, reference_plan
 from guidance.flight_plan import FlightPlan, FlightPlanError, LegTarget, check_flyable
+from guidance.lateral import L1Settings, turn_radius_m
 from planner.leg_fuel import leg_fuel_kg
 
 # five waypoints: turns of 45-113 deg, +-500 m, legs of 15-20 km
@@ -44,6 +45,18 @@ def test_tracking_within_the_issue_bounds(flown):
         assert leg.alt_err_max_m < 20.0, leg
         assert leg.tas_err_max_kt < 1.5, leg
         assert abs(leg.arrival_error_s) < max(10.0, 0.005 * leg.duration_s), leg
+
+
+def test_no_overshoot_past_a_waypoint_beyond_the_turn_radius(flown):
+    # after each fly-by turn the aircraft may swing past the outgoing leg to the outside of
+    # the turn, but by less than one turn radius (at the bank limit and the plan's speed)
+    plan, record, _ = flown
+    radius = turn_radius_m(plan.legs[0].tas_mps, L1Settings().bank_limit_rad)
+    for leg in range(1, len(plan.legs)):
+        xs = [s.xtrack_m for s in record.samples if s.leg == leg and s.in_turn]
+        side = math.copysign(1.0, xs[0])  # inside of the turn, where the leg is joined from
+        overshoot = max(0.0, max(-side * x for x in xs))
+        assert overshoot < radius, (leg, overshoot, radius)
 
 
 def test_planner_leg_fuel_matches_what_jsbsim_burns(flown, table):
