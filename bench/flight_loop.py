@@ -3,7 +3,9 @@ updates at a few Hz, and a sample is recorded at the record rate. The loop owns 
 
 from __future__ import annotations
 
+import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from aircraft.sim import Aircraft
@@ -66,11 +68,18 @@ class _Io:
         self.tas_sp.set_double_value(sp.tas_mps)
 
 
+Observer = Callable[[GuidanceInput, Setpoints], None]
+
+
 def fly_plan(ac: Aircraft, guidance: Guidance, *, guidance_hz: float = 4.0,
-             record_hz: float = 1.0, max_time_s: float = 36 * 3600.0) -> FlightRecord:
+             record_hz: float = 1.0, max_time_s: float = 36 * 3600.0,
+             observer: Observer | None = None, observe_hz: float = 10.0) -> FlightRecord:
     """Fly `guidance`'s plan from the aircraft's current (airborne, autopilot-engaged) state
-    until the last waypoint is passed or `max_time_s` of simulated time have gone."""
+    until the last waypoint is passed or `max_time_s` of simulated time have gone.
+    `observer` (e.g. the run log) sees the state and the latest set-points at `observe_hz`."""
     steps_per_tick = max(1, round(1.0 / (guidance_hz * ac.dt_s)))
+    steps_per_obs = max(1, round(1.0 / (observe_hz * ac.dt_s))) if observer else steps_per_tick
+    chunk = math.gcd(steps_per_tick, steps_per_obs)
     ticks_per_record = max(1, round(guidance_hz / record_hz))
     io = _Io(ac)
     ac.set("ap/heading-hold", 0)  # guidance commands bank
@@ -78,10 +87,18 @@ def fly_plan(ac: Aircraft, guidance: Guidance, *, guidance_hz: float = 4.0,
     start = io.t.get_double_value()
     wall0 = time.perf_counter()
     tick = 0
+    steps = 0
     sp = guidance.update(io.read())
     io.write(sp)
+    if observer:
+        observer(io.read(), sp)
     while not sp.finished and io.t.get_double_value() - start < max_time_s:
-        ac.step(steps_per_tick)
+        ac.step(chunk)
+        steps += chunk
+        if observer and steps % steps_per_obs == 0:
+            observer(io.read(), sp)
+        if steps % steps_per_tick:
+            continue
         s = io.read()
         sp = guidance.update(s)
         io.write(sp)
@@ -89,7 +106,8 @@ def fly_plan(ac: Aircraft, guidance: Guidance, *, guidance_hz: float = 4.0,
             samples.append(TrackSample(
                 time_s=s.time_s, leg=sp.leg, xtrack_m=sp.xtrack_m, in_turn=sp.in_turn,
                 level=sp.level, alt_m=s.alt_m, alt_cmd_m=sp.altitude_m, tas_mps=s.tas_mps,
-                tas_cmd_mps=sp.tas_mps, fuel_kg=io.fuel.get_double_value() * KG_PER_LB))
+                tas_cmd_mps=sp.tas_mps, fuel_kg=io.fuel.get_double_value() * KG_PER_LB,
+                lat_deg=s.lat_deg, lon_deg=s.lon_deg))
         tick += 1
     return FlightRecord(samples=tuple(samples), arrivals=tuple(guidance.arrivals),
                         finished=sp.finished, start_time_s=start,

@@ -28,6 +28,8 @@ class TrackSample:
     tas_mps: float
     tas_cmd_mps: float
     fuel_kg: float
+    lat_deg: float = float("nan")
+    lon_deg: float = float("nan")
 
 
 @dataclass(frozen=True)

@@ -34,6 +34,9 @@ class Evaluation:
     mass_end_kg: float = math.nan
     pending: frozenset[str] = frozenset()  # observed, not transmitted at the plan's end
     transmitted: frozenset[str] = frozenset()  # transmitted along the plan
+    leg_fuel_kg: tuple[float, ...] = ()  # fuel of each leg
+    leg_tas_mps: tuple[float, ...] = ()  # true airspeed of each leg
+    leg_climb_rate_mps: tuple[float, ...] = ()  # signed climb rate of each leg's vertical profile
 
     @property
     def feasible(self) -> bool:
@@ -122,6 +125,7 @@ def evaluate(
     collected, expected = 0.0, 0.0
     sent: set[str] = set()
     arrivals = [t]
+    leg_fuel, leg_tas, leg_vs = [], [], []
     entered: list[str] = []
     for k, (i, j) in enumerate(pairwise(idx)):
         a_id, b_id = mission.nodes[i].id, mission.nodes[j].id
@@ -153,6 +157,7 @@ def evaluate(
             viol.append(f"leg {a_id}->{b_id}: altitude change needs {climb_s:.1f} s, "
                         f"leg lasts {dur:.1f} s")
             climb_s = dur
+        fuel_before = fuel_used
         for phase_s, alt, rate in ((climb_s, alt_c, vs), (dur - climb_s, float(q[2]), 0.0)):
             h = phase_s / fuel_substeps
             for _ in range(fuel_substeps):  # midpoint rule on dm/dt = −ff(m)
@@ -161,6 +166,9 @@ def evaluate(
                 f2 = float(np.asarray(perf.fuel_flow_kg_s(np.array([tas]), alt, m_mid, rate))[0])
                 mass -= h * f2
                 fuel_used += h * f2
+        leg_fuel.append(fuel_used - fuel_before)
+        leg_tas.append(tas)
+        leg_vs.append(vs)
         t += dur
         expo_total += expo_rate * dur
         arrivals.append(t)
@@ -205,4 +213,5 @@ def evaluate(
     duration = t - state.time_s
     g = -expected + loss + c.fuel_per_kg * fuel_used + c.time_per_s * duration
     return Evaluation(g, collected, expected, loss, fuel_used, duration, p_end, tuple(arrivals),
-                      tuple(viol), mass, frozenset(pending), frozenset(sent))
+                      tuple(viol), mass, frozenset(pending), frozenset(sent), tuple(leg_fuel),
+                      tuple(leg_tas), tuple(leg_vs))

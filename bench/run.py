@@ -1,0 +1,245 @@
+"""`bench run`: load -> plan -> verify -> fly in JSBSim through guidance -> compare -> check
+-> log. One function of the scenario and the seed; all state lives in this run."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from aircraft.flight import start_trimmed
+from aircraft.performance import PerformanceTable
+from aircraft.sim import Aircraft
+from bench.flight_loop import fly_plan
+from bench.mcaplog import (
+    LogLevel,
+    RunLogWriter,
+    Topic,
+    danger_zone_features,
+    geojson_message,
+    location_fix,
+    log_message,
+    package_versions,
+    path_features,
+)
+from bench.mission_build import (
+    build_mission,
+    flight_plan,
+    initial_state,
+    origin_frame,
+    wind_east_north_mps,
+)
+from bench.scenario import Scenario
+from guidance.guide import Guidance, GuidanceInput, Setpoints
+from guidance.tracking import tracking_report
+from planner.evaluate import evaluate
+from planner.search import search
+
+MPS_PER_KT = 1852.0 / 3600.0
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """One acceptance check: measured value against its limit."""
+
+    name: str
+    passed: bool
+    value: float
+    limit: float
+    unit: str
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "passed": self.passed, "value": self.value,
+                "limit": self.limit, "unit": self.unit}
+
+
+@dataclass
+class RunResult:
+    """Everything `bench run --json` prints."""
+
+    scenario: str
+    seed: int
+    checks: list[CheckResult] = field(default_factory=list)
+    legs: list[dict] = field(default_factory=list)
+    fuel_planned_kg: float = math.nan
+    fuel_flown_kg: float = math.nan
+    duration_planned_s: float = math.nan
+    duration_flown_s: float = math.nan
+    realtime_factor: float = math.nan
+    path: list[str] = field(default_factory=list)
+    events: list[dict] = field(default_factory=list)
+    replans: list[dict] = field(default_factory=list)
+    mcap: str = ""
+
+    @property
+    def verdict(self) -> str:
+        return "pass" if self.checks and all(c.passed for c in self.checks) else "fail"
+
+    def as_dict(self) -> dict:
+        return {
+            "scenario": self.scenario, "seed": self.seed, "verdict": self.verdict,
+            "checks": [c.as_dict() for c in self.checks], "path": self.path,
+            "fuel_planned_kg": self.fuel_planned_kg, "fuel_flown_kg": self.fuel_flown_kg,
+            "duration_planned_s": self.duration_planned_s,
+            "duration_flown_s": self.duration_flown_s, "legs": self.legs,
+            "events": self.events, "replans": self.replans,
+            "realtime_factor": self.realtime_factor, "mcap": self.mcap,
+        }
+
+
+def _exposure_flown(sc: Scenario, record) -> float:
+    """Sum over zones of kill rate x time inside the half-ball, along the flown track (1 Hz)."""
+    if not sc.zones:
+        return 0.0
+    frame = origin_frame(sc)
+    mission = build_mission(sc)
+    total = 0.0
+    dt = np.diff([s.time_s for s in record.samples], prepend=record.samples[0].time_s)
+    for s, step in zip(record.samples, dt, strict=True):
+        e, n, _ = frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
+        for z in mission.zones:
+            d = math.sqrt((e - z.centre_m[0]) ** 2 + (n - z.centre_m[1]) ** 2 + s.alt_m ** 2)
+            if d < z.radius_m:
+                total += z.kill_rate_per_s * float(step)
+    return total
+
+
+def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
+                 state_hz: float = 10.0) -> RunResult:
+    """Plan, fly, compare and check one scenario; write its MCAP log to `out_dir`."""
+    result = RunResult(scenario=sc.name, seed=seed)
+    table = PerformanceTable()
+    mission = build_mission(sc)
+    state = initial_state(sc)
+    search_result = search(mission, state, table, sc.algorithm, budget_nodes=sc.budget_nodes)
+    plan = search_result.plan
+    result.checks.append(CheckResult("plan_found", plan is not None, float(plan is not None),
+                                     1.0, "bool"))
+    if plan is None:
+        return result
+    if any(plan.bypass):
+        raise NotImplementedError("flying bypass arcs (method B) is not supported yet")
+    ev = evaluate(mission, table, state, plan)
+    result.checks.append(CheckResult("plan_verified", not ev.violations,
+                                     float(len(ev.violations)), 0.0, "violations"))
+    result.path = list(plan.node_ids)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    mcap_path = out_dir / f"{sc.name}-seed{seed}.mcap"
+    metadata = {"scenario": {"path": sc.path, "toml": sc.text},
+                "versions": package_versions("jsbsim", "numpy", "scipy", "mcap", "male-bench")}
+    with RunLogWriter(mcap_path, scenario=sc.name, seed=seed, metadata=metadata) as log:
+        _fly_and_check(sc, seed, mission, table, plan, ev, search_result, log, result, state_hz)
+    result.mcap = str(mcap_path)
+    return result
+
+
+def _fly_and_check(sc, seed, mission, table, plan, ev, search_result, log, result, state_hz):
+    by_id = {w.id: w for w in sc.waypoints}
+    tow, nxt = by_id[plan.node_ids[0]], by_id[plan.node_ids[1]]
+    frame = origin_frame(sc)
+    e0, n0, _ = frame.to_enu(tow.lat_deg, tow.lon_deg, 0.0)
+    e1, n1, _ = frame.to_enu(nxt.lat_deg, nxt.lon_deg, 0.0)
+    ac = Aircraft()
+    start_trimmed(ac, lat_rad=math.radians(tow.lat_deg), lon_rad=math.radians(tow.lon_deg),
+                  alt_m=tow.alt_m, tas_mps=ev.leg_tas_mps[0],
+                  heading_rad=math.atan2(e1 - e0, n1 - n0), fuel_kg=sc.fuel_kg,
+                  payload_kg=sc.payload_kg)
+    we, wn = wind_east_north_mps(sc)
+    ac.set_wind_ned(wn, we)
+    if sc.turbulence:
+        ac.set_turbulence(severity=sc.turbulence, wind_20ft_mps=15.0, seed=seed)
+    t0 = ac.time_s
+    fp = flight_plan(sc, plan, ev, start_time_s=t0)
+    stats = search_result.stats
+    log.write(Topic.PLAN, 0.0, {
+        "time_s": 0.0, "plan_index": 0, "reason": "initial", "algorithm": sc.algorithm,
+        "status": search_result.status.value, "path": list(plan.node_ids),
+        "durations_s": list(plan.durations_s), "speeds_mps": list(ev.leg_tas_mps),
+        "fuel_kg": list(ev.leg_fuel_kg), "g": plan.g,
+        "statistics": {"nodes_developed": stats.nodes_developed,
+                       "first_admissible_g": stats.first_g, "best_g": stats.best_g}})
+    log.write(Topic.MAP_PLAN, 0.0, geojson_message(path_features(
+        [(w.name, w.lat_deg, w.lon_deg) for w in fp.waypoints])))
+    if sc.zones:
+        log.write(Topic.MAP_DANGER_ZONES, 0.0, geojson_message(danger_zone_features(
+            [(z.id, z.lat_deg, z.lon_deg, z.radius_m) for z in sc.zones])))
+
+    def observe(s: GuidanceInput, sp: Setpoints) -> None:
+        t = s.time_s - t0
+        st = ac.state()
+        log.write(Topic.STATE, t, {
+            "time_s": t, "lat_deg": s.lat_deg, "lon_deg": s.lon_deg, "alt_m": s.alt_m,
+            "tas_mps": s.tas_mps, "gs_mps": math.hypot(s.v_north_mps, s.v_east_mps),
+            "heading_rad": st.heading_rad, "roll_rad": st.roll_rad, "pitch_rad": st.pitch_rad,
+            "vs_mps": st.vs_mps, "fuel_kg": st.fuel_kg, "fuel_flow_kg_s": st.fuel_flow_kg_s,
+            "throttle": st.throttle, "rpm": st.engine_rpm})
+        log.write(Topic.TRACK, t, location_fix(t, s.lat_deg, s.lon_deg, s.alt_m,
+                                               heading_rad=st.heading_rad))
+        log.write(Topic.SETPOINTS, t, {
+            "time_s": t, "leg_from": fp.waypoints[sp.leg].name,
+            "leg_to": fp.waypoints[sp.leg + 1].name, "tas_mps": sp.tas_mps,
+            "alt_m": sp.altitude_m, "course_rad": 0.0, "roll_rad": sp.bank_rad,
+            "xtrack_m": sp.xtrack_m})
+
+    max_time = 1.5 * ev.duration_s + 600.0
+    record = fly_plan(ac, Guidance(fp, envelope=table), observer=observe, observe_hz=state_hz,
+                      guidance_hz=5.0, max_time_s=max_time)
+    result.realtime_factor = record.realtime_factor
+    for wp, t in record.arrivals:
+        event = {"time_s": t - t0, "type": "waypoint_reached", "waypoint": fp.waypoints[wp].name}
+        result.events.append(event)
+        log.write(Topic.EVENTS, t - t0, log_message(
+            t - t0, LogLevel.INFO, f"reached {fp.waypoints[wp].name}", name="guidance"))
+    report = tracking_report(fp, record.samples, record.arrivals, start_time_s=t0)
+    fuel_start = record.samples[0].fuel_kg
+    arrival_of = dict(record.arrivals)
+    last = len(fp.waypoints) - 1
+    landed = last in arrival_of
+    fuel_t = [s.fuel_kg for s in record.samples]
+    times = [s.time_s for s in record.samples]
+    end_t = arrival_of.get(last, record.end_time_s)
+    result.fuel_planned_kg = ev.fuel_kg
+    result.fuel_flown_kg = fuel_start - float(np.interp(end_t, times, fuel_t))
+    result.duration_planned_s = ev.duration_s
+    result.duration_flown_s = end_t - t0
+    for k, r in enumerate(report):
+        leg = {"from": r.start, "to": r.end, "fuel_planned_kg": ev.leg_fuel_kg[k],
+               "fuel_flown_kg": r.fuel_kg, "time_planned_s": plan.durations_s[k],
+               "time_flown_s": r.duration_s, "arrival_error_s": r.arrival_error_s,
+               "xtrack_rms_m": r.xtrack_rms_m, "xtrack_max_m": r.xtrack_max_m,
+               "alt_err_rms_m": r.alt_err_rms_m, "tas_err_rms_kt": r.tas_err_rms_kt}
+        result.legs.append(leg)
+        log.write(Topic.COMPARISON, r.arrival_time_s - t0, {
+            "time_s": r.arrival_time_s - t0, "leg_index": k, **{
+                key: (0.0 if isinstance(v, float) and not math.isfinite(v) else v)
+                for key, v in leg.items()}})
+    checks = sc.checks
+    fuel_min = min(fuel_t)
+    worst_window = 0.0
+    for wp, t in record.arrivals:
+        lo, hi = by_id[fp.waypoints[wp].name].window_s
+        worst_window = max(worst_window, lo - (t - t0), (t - t0) - hi)
+    expo_planned = -math.log(max(ev.p_alive_end, 1e-300) / initial_state(sc).p_alive)
+    expo_flown = _exposure_flown(sc, record)
+    fuel_err = abs(result.fuel_flown_kg - ev.fuel_kg) / ev.fuel_kg * 100.0
+    time_err = abs(result.duration_flown_s - ev.duration_s) / ev.duration_s * 100.0
+    result.checks.extend([
+        CheckResult("landing_reached", landed, float(landed), 1.0, "bool"),
+        CheckResult("fuel_reserve", fuel_min >= sc.reserve_kg, fuel_min, sc.reserve_kg, "kg"),
+        CheckResult("time_windows", worst_window <= checks.window_tol_s, worst_window,
+                    checks.window_tol_s, "s"),
+        CheckResult("danger_exposure",
+                    expo_flown <= expo_planned * (1 + checks.exposure_rel_tol)
+                    + checks.exposure_abs_tol, expo_flown,
+                    expo_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol,
+                    "lambda*s"),
+        CheckResult("mission_fuel_error", fuel_err <= 100 * checks.fuel_rel_tol, fuel_err,
+                    100 * checks.fuel_rel_tol, "%"),
+        CheckResult("mission_time_error", time_err <= 100 * checks.time_rel_tol, time_err,
+                    100 * checks.time_rel_tol, "%"),
+    ])
+    t_end = end_t - t0
+    for c in result.checks:
+        log.write(Topic.CHECKS, t_end, {"time_s": t_end, **c.as_dict()})
