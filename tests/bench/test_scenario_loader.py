@@ -16,7 +16,7 @@ SMOKE = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.toml"
 def test_smoke_scenario_loads():
     sc = load_scenario(SMOKE)
     assert sc.name == "smoke"
-    assert [w.type for w in sc.waypoints][0] == "TOW"
+    assert sc.waypoints[0].type == "TOW"
     assert sc.checks.fuel_rel_tol == 0.03
 
 
