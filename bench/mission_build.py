@@ -5,14 +5,13 @@ from __future__ import annotations
 
 import math
 
+from aircraft.calibrate import EMPTY_MASS_KG
 from bench.scenario import Scenario
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.frames import LocalFrame
 from planner.evaluate import Evaluation
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Objective, Subset
 from planner.plan import Plan, PlanState
-
-EMPTY_MASS_KG = 512.0
 
 
 def origin_frame(sc: Scenario) -> LocalFrame:

@@ -37,8 +37,6 @@ from guidance.tracking import tracking_report
 from planner.evaluate import evaluate
 from planner.search import search
 
-MPS_PER_KT = 1852.0 / 3600.0
-
 
 @dataclass(frozen=True)
 class CheckResult:

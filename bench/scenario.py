@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from aircraft.units import MPS_PER_KT
 from bench.errors import ScenarioError
 
 NODE_TYPES = ("TOW", "ENU", "EXU", "ENO", "EXO", "TW", "LW")
@@ -279,7 +280,7 @@ def load_scenario(path: str | Path) -> Scenario:
     return Scenario(
         path=p, name=name, description=description, origin_lat_deg=o_lat, origin_lon_deg=o_lon,
         fuel_kg=fuel, payload_kg=payload, reserve_kg=reserve, wind_from_deg=wind_from,
-        wind_mps=wind_kt * 1852.0 / 3600.0, turbulence=turbulence, price=price,
+        wind_mps=wind_kt * MPS_PER_KT, turbulence=turbulence, price=price,
         fuel_cost_per_kg=c_fuel, time_cost_per_s=c_time, algorithm=algorithm,
         budget_nodes=budget, waypoints=tuple(waypoints), subsets=tuple(subsets),
         objectives=tuple(objectives), zones=tuple(zones), checks=checks, text=text)

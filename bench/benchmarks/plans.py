@@ -12,6 +12,7 @@ from aircraft.performance import PerformanceTable
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint, check_flyable
 from guidance.frames import LocalFrame
 from guidance.lateral import leg_geometry
+from planner.leg_fuel import ground_speed_mps
 
 # ENU offsets (km) and altitudes (m) of the ten-waypoint plan: turns of 31-120 deg, altitude
 # changes of +-1,500 m, legs of 25-50 km
@@ -39,16 +40,13 @@ def turn_angles_deg(points_km=TEN_WAYPOINTS_KM) -> list[float]:
             for a, b in itertools.pairwise(courses)]
 
 
-def ground_speed_mps(tas_mps: float, course_rad: float, wind_from_rad: float,
-                     wind_mps: float) -> float:
-    """Wind triangle: ground speed along `course_rad` flying `tas_mps` in a wind blowing
-    from `wind_from_rad` at `wind_mps` (crab angle to hold the course)."""
+def ground_speed_on_course_mps(tas_mps: float, course_rad: float, wind_from_rad: float,
+                               wind_mps: float) -> float:
+    """Ground speed along `course_rad` flying `tas_mps` in a wind blowing from `wind_from_rad`
+    (the planner's wind triangle, with the wind split along and across the course)."""
     rel = wind_from_rad - course_rad
-    head = wind_mps * math.cos(rel)  # headwind component
-    cross = wind_mps * math.sin(rel)
-    if abs(cross) >= tas_mps:
-        raise ValueError(f"crosswind {cross:.1f} m/s exceeds TAS {tas_mps:.1f} m/s")
-    return math.sqrt(tas_mps**2 - cross**2) - head
+    along, cross = -wind_mps * math.cos(rel), wind_mps * math.sin(rel)
+    return float(ground_speed_mps(np.array([tas_mps]), np.array([along]), np.array([cross]))[0])
 
 
 def reference_plan(table: PerformanceTable, *, tas_mps: float = 46.0, mass_kg: float = 1000.0,
@@ -65,8 +63,8 @@ def reference_plan(table: PerformanceTable, *, tas_mps: float = 46.0, mass_kg: f
     speeds = []
     for a, b in itertools.pairwise(wps):
         end = LocalFrame(a.lat_deg, a.lon_deg).to_enu(b.lat_deg, b.lon_deg, 0.0)
-        speeds.append(ground_speed_mps(tas_mps, math.atan2(end[0], end[1]), wind_from_rad,
-                                       wind_mps))
+        speeds.append(ground_speed_on_course_mps(tas_mps, math.atan2(end[0], end[1]),
+                                                 wind_from_rad, wind_mps))
     legs, t = [], 0.0
     for i, length in enumerate(lengths):
         t += length / speeds[i]
