@@ -38,6 +38,17 @@ from planner.evaluate import evaluate
 from planner.search import search
 
 
+def json_safe(value):
+    """Replace non-finite floats (which JSON cannot carry) by None, recursively."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_safe(v) for v in value]
+    return value
+
+
 @dataclass(frozen=True)
 class CheckResult:
     """One acceptance check: measured value against its limit."""
@@ -76,7 +87,8 @@ class RunResult:
         return "pass" if self.checks and all(c.passed for c in self.checks) else "fail"
 
     def as_dict(self) -> dict:
-        return {
+        """The `bench run --json` object (non-finite numbers as null)."""
+        return json_safe({
             "scenario": self.scenario, "seed": self.seed, "verdict": self.verdict,
             "checks": [c.as_dict() for c in self.checks], "path": self.path,
             "fuel_planned_kg": self.fuel_planned_kg, "fuel_flown_kg": self.fuel_flown_kg,
@@ -84,7 +96,7 @@ class RunResult:
             "duration_flown_s": self.duration_flown_s, "legs": self.legs,
             "events": self.events, "replans": self.replans,
             "realtime_factor": self.realtime_factor, "mcap": self.mcap,
-        }
+        })
 
 
 def _exposure_flown(sc: Scenario, record) -> float:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
 from bench.exit_codes import ExitCode
@@ -22,16 +21,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
 
-def _clean(value):
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_clean(v) for v in value]
-    return value
-
-
 def run(args: argparse.Namespace) -> int:
     """Run and print; exit 1 when a check failed."""
     import dataclasses
@@ -44,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
         sc = dataclasses.replace(sc, algorithm=args.algorithm)
     result = run_scenario(sc, seed=args.seed, out_dir=args.out)
     if args.json:
-        print(json.dumps(_clean(result.as_dict()), sort_keys=True))
+        print(json.dumps(result.as_dict(), sort_keys=True))
     else:
         print(f"scenario {result.scenario} (seed {result.seed}): path {' '.join(result.path)}")
         print(f"{'leg':<16}{'fuel plan':>10}{'flown':>9}{'time plan':>11}{'flown':>9}"
