@@ -339,8 +339,12 @@ class Aircraft:
         """MIL-F-8785C / MIL-HDBK-1797 turbulence (severity 0..7, 3 = moderate), seeded."""
         if not 0 <= severity <= 7:
             raise InitialConditionError(f"turbulence severity {severity} outside 0..7")
-        self.set("simulation/randomseed", int(seed))
-        self.set("atmosphere/randomseed", int(seed))
+        if not 0 <= seed < 2**31 - 1:
+            raise InitialConditionError(f"turbulence seed {seed} outside 0..2^31-2")
+        # JSBSim seeds C's rand(), for which seeds 0 and 1 are the same sequence (glibc treats
+        # srand(0) as srand(1)): shift by one so that every seed of ours is distinct.
+        self.set("simulation/randomseed", int(seed) + 1)
+        self.set("atmosphere/randomseed", int(seed) + 1)
         self.set("atmosphere/turb-type", 3 if severity > 0 else 0)
         self.set("atmosphere/turbulence/milspec/severity", severity)
         self.set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps",

@@ -94,4 +94,6 @@ def test_seeded_turbulence_is_reproducible():
     c = _turbulent_track(Aircraft(), 8)
     np.testing.assert_array_equal(a, b)
     assert np.max(np.abs(a - c)) > 0.01
+    # seeds 0 and 1 too (C's srand treats 0 as 1: the wrapper must keep them apart)
+    assert np.max(np.abs(_turbulent_track(Aircraft(), 0) - _turbulent_track(Aircraft(), 1))) > 0.01
     assert np.std(a[:, 2]) > math.radians(0.2)  # the turbulence is really there
