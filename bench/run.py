@@ -190,7 +190,7 @@ def _fly_and_check(sc, seed, mission, table, plan, ev, search_result, log, resul
         log.write(Topic.SETPOINTS, t, {
             "time_s": t, "leg_from": fp.waypoints[sp.leg].name,
             "leg_to": fp.waypoints[sp.leg + 1].name, "tas_mps": sp.tas_mps,
-            "alt_m": sp.altitude_m, "course_rad": 0.0, "roll_rad": sp.bank_rad,
+            "alt_m": sp.altitude_m, "course_rad": sp.course_rad, "roll_rad": sp.bank_rad,
             "xtrack_m": sp.xtrack_m})
 
     max_time = 1.5 * ev.duration_s + 600.0

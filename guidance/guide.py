@@ -44,6 +44,7 @@ class Setpoints:
     descent_rate_max_mps: float
     tas_mps: float
     leg: int
+    course_rad: float  # course of the active leg at its start, from true north
     xtrack_m: float
     along_m: float
     remaining_m: float
@@ -157,7 +158,8 @@ class Guidance:
             bank_rad=cmd.bank_rad, altitude_m=vert.altitude_m,
             climb_rate_max_mps=vert.climb_rate_max_mps,
             descent_rate_max_mps=vert.descent_rate_max_mps, tas_mps=self._tas_cmd,
-            leg=self.leg, xtrack_m=cmd.xtrack_m, along_m=cmd.along_m,
+            leg=self.leg, course_rad=math.atan2(leg.end_en[0], leg.end_en[1]),
+            xtrack_m=cmd.xtrack_m, along_m=cmd.along_m,
             remaining_m=cmd.remaining_m, in_turn=in_turn, level=vert.captured, reached=reached,
             finished=self.finished)
 
