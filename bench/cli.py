@@ -9,6 +9,7 @@ from collections.abc import Sequence
 from aircraft.errors import AircraftError, InputError
 from bench.commands import COMMANDS
 from bench.exit_codes import ExitCode
+from bench.mcaplog.errors import McapLogError
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -39,4 +40,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return ExitCode.RUN_FAILED
     except KeyboardInterrupt:
         print(f"bench {args.command}: interrupted", file=sys.stderr)
+        return ExitCode.RUN_FAILED
+    except McapLogError as exc:  # e.g. the log was finished by a signal the process ignores
+        print(f"bench {args.command}: failed: run log: {exc}", file=sys.stderr)
         return ExitCode.RUN_FAILED

@@ -13,10 +13,16 @@ from bench.mcaplog import read_run, recover_partial
 NOMINAL = Path(__file__).resolve().parents[2] / "scenarios" / "nominal.toml"
 
 
+def _default_sigint() -> None:
+    # A shell's background job (and so a CI step run with `&`) starts with SIGINT ignored,
+    # which Python inherits; give the child the default disposition, as a terminal would.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out: Path) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "bench", "run", str(NOMINAL), "--out",
                              str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                            text=True, preexec_fn=_default_sigint)
 
 
 def _wait_for_flight(partial: Path, proc: subprocess.Popen, min_bytes: int = 200_000) -> None:
