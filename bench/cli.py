@@ -44,3 +44,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except McapLogError as exc:  # e.g. the log was finished by a signal the process ignores
         print(f"bench {args.command}: failed: run log: {exc}", file=sys.stderr)
         return ExitCode.RUN_FAILED
+    except NotImplementedError as exc:  # e.g. a plan with bypass arcs, not flown yet
+        print(f"bench {args.command}: failed: not supported: {exc}", file=sys.stderr)
+        return ExitCode.RUN_FAILED

@@ -79,3 +79,12 @@ def test_violated_check_exits_1_and_names_it(tmp_path):
     assert proc.returncode == 1
     line = next(ln for ln in proc.stdout.splitlines() if "mission_fuel_error" in ln)
     assert "FAIL" in line and "limit 0.01" in line
+
+
+def test_plan_with_bypass_arcs_is_refused_cleanly(tmp_path):
+    # guidance flies straight legs only: a bypass plan (method B) is a clear exit 3 for now
+    nominal = SMOKE.parent / "nominal.toml"
+    proc = bench_run(str(nominal), "--algorithm", "FBH3E2R2", "--out", str(tmp_path))
+    assert proc.returncode == 3
+    assert "bypass" in proc.stderr and "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
