@@ -188,11 +188,7 @@ class PerformanceTable:
 
     def max_climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Climb rate at max continuous power (negative where level flight is impossible)."""
-        col = self._vs_max_spline(float(tas_mps))
-        ia, wa = _bracket(self._alt_axis, alt_m)
-        im, wm = _bracket(self._mass_axis, mass_kg)
-        return float((1 - wa) * ((1 - wm) * col[ia, im] + wm * col[ia, im + 1])
-                     + wa * ((1 - wm) * col[ia + 1, im] + wm * col[ia + 1, im + 1]))
+        return self._bilinear(self._vs_max_spline(float(tas_mps)), alt_m, mass_kg)
 
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Climb rate of the vertical profile: nominal 2.5 m/s, at most 70 % of full power's."""

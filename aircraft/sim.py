@@ -46,7 +46,6 @@ _STATE_PROPERTIES = {
     "throttle": "fcs/throttle-pos-norm[0]",
     "rpm": "propulsion/engine[0]/engine-rpm",
     "thrust_lbf": "propulsion/engine[0]/thrust-lbs",
-    "running": "propulsion/engine[0]/set-running",
 }
 
 

@@ -35,6 +35,7 @@ from bench.scenario import Scenario
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from guidance.tracking import tracking_report
 from planner.evaluate import evaluate
+from planner.mission import Mission
 from planner.search import search
 
 
@@ -99,12 +100,11 @@ class RunResult:
         })
 
 
-def _exposure_flown(sc: Scenario, record) -> float:
+def _exposure_flown(sc: Scenario, mission: Mission, record) -> float:
     """Sum over zones of kill rate x time inside the half-ball, along the flown track (1 Hz)."""
-    if not sc.zones:
+    if not mission.zones:
         return 0.0
     frame = origin_frame(sc)
-    mission = build_mission(sc)
     total = 0.0
     dt = np.diff([s.time_s for s in record.samples], prepend=record.samples[0].time_s)
     for s, step in zip(record.samples, dt, strict=True):
@@ -140,12 +140,14 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
     metadata = {"scenario": {"path": sc.path, "toml": sc.text},
                 "versions": package_versions("jsbsim", "numpy", "scipy", "mcap", "male-bench")}
     with RunLogWriter(mcap_path, scenario=sc.name, seed=seed, metadata=metadata) as log:
-        _fly_and_check(sc, seed, mission, table, plan, ev, search_result, log, result, state_hz)
+        _fly_and_check(sc, seed, mission, state, table, plan, ev, search_result, log, result,
+                       state_hz)
     result.mcap = str(mcap_path)
     return result
 
 
-def _fly_and_check(sc, seed, mission, table, plan, ev, search_result, log, result, state_hz):
+def _fly_and_check(sc, seed, mission, state, table, plan, ev, search_result, log, result,
+                   state_hz):
     by_id = {w.id: w for w in sc.waypoints}
     tow, nxt = by_id[plan.node_ids[0]], by_id[plan.node_ids[1]]
     frame = origin_frame(sc)
@@ -231,8 +233,8 @@ def _fly_and_check(sc, seed, mission, table, plan, ev, search_result, log, resul
     for wp, t in record.arrivals:
         lo, hi = by_id[fp.waypoints[wp].name].window_s
         worst_window = max(worst_window, lo - (t - t0), (t - t0) - hi)
-    expo_planned = -math.log(max(ev.p_alive_end, 1e-300) / initial_state(sc).p_alive)
-    expo_flown = _exposure_flown(sc, record)
+    expo_planned = -math.log(max(ev.p_alive_end, 1e-300) / state.p_alive)
+    expo_flown = _exposure_flown(sc, mission, record)
     fuel_err = abs(result.fuel_flown_kg - ev.fuel_kg) / ev.fuel_kg * 100.0
     time_err = abs(result.duration_flown_s - ev.duration_s) / ev.duration_s * 100.0
     result.checks.extend([
