@@ -11,6 +11,7 @@ from typing import Any
 
 from aircraft.units import MPS_PER_KT
 from bench.errors import ScenarioError
+from bench.events import Event, parse_events
 
 NODE_TYPES = ("TOW", "ENU", "EXU", "ENO", "EXO", "TW", "LW")
 
@@ -64,6 +65,16 @@ class Checks:
 
 
 @dataclass(frozen=True)
+class Expectations:
+    """What must happen in flight (supervision scenarios): replan count bounds and the longest
+    allowed delay from a failure's onset to its alarm."""
+
+    replans_min: int = 0
+    replans_max: int = 1000
+    detection_delay_max_s: float = 600.0
+
+
+@dataclass(frozen=True)
 class Scenario:
     """A mission, its aircraft loading and environment, the planner settings and the checks."""
 
@@ -83,11 +94,16 @@ class Scenario:
     time_cost_per_s: float
     algorithm: str
     budget_nodes: int
+    close_budget_nodes: int
+    replan_latency_s: float
+    close_latency_s: float
     waypoints: tuple[WaypointSpec, ...]
     subsets: tuple[SubsetSpec, ...]
     objectives: tuple[ObjectiveSpec, ...]
     zones: tuple[DangerZoneSpec, ...]
     checks: Checks
+    expect: Expectations
+    events: tuple[Event, ...]
     text: str
 
 
@@ -209,11 +225,29 @@ def load_scenario(path: str | Path) -> Scenario:
     plan = _Table(p, "planner", top.get("planner", dict, default={}))
     algorithm = plan.get("algorithm", str, default="FH2E1R4")
     budget = plan.get("budget_nodes", int, default=2000, check=positive[0], why=positive[1])
+    close_budget = plan.get("close_budget_nodes", int, default=40, check=positive[0],
+                            why=positive[1])
+    latency = plan.get("replan_latency_s", float, default=20.0, check=non_negative[0],
+                       why=non_negative[1])
+    close_latency = plan.get("close_latency_s", float, default=2.0, check=non_negative[0],
+                             why=non_negative[1])
     plan.done()
     chk = _Table(p, "checks", top.get("checks", dict, default={}))
     defaults = Checks()
     checks = Checks(**{k: chk.get(k, float, default=getattr(defaults, k), check=positive[0],
                                   why=positive[1]) for k in defaults.__dataclass_fields__})
+    exp_d = Expectations()
+    expect = Expectations(
+        replans_min=chk.get("replans_min", int, default=exp_d.replans_min,
+                            check=non_negative[0], why=non_negative[1]),
+        replans_max=chk.get("replans_max", int, default=exp_d.replans_max,
+                            check=non_negative[0], why=non_negative[1]),
+        detection_delay_max_s=chk.get("detection_delay_max_s", float,
+                                      default=exp_d.detection_delay_max_s,
+                                      check=positive[0], why=positive[1]))
+    if expect.replans_max < expect.replans_min:
+        raise ScenarioError(p, "checks.replans_max", f"{expect.replans_max} is below "
+                            f"replans_min {expect.replans_min}")
     chk.done()
 
     waypoints = []
@@ -266,6 +300,8 @@ def load_scenario(path: str | Path) -> Scenario:
             kill_rate_per_s=t.get("kill_rate_per_h", float, check=non_negative[0],
                                   why=non_negative[1]) / 3600.0))
         t.done()
+    events = parse_events(p, _array(p, top, "events"), waypoint_ids=set(ids),
+                          subset_ids=subset_ids, lat=lat, lon=lon)
     top.done()
     if not any(w.type == "TOW" for w in waypoints):
         raise ScenarioError(p, "waypoints", "no TOW (take-off) waypoint")
@@ -282,5 +318,7 @@ def load_scenario(path: str | Path) -> Scenario:
         fuel_kg=fuel, payload_kg=payload, reserve_kg=reserve, wind_from_deg=wind_from,
         wind_mps=wind_kt * MPS_PER_KT, turbulence=turbulence, price=price,
         fuel_cost_per_kg=c_fuel, time_cost_per_s=c_time, algorithm=algorithm,
-        budget_nodes=budget, waypoints=tuple(waypoints), subsets=tuple(subsets),
-        objectives=tuple(objectives), zones=tuple(zones), checks=checks, text=text)
+        budget_nodes=budget, close_budget_nodes=close_budget, replan_latency_s=latency,
+        close_latency_s=close_latency, waypoints=tuple(waypoints), subsets=tuple(subsets),
+        objectives=tuple(objectives), zones=tuple(zones), checks=checks, expect=expect, events=events,
+        text=text)
