@@ -69,6 +69,97 @@ class _Io:
 
 
 Observer = Callable[[GuidanceInput, Setpoints], None]
+Monitor = Callable[[GuidanceInput, Setpoints], bool]
+
+
+class FlightLoop:
+    """One flight's clock and record, across any number of flight plans: `fly` flies a guidance
+    until its plan is finished, `monitor` asks to stop (an event to handle), or time runs out.
+    Samples and arrivals accumulate over the whole flight; arrivals are (plan index, waypoint
+    index in that plan, time)."""
+
+    def __init__(self, ac: Aircraft, *, guidance_hz: float = 4.0, record_hz: float = 1.0,
+                 observer: Observer | None = None, observe_hz: float = 10.0):
+        self.ac = ac
+        self.io = _Io(ac)
+        self.observer = observer
+        self.steps_per_tick = max(1, round(1.0 / (guidance_hz * ac.dt_s)))
+        self.steps_per_obs = (max(1, round(1.0 / (observe_hz * ac.dt_s))) if observer
+                              else self.steps_per_tick)
+        self.chunk = math.gcd(self.steps_per_tick, self.steps_per_obs)
+        self.ticks_per_record = max(1, round(guidance_hz / record_hz))
+        self.samples: list[TrackSample] = []
+        self.arrivals: list[tuple[int, int, float]] = []
+        self.start_time_s = self.io.t.get_double_value()
+        self.wall_s = 0.0
+        self.plan_index = -1
+        self._steps = 0
+        self._tick = 0
+        ac.set("ap/heading-hold", 0)  # guidance commands bank
+
+    @property
+    def time_s(self) -> float:
+        """Simulation time (s, JSBSim clock)."""
+        return self.io.t.get_double_value()
+
+    def read(self) -> GuidanceInput:
+        """The aircraft state as guidance sees it."""
+        return self.io.read()
+
+    def fly(self, guidance: Guidance, *, until_time_s: float,
+            monitor: Monitor | None = None, new_plan: bool = True) -> str:
+        """Fly `guidance` until its plan is finished ("finished"), `monitor` returns True at a
+        guidance tick ("stopped") or the clock reaches `until_time_s` ("timeout")."""
+        if new_plan:
+            self.plan_index += 1
+        seen = len(guidance.arrivals)
+        wall0 = time.perf_counter()
+        io, ac = self.io, self.ac
+        sp = guidance.update(io.read())
+        io.write(sp)
+        if self.observer and self._steps == 0:
+            self.observer(io.read(), sp)
+        outcome = "timeout"
+        try:
+            while io.t.get_double_value() < until_time_s:
+                if sp.finished:
+                    outcome = "finished"
+                    break
+                ac.step(self.chunk)
+                self._steps += self.chunk
+                if self.observer and self._steps % self.steps_per_obs == 0:
+                    self.observer(io.read(), sp)
+                if self._steps % self.steps_per_tick:
+                    continue
+                s = io.read()
+                sp = guidance.update(s)
+                io.write(sp)
+                if self._tick % self.ticks_per_record == 0:
+                    self.samples.append(TrackSample(
+                        time_s=s.time_s, leg=sp.leg, xtrack_m=sp.xtrack_m, in_turn=sp.in_turn,
+                        level=sp.level, alt_m=s.alt_m, alt_cmd_m=sp.altitude_m,
+                        tas_mps=s.tas_mps, tas_cmd_mps=sp.tas_mps,
+                        fuel_kg=io.fuel.get_double_value() * KG_PER_LB, lat_deg=s.lat_deg,
+                        lon_deg=s.lon_deg))
+                self._tick += 1
+                for wp, t in guidance.arrivals[seen:]:
+                    self.arrivals.append((self.plan_index, wp, t))
+                seen = len(guidance.arrivals)
+                if monitor is not None and monitor(s, sp):
+                    outcome = "stopped"
+                    break
+            else:
+                outcome = "finished" if sp.finished else "timeout"
+        finally:
+            for wp, t in guidance.arrivals[seen:]:
+                self.arrivals.append((self.plan_index, wp, t))
+            self.wall_s += time.perf_counter() - wall0
+        return outcome
+
+    @property
+    def realtime_factor(self) -> float:
+        """Simulated seconds per wall-clock second, over the whole flight so far."""
+        return (self.time_s - self.start_time_s) / max(self.wall_s, 1e-9)
 
 
 def fly_plan(ac: Aircraft, guidance: Guidance, *, guidance_hz: float = 4.0,
@@ -77,38 +168,10 @@ def fly_plan(ac: Aircraft, guidance: Guidance, *, guidance_hz: float = 4.0,
     """Fly `guidance`'s plan from the aircraft's current (airborne, autopilot-engaged) state
     until the last waypoint is passed or `max_time_s` of simulated time have gone.
     `observer` (e.g. the run log) sees the state and the latest set-points at `observe_hz`."""
-    steps_per_tick = max(1, round(1.0 / (guidance_hz * ac.dt_s)))
-    steps_per_obs = max(1, round(1.0 / (observe_hz * ac.dt_s))) if observer else steps_per_tick
-    chunk = math.gcd(steps_per_tick, steps_per_obs)
-    ticks_per_record = max(1, round(guidance_hz / record_hz))
-    io = _Io(ac)
-    ac.set("ap/heading-hold", 0)  # guidance commands bank
-    samples: list[TrackSample] = []
-    start = io.t.get_double_value()
-    wall0 = time.perf_counter()
-    tick = 0
-    steps = 0
-    sp = guidance.update(io.read())
-    io.write(sp)
-    if observer:
-        observer(io.read(), sp)
-    while not sp.finished and io.t.get_double_value() - start < max_time_s:
-        ac.step(chunk)
-        steps += chunk
-        if observer and steps % steps_per_obs == 0:
-            observer(io.read(), sp)
-        if steps % steps_per_tick:
-            continue
-        s = io.read()
-        sp = guidance.update(s)
-        io.write(sp)
-        if tick % ticks_per_record == 0:
-            samples.append(TrackSample(
-                time_s=s.time_s, leg=sp.leg, xtrack_m=sp.xtrack_m, in_turn=sp.in_turn,
-                level=sp.level, alt_m=s.alt_m, alt_cmd_m=sp.altitude_m, tas_mps=s.tas_mps,
-                tas_cmd_mps=sp.tas_mps, fuel_kg=io.fuel.get_double_value() * KG_PER_LB,
-                lat_deg=s.lat_deg, lon_deg=s.lon_deg))
-        tick += 1
-    return FlightRecord(samples=tuple(samples), arrivals=tuple(guidance.arrivals),
-                        finished=sp.finished, start_time_s=start,
-                        end_time_s=io.t.get_double_value(), wall_s=time.perf_counter() - wall0)
+    loop = FlightLoop(ac, guidance_hz=guidance_hz, record_hz=record_hz, observer=observer,
+                      observe_hz=observe_hz)
+    outcome = loop.fly(guidance, until_time_s=loop.start_time_s + max_time_s)
+    return FlightRecord(samples=tuple(loop.samples),
+                        arrivals=tuple((wp, t) for _, wp, t in loop.arrivals),
+                        finished=outcome == "finished", start_time_s=loop.start_time_s,
+                        end_time_s=loop.time_s, wall_s=loop.wall_s)
