@@ -12,30 +12,25 @@ import numpy as np
 from aircraft.flight import start_trimmed
 from aircraft.performance import PerformanceTable
 from aircraft.sim import Aircraft
-from bench.flight_loop import fly_plan
+from bench.awareness import Awareness
+from bench.compare import leg_rows, mission_planned, segments
+from bench.flight_loop import FlightLoop
+from bench.inflight import ActivePlan, InFlight
 from bench.mcaplog import (
-    LogLevel,
     RunLogWriter,
     Topic,
     danger_zone_features,
     geojson_message,
     location_fix,
-    log_message,
     package_versions,
     path_features,
 )
-from bench.mission_build import (
-    build_mission,
-    flight_plan,
-    initial_state,
-    origin_frame,
-    wind_east_north_mps,
-)
+from bench.mission_build import build_mission, initial_state, origin_frame, wind_east_north_mps
+from bench.replanning import flight_plan_of
 from bench.scenario import Scenario
+from bench.supervisor import Supervisor
 from guidance.guide import Guidance, GuidanceInput, Setpoints
-from guidance.tracking import tracking_report
 from planner.evaluate import evaluate
-from planner.mission import Mission
 from planner.search import search
 
 
@@ -100,22 +95,6 @@ class RunResult:
         })
 
 
-def _exposure_flown(sc: Scenario, mission: Mission, record) -> float:
-    """Sum over zones of kill rate x time inside the half-ball, along the flown track (1 Hz)."""
-    if not mission.zones:
-        return 0.0
-    frame = origin_frame(sc)
-    total = 0.0
-    dt = np.diff([s.time_s for s in record.samples], prepend=record.samples[0].time_s)
-    for s, step in zip(record.samples, dt, strict=True):
-        e, n, _ = frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
-        for z in mission.zones:
-            d = math.sqrt((e - z.centre_m[0]) ** 2 + (n - z.centre_m[1]) ** 2 + s.alt_m ** 2)
-            if d < z.radius_m:
-                total += z.kill_rate_per_s * float(step)
-    return total
-
-
 def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
                  state_hz: float = 10.0) -> RunResult:
     """Plan, fly, compare and check one scenario; write its MCAP log to `out_dir`."""
@@ -163,7 +142,7 @@ def _fly_and_check(sc, seed, mission, state, table, plan, ev, search_result, log
     if sc.turbulence:
         ac.set_turbulence(severity=sc.turbulence, wind_20ft_mps=15.0, seed=seed)
     t0 = ac.time_s
-    fp = flight_plan(sc, plan, ev, start_time_s=t0)
+    fp = flight_plan_of(frame, mission, plan, ev, mission_start_sim_s=t0)
     stats = search_result.stats
     log.write(Topic.PLAN, 0.0, {
         "time_s": 0.0, "plan_index": 0, "reason": "initial", "algorithm": sc.algorithm,
@@ -189,69 +168,96 @@ def _fly_and_check(sc, seed, mission, state, table, plan, ev, search_result, log
             "throttle": st.throttle, "rpm": st.engine_rpm})
         log.write(Topic.TRACK, t, location_fix(t, s.lat_deg, s.lon_deg, s.alt_m,
                                                heading_rad=st.heading_rad))
+        wps = flight.active.fp.waypoints
         log.write(Topic.SETPOINTS, t, {
-            "time_s": t, "leg_from": fp.waypoints[sp.leg].name,
-            "leg_to": fp.waypoints[sp.leg + 1].name, "tas_mps": sp.tas_mps,
-            "alt_m": sp.altitude_m, "course_rad": sp.course_rad, "roll_rad": sp.bank_rad,
-            "xtrack_m": sp.xtrack_m})
+            "time_s": t, "leg_from": wps[sp.leg].name, "leg_to": wps[sp.leg + 1].name,
+            "tas_mps": sp.tas_mps, "alt_m": sp.altitude_m, "course_rad": sp.course_rad,
+            "roll_rad": sp.bank_rad, "xtrack_m": sp.xtrack_m})
 
+    def on_change(t: float, marking: dict, fired: str | None, phase: str) -> None:
+        log.write(Topic.SUPERVISOR, max(t, 0.0), {"time_s": max(t, 0.0), "marking": marking,
+                                                 "fired": fired, "phase": phase})
+
+    supervisor = Supervisor(on_change=on_change)
+    supervisor.start(0.0)
+    supervisor.plan_ready(0.0)
+    loop = FlightLoop(ac, guidance_hz=5.0, observer=observe, observe_hz=state_hz)
+    loop.plan_index = 0
+    active = ActivePlan(0, "initial", mission, state, plan, ev, fp, t0, table)
+    flight = InFlight(sc=sc, frame=frame, table=table, ac=ac, loop=loop, log=log,
+                      awareness=Awareness(table, seed=seed, fuel_kg0=sc.fuel_kg),
+                      supervisor=supervisor, t0_sim=t0, active=active)
     max_time = 1.5 * ev.duration_s + 600.0
-    record = fly_plan(ac, Guidance(fp, envelope=table), observer=observe, observe_hz=state_hz,
-                      guidance_hz=5.0, max_time_s=max_time)
-    result.realtime_factor = record.realtime_factor
-    for wp, t in record.arrivals:
-        event = {"time_s": t - t0, "type": "waypoint_reached", "waypoint": fp.waypoints[wp].name}
-        result.events.append(event)
-        log.write(Topic.EVENTS, t - t0, log_message(
-            t - t0, LogLevel.INFO, f"reached {fp.waypoints[wp].name}", name="guidance"))
-    report = tracking_report(fp, record.samples, record.arrivals, start_time_s=t0)
-    fuel_start = record.samples[0].fuel_kg
-    arrival_of = dict(record.arrivals)
-    last = len(fp.waypoints) - 1
-    landed = last in arrival_of
-    fuel_t = [s.fuel_kg for s in record.samples]
-    times = [s.time_s for s in record.samples]
-    end_t = arrival_of.get(last, record.end_time_s)
-    result.fuel_planned_kg = ev.fuel_kg
-    result.fuel_flown_kg = fuel_start - float(np.interp(end_t, times, fuel_t))
-    result.duration_planned_s = ev.duration_s
+    outcome = flight.run(max_time_s=max_time)
+    result.realtime_factor = loop.realtime_factor
+    result.events = flight.events
+    result.replans = flight.replans
+    result.path = list(flight.active.plan.labels)
+    _compare_and_check(sc, flight, loop, outcome == "finished", log, result)
+
+
+def _compare_and_check(sc, flight: InFlight, loop: FlightLoop, finished: bool, log,
+                       result) -> None:
+    t0 = flight.t0_sim
+    samples = loop.samples
+    times = [s.time_s for s in samples]
+    fuel_t = [s.fuel_kg for s in samples]
+    last_plan = flight.active
+    last_wp = len(last_plan.fp.waypoints) - 1
+    end_arrival = [t for k, wp, t in loop.arrivals if k == last_plan.index and wp == last_wp]
+    landed = finished and bool(end_arrival)
+    end_t = end_arrival[0] if end_arrival else loop.time_s
+    segs = segments(flight.plans, t0, end_t, landed)
+    for seg in segs:
+        for row in leg_rows(seg, samples, loop.arrivals, t0):
+            result.legs.append(row)
+            log.write(Topic.COMPARISON, seg.end_s, {"time_s": seg.end_s, "leg_index":
+                      len(result.legs) - 1, **{key: (0.0 if v is None or (isinstance(v, float)
+                                                   and not math.isfinite(v)) else v)
+                                             for key, v in row.items()
+                                             if key not in ("plan", "cut")}})
+    fuel_planned, end_planned, expo_planned = mission_planned(segs)
+    result.fuel_planned_kg = fuel_planned
+    result.fuel_flown_kg = samples[0].fuel_kg - float(np.interp(end_t, times, fuel_t))
+    result.duration_planned_s = end_planned
     result.duration_flown_s = end_t - t0
-    for k, r in enumerate(report):
-        leg = {"from": r.start, "to": r.end, "fuel_planned_kg": ev.leg_fuel_kg[k],
-               "fuel_flown_kg": r.fuel_kg, "time_planned_s": plan.durations_s[k],
-               "time_flown_s": r.duration_s, "arrival_error_s": r.arrival_error_s,
-               "xtrack_rms_m": r.xtrack_rms_m, "xtrack_max_m": r.xtrack_max_m,
-               "alt_err_rms_m": r.alt_err_rms_m, "tas_err_rms_kt": r.tas_err_rms_kt}
-        result.legs.append(leg)
-        log.write(Topic.COMPARISON, r.arrival_time_s - t0, {
-            "time_s": r.arrival_time_s - t0, "leg_index": k, **{
-                key: (0.0 if isinstance(v, float) and not math.isfinite(v) else v)
-                for key, v in leg.items()}})
     checks = sc.checks
     fuel_min = min(fuel_t)
     worst_window = 0.0
-    for wp, t in record.arrivals:
-        lo, hi = by_id[fp.waypoints[wp].name].window_s
+    for k, wp, t in loop.arrivals:
+        p = flight.plans[k]
+        lo, hi = p.mission.windows_s[p.mission.index[p.plan.node_ids[wp]]]
         worst_window = max(worst_window, lo - (t - t0), (t - t0) - hi)
-    expo_planned = -math.log(max(ev.p_alive_end, 1e-300) / state.p_alive)
-    expo_flown = _exposure_flown(sc, mission, record)
-    fuel_err = abs(result.fuel_flown_kg - ev.fuel_kg) / ev.fuel_kg * 100.0
-    time_err = abs(result.duration_flown_s - ev.duration_s) / ev.duration_s * 100.0
+    expo_flown = flight.exposure
+    fuel_err = abs(result.fuel_flown_kg - fuel_planned) / fuel_planned * 100.0
+    time_err = abs(result.duration_flown_s - end_planned) / end_planned * 100.0
+    expo_limit = expo_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol
     result.checks.extend([
         CheckResult("landing_reached", landed, float(landed), 1.0, "bool"),
         CheckResult("fuel_reserve", fuel_min >= sc.reserve_kg, fuel_min, sc.reserve_kg, "kg"),
         CheckResult("time_windows", worst_window <= checks.window_tol_s, worst_window,
                     checks.window_tol_s, "s"),
-        CheckResult("danger_exposure",
-                    expo_flown <= expo_planned * (1 + checks.exposure_rel_tol)
-                    + checks.exposure_abs_tol, expo_flown,
-                    expo_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol,
+        CheckResult("danger_exposure", expo_flown <= expo_limit, expo_flown, expo_limit,
                     "lambda*s"),
         CheckResult("mission_fuel_error", fuel_err <= 100 * checks.fuel_rel_tol, fuel_err,
                     100 * checks.fuel_rel_tol, "%"),
         CheckResult("mission_time_error", time_err <= 100 * checks.time_rel_tol, time_err,
                     100 * checks.time_rel_tol, "%"),
     ])
+    if sc.events:
+        n = sum(1 for r in flight.replans if not r.get("superseded"))
+        exp = sc.expect
+        result.checks.append(CheckResult("replan_count", exp.replans_min <= n <= exp.replans_max,
+                                         float(n), float(exp.replans_max), "replans"))
+        result.checks.append(CheckResult("safe_plan_held", not flight.fallback_unsafe,
+                                         float(not flight.fallback_unsafe), 1.0, "bool"))
+    for event, onset in flight.failures:
+        alarm_t = [e["time_s"] for e in flight.events if e["type"] == "alarm"
+                   and e["time_s"] >= onset]
+        delay = (alarm_t[0] - onset) if alarm_t else math.inf
+        result.checks.append(CheckResult(f"detection_delay[{event.id}]",
+                                         delay <= sc.expect.detection_delay_max_s, delay,
+                                         sc.expect.detection_delay_max_s, "s"))
     t_end = end_t - t0
     for c in result.checks:
         log.write(Topic.CHECKS, t_end, {"time_s": t_end, **c.as_dict()})

@@ -51,11 +51,13 @@ def add_objective(
 
 @dataclass(frozen=True)
 class DegradedPerformance:
-    """A performance model after a failure: maximum speed and fuel flow scaled (e.g. 0.8, 1.2)."""
+    """A performance model after a failure: maximum speed and fuel flow scaled (e.g. 0.8, 1.2),
+    plus a constant fuel loss (a leak, kg/s) that does not depend on the flight condition."""
 
     base: PerformanceModel
     max_tas_factor: float = 1.0
     fuel_flow_factor: float = 1.0
+    extra_flow_kg_s: float = 0.0
 
     @property
     def broadcasts_arguments(self) -> bool:
@@ -68,9 +70,9 @@ class DegradedPerformance:
         return lo, hi * self.max_tas_factor
 
     def fuel_flow_kg_s(self, tas_mps: ArrayLike, alt_m, mass_kg, vs_mps=0.0) -> np.ndarray:
-        """Base fuel flow scaled (kg/s)."""
+        """Base fuel flow scaled, plus the leak (kg/s)."""
         return self.fuel_flow_factor * np.asarray(
-            self.base.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps))
+            self.base.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps)) + self.extra_flow_kg_s
 
     def fuel_flow_slope(self, tas_mps: ArrayLike, alt_m, mass_kg, vs_mps=0.0) -> np.ndarray:
         """Base slope scaled (kg/s per m/s)."""

@@ -1,0 +1,111 @@
+"""Planned against flown, over a flight made of one or more plans: each plan is compared on the
+part of the flight it was in force (from its take-over to the next one, or to the end)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from bench.inflight import ActivePlan
+from guidance.tracking import TrackSample, tracking_report
+from planner.evaluate import evaluate
+from planner.plan import Plan
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One plan's share of the flight, mission clock (s)."""
+
+    plan: ActivePlan
+    start_s: float
+    end_s: float
+    finished: bool  # the plan was flown to its last waypoint
+
+
+def segments(plans: Sequence[ActivePlan], t0_sim: float, end_sim_s: float,
+             finished: bool) -> list[Segment]:
+    """Split the flight by take-over times."""
+    out = []
+    for k, p in enumerate(plans):
+        end = plans[k + 1].start_sim_s if k + 1 < len(plans) else end_sim_s
+        out.append(Segment(p, p.start_sim_s - t0_sim, end - t0_sim,
+                           finished and k == len(plans) - 1))
+    return out
+
+
+def planned_fuel_at(p: ActivePlan, t_s: float) -> float:
+    """Fuel (kg) plan `p` predicted to have burnt by mission time t_s (piecewise linear)."""
+    cum = np.concatenate([[0.0], np.cumsum(p.ev.leg_fuel_kg)])
+    return float(np.interp(t_s, p.ev.arrival_s, cum))
+
+
+def planned_exposure_at(p: ActivePlan, t_s: float) -> float:
+    """Exposure Σλ·dt (dimensionless) plan `p` predicted by mission time t_s: complete legs from
+    the evaluator, the leg in progress pro rata of its time."""
+    arr = p.ev.arrival_s
+    if t_s >= arr[-1]:
+        return -math.log(max(p.ev.p_alive_end, 1e-300) / p.state.p_alive)
+    j = int(np.searchsorted(arr, t_s, side="right")) - 1
+    j = max(0, min(j, len(arr) - 2))
+
+    def upto(legs: int) -> float:
+        if legs == 0:
+            return 0.0
+        pl = p.plan
+        prefix = Plan(pl.node_ids[: legs + 1], pl.bypass[:legs], pl.durations_s[:legs], pl.g, 0.0)
+        ev = evaluate(p.mission, p.perf, p.state, prefix, require_landing=False)
+        return -math.log(max(ev.p_alive_end, 1e-300) / p.state.p_alive)
+
+    a, b = upto(j), upto(j + 1)
+    frac = (t_s - arr[j]) / max(arr[j + 1] - arr[j], 1e-9)
+    return a + frac * (b - a)
+
+
+def leg_rows(seg: Segment, samples: Sequence[TrackSample],
+             arrivals: Sequence[tuple[int, int, float]], t0_sim: float) -> list[dict]:
+    """Per-leg comparison rows of one segment; a leg cut by a replan is a row marked `cut`."""
+    p = seg.plan
+    a0, a1 = seg.start_s + t0_sim, seg.end_s + t0_sim
+    mine = [s for s in samples if a0 - 1e-6 <= s.time_s <= a1 + 1e-6]
+    arr = [(wp, t) for k, wp, t in arrivals if k == p.index]
+    rows = []
+    if len(mine) < 2:
+        return rows
+    report = tracking_report(p.fp, mine, arr, start_time_s=p.start_sim_s)
+    for k, r in enumerate(report):
+        rows.append({"plan": p.index, "from": r.start, "to": r.end,
+                     "fuel_planned_kg": p.ev.leg_fuel_kg[k], "fuel_flown_kg": r.fuel_kg,
+                     "time_planned_s": p.plan.durations_s[k], "time_flown_s": r.duration_s,
+                     "arrival_error_s": r.arrival_error_s, "xtrack_rms_m": r.xtrack_rms_m,
+                     "xtrack_max_m": r.xtrack_max_m, "alt_err_rms_m": r.alt_err_rms_m,
+                     "tas_err_rms_kt": r.tas_err_rms_kt, "cut": False})
+    done = len(report)
+    if not seg.finished and done < len(p.plan.durations_s):
+        t_from = report[-1].arrival_time_s if report else p.start_sim_s
+        t = np.array([s.time_s for s in mine])
+        fuel = np.array([s.fuel_kg for s in mine])
+        flown = float(np.interp(t_from, t, fuel) - np.interp(a1, t, fuel))
+        planned = planned_fuel_at(p, a1 - t0_sim) - planned_fuel_at(p, t_from - t0_sim)
+        rows.append({"plan": p.index, "from": p.fp.waypoints[done].name,
+                     "to": p.fp.waypoints[done + 1].name, "fuel_planned_kg": planned,
+                     "fuel_flown_kg": flown, "time_planned_s": a1 - t_from,
+                     "time_flown_s": a1 - t_from, "arrival_error_s": None,
+                     "xtrack_rms_m": math.nan, "xtrack_max_m": math.nan,
+                     "alt_err_rms_m": math.nan, "tas_err_rms_kt": math.nan, "cut": True})
+    return rows
+
+
+def mission_planned(segs: Sequence[Segment]) -> tuple[float, float, float]:
+    """Planned fuel (kg), end time (s) and exposure of the flight as flown plan by plan: each
+    plan's prediction over its own segment, the last plan to its end."""
+    fuel = exposure = 0.0
+    for k, seg in enumerate(segs):
+        p = seg.plan
+        end = seg.end_s if k + 1 < len(segs) else p.ev.arrival_s[-1]
+        fuel += planned_fuel_at(p, end) - planned_fuel_at(p, seg.start_s)
+        exposure += planned_exposure_at(p, end) - planned_exposure_at(p, seg.start_s)
+    last = segs[-1].plan
+    return fuel, float(last.ev.arrival_s[-1]), exposure

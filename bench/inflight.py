@@ -1,0 +1,348 @@
+"""The mission in flight: the state that changes while flying (active plan, pending events and
+replans, awareness, supervisor) around the flight loop. Physics never waits for the planner: a
+replan is computed at the request from the state predicted at the end of its latency (a fixed
+simulated time, so runs stay reproducible; the wall time is logged too) and takes over then."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from aircraft.sim import Aircraft
+from bench.awareness import Alarm, Awareness, Estimate, Truth
+from bench.events import Event
+from bench.flight_loop import FlightLoop
+from bench.mcaplog import LogLevel, RunLogWriter, Topic, geojson_message, log_message
+from bench.mcaplog import path_features
+from bench.replanning import (
+    Measured,
+    apply_event,
+    distance_to_zone_edge_m,
+    exposure_rate_per_s,
+    flight_plan_of,
+    plan_to_nearest_landing,
+    predicted_position,
+    replan,
+    start_state,
+)
+from bench.scenario import Scenario
+from bench.supervisor import Supervisor
+from guidance.flight_plan import FlightPlan, FlightPlanError
+from guidance.frames import LocalFrame
+from guidance.guide import Guidance, GuidanceInput, Setpoints
+from planner.changes import DegradedPerformance
+from planner.evaluate import Evaluation, evaluate
+from planner.mission import Mission, NodeType
+from planner.performance import PerformanceModel
+from planner.plan import Plan, PlanState
+
+CLOSE_THREAT_M = 4000.0  # the paper's "close threat" distance (§2.3)
+
+
+@dataclass(frozen=True)
+class ActivePlan:
+    """A plan in force: the mission it was made in, its start state, its evaluation and the
+    flight plan guidance flies; `start_sim_s` is when it took over (simulation clock)."""
+
+    index: int
+    reason: str
+    mission: Mission
+    state: PlanState
+    plan: Plan
+    ev: Evaluation
+    fp: FlightPlan
+    start_sim_s: float
+    perf: PerformanceModel
+
+
+@dataclass
+class _Pending:
+    """A replan computed and waiting for its start point (the end of its latency)."""
+
+    ready_sim_s: float
+    active: ActivePlan | None  # None: no plan found; the fallback result is in `fallback`
+    record: dict
+
+
+@dataclass
+class InFlight:
+    """Everything that changes in flight; `run` flies the mission to its end."""
+
+    sc: Scenario
+    frame: LocalFrame
+    table: PerformanceModel
+    ac: Aircraft
+    loop: FlightLoop
+    log: RunLogWriter
+    awareness: Awareness
+    supervisor: Supervisor
+    t0_sim: float
+    active: ActivePlan
+    plans: list[ActivePlan] = field(default_factory=list)
+    events: list[dict] = field(default_factory=list)
+    replans: list[dict] = field(default_factory=list)
+    alarms: list[Alarm] = field(default_factory=list)
+    failures: list[tuple[Event, float]] = field(default_factory=list)  # (event, onset mission s)
+    exposure: float = 0.0  # flown Σ λ·dt inside zones
+    estimate: Estimate | None = None
+    fallback_unsafe: bool = False
+    _mission: Mission | None = None
+    _pending: _Pending | None = None
+    _deferred: list[tuple[str, str]] = field(default_factory=list)
+    _timeline: list[Event] = field(default_factory=list)
+    _seen_arrivals: int = 0
+    _last_aware_s: float = -math.inf
+    _last_tick_s: float = math.nan
+    _iw_count: int = 0
+    _degraded: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self._mission = self.active.mission
+        self._timeline = list(self.sc.events)
+        self.plans.append(self.active)
+
+    # ----- clock helpers -------------------------------------------------------------------
+    def _t(self, sim_s: float) -> float:
+        return sim_s - self.t0_sim
+
+    def _note(self, t: float, kind: str, text: str, level: LogLevel = LogLevel.INFO,
+              **extra) -> None:
+        self.events.append({"time_s": t, "type": kind, "message": text, **extra})
+        self.log.write(Topic.EVENTS, t, log_message(t, level, text, name=kind))
+
+    # ----- the loop ------------------------------------------------------------------------
+    def run(self, *, max_time_s: float) -> str:
+        """Fly until the active plan is finished or `max_time_s` of mission time; the outcome
+        of the last flight-loop call ("finished" or "timeout")."""
+        guidance = Guidance(self.active.fp, envelope=self.table)
+        self._leg_started(self.active, 0, self.t0_sim)
+        while True:
+            outcome = self.loop.fly(guidance, until_time_s=self.t0_sim + max_time_s,
+                                    monitor=self._monitor, new_plan=False)
+            if outcome != "stopped":
+                if outcome == "finished":
+                    self.supervisor.landed(self._t(self.loop.time_s))
+                return outcome
+            guidance = self._take_over()
+
+    def _monitor(self, s: GuidanceInput, sp: Setpoints) -> bool:
+        t = self._t(s.time_s)
+        dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
+        self._last_tick_s = s.time_s
+        e, n, _ = self.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
+        self.exposure += exposure_rate_per_s(self._mission, e, n, s.alt_m) * dt
+        self._arrivals(t, s.time_s)
+        if t - self._last_aware_s >= 1.0 - 1e-9:
+            self._last_aware_s = t
+            self._aware(t)
+        self._trigger_events(t, s, e, n)
+        if self._deferred:
+            urgent = [d for d in self._deferred if d[0] == "threat_close"]
+            reason, source = (urgent or self._deferred)[-1]
+            if self._can_start(sp, s, reason):
+                self._deferred.clear()
+                self._request(t, reason, source, s, sp)
+        return self._pending is not None and s.time_s >= self._pending.ready_sim_s
+
+    def _arrivals(self, t: float, sim_s: float) -> None:
+        """Arrivals (closest approach, detected a tick later): logged at their time; the
+        supervisor hears of them, and of the next leg's start, now."""
+        new = self.loop.arrivals[self._seen_arrivals:]
+        self._seen_arrivals = len(self.loop.arrivals)
+        for plan_index, wp, when in new:
+            if plan_index != self.active.index:
+                continue
+            nid = self.active.plan.node_ids[wp]
+            kind = self.active.mission.node(nid).type
+            self._note(self._t(when), "waypoint_reached", f"reached {nid}", waypoint=nid)
+            self.supervisor.waypoint_reached(t, kind.value)
+            if wp < len(self.active.plan.node_ids) - 1:
+                self._leg_started(self.active, wp, sim_s)
+
+    def _leg_started(self, active: ActivePlan, leg: int, sim_s: float) -> None:
+        a, b = active.plan.node_ids[leg], active.plan.node_ids[leg + 1]
+        m = active.mission
+        self.supervisor.leg_started(self._t(sim_s), m.node(a).type.value, m.node(b).type.value)
+
+    # ----- awareness -----------------------------------------------------------------------
+    def _aware(self, t: float) -> None:
+        est, raised = self.awareness.update(Truth.from_state(self.ac.state()))
+        self.estimate = est
+        self.log.write(Topic.AWARENESS, t, {**est.as_log(), "time_s": t})
+        for alarm in raised:
+            self.alarms.append(alarm)
+            onset = next((o for ev, o in self.failures), None)
+            delay = None if onset is None else t - onset
+            self._note(t, "alarm", f"alarm {alarm.kind}: {alarm.message}", LogLevel.WARNING,
+                       alarm=alarm.kind, detection_delay_s=delay)
+            self._degraded = {"max_tas_factor": min(1.0, est.max_tas_factor),
+                              "fuel_flow_factor": max(1.0, est.fuel_flow_factor),
+                              "extra_flow_kg_s": max(0.0, est.leak_est_kg_s)}
+            self._deferred.append(("failure", alarm.kind))
+
+    # ----- events --------------------------------------------------------------------------
+    def _trigger_events(self, t: float, s: GuidanceInput, e: float, n: float) -> None:
+        reached = {ev["waypoint"]: ev["time_s"] for ev in self.events
+                   if ev["type"] == "waypoint_reached"}
+        for event in list(self._timeline):
+            tr = event.trigger
+            if tr.at_s is not None:
+                due = t >= tr.at_s + tr.delay_s
+            elif tr.after is not None:
+                due = tr.after in reached and t >= reached[tr.after] + tr.delay_s
+            else:
+                ze, zn, _ = self.frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
+                due = math.hypot(e - ze, n - zn) <= tr.detect_m
+            if due:
+                self._timeline.remove(event)
+                self._fire(t, event, s, e, n)
+
+    def _fire(self, t: float, event: Event, s: GuidanceInput, e: float, n: float) -> None:
+        self._note(t, event.type, f"event {event.id} ({event.type}, {event.trigger.describe()})",
+                   LogLevel.WARNING, event=event.as_dict())
+        if event.is_failure:
+            self.failures.append((event, t))
+            if event.type == "fuel_leak":
+                self.ac.set_fuel_leak(tank=event.tank, rate_kg_s=event.rate_kg_s)
+            elif event.type == "power_loss":
+                self.ac.set_power_fraction(event.power_fraction)
+            else:
+                self.ac.stop_engine()
+            return
+        if event.type == "wind":
+            we = -event.wind_mps * math.sin(math.radians(event.wind_from_deg))
+            wn = -event.wind_mps * math.cos(math.radians(event.wind_from_deg))
+            self.ac.set_wind_ned(wn, we)
+        self._mission = apply_event(self._mission, event, self.frame)
+        reason = {"threat": "threat_far", "objective": "objective", "wind": "weather",
+                  "time_window": "time_window", "abort": "abort"}[event.type]
+        if event.type == "threat":
+            ze, zn, _ = self.frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
+            if distance_to_zone_edge_m((ze, zn), event.radius_m, e, n) < CLOSE_THREAT_M:
+                reason = "threat_close"
+        self._deferred.append((reason, event.id))
+
+    # ----- replanning ----------------------------------------------------------------------
+    def _latency_s(self, mode: str) -> float:
+        return self.sc.close_latency_s if mode == "fast" else self.sc.replan_latency_s
+
+    def _can_start(self, sp: Setpoints, s: GuidanceInput, reason: str) -> bool:
+        """A replan starts only if the aircraft stays on its leg until the new plan takes over
+        (else it waits for the next leg): the start node must be on the active leg."""
+        gs = max(math.hypot(s.v_north_mps, s.v_east_mps), 1.0)
+        latency = self.sc.close_latency_s if reason == "threat_close" else self.sc.replan_latency_s
+        return sp.remaining_m / gs > latency + 15.0
+
+    def _perf(self) -> PerformanceModel:
+        return DegradedPerformance(self.table, **self._degraded) if self._degraded else self.table
+
+    def _request(self, t: float, reason: str, source: str, s: GuidanceInput,
+                 sp: Setpoints) -> None:
+        mode = self.supervisor.replanning_request(t, reason)
+        latency = self._latency_s(mode)
+        est = self.estimate
+        fuel_now = est.fuel_est_kg if est is not None else self.ac.fuel_kg
+        burn = float(np.asarray(self._perf().fuel_flow_kg_s(
+            np.array([s.tas_mps]), s.alt_m, s.mass_kg))[0])
+        fuel = fuel_now - burn * latency
+        mass0 = self.plans[0].state.mass_kg
+        fuel0 = self.plans[0].state.fuel_kg
+        measured = Measured(
+            time_s=t + latency,
+            position_m=predicted_position(self.frame, s.lat_deg, s.lon_deg, s.alt_m,
+                                          s.v_east_mps, s.v_north_mps, latency),
+            fuel_kg=fuel, mass_kg=mass0 - (fuel0 - fuel),
+            p_alive=self.plans[0].state.p_alive * math.exp(-self.exposure))
+        self._iw_count += 1
+        iw = f"IW{self._iw_count}"
+        act = self.active
+        mission, state = start_state(self._mission, self._perf(), act.state, act.plan, sp.leg,
+                                     measured, iw_id=iw)
+        self._mission = mission
+        budget = self.sc.close_budget_nodes if mode == "fast" else self.sc.budget_nodes
+        wall0 = time.perf_counter()
+        result = (plan_to_nearest_landing(mission, state, self._perf(), self.sc.algorithm,
+                                          budget) if mode == "abort"
+                  else replan(mission, state, self._perf(), self.sc.algorithm, budget))
+        fell_back = False
+        if result.plan is None and mode != "abort":
+            result = plan_to_nearest_landing(mission, state, self._perf(), self.sc.algorithm,
+                                             self.sc.budget_nodes)
+            fell_back = True
+        wall = time.perf_counter() - wall0
+        record = {
+            "request_time_s": t, "reason": reason, "source": source, "mode": mode,
+            "start": {"node": iw, "time_s": state.time_s, "fuel_kg": state.fuel_kg,
+                      "mass_kg": state.mass_kg, "p_alive": state.p_alive,
+                      "position_m": list(measured.position_m), "after": act.plan.node_ids[sp.leg]},
+            "performance": dict(self._degraded) or {"nominal": True},
+            "budget_nodes": budget, "latency_s": latency, "wall_s": wall,
+            "status": result.status.value, "reason_text": result.reason,
+            "fallback": fell_back or mode == "abort",
+            "nodes_developed": result.stats.nodes_developed, "fw_calls": result.stats.fw_calls,
+            "old_path": list(act.plan.node_ids[sp.leg:]),
+            "new_path": list(result.plan.labels) if result.plan else [],
+            "g": result.plan.g if result.plan else None,
+        }
+        new_active = None
+        if result.plan is not None:
+            ev = evaluate(mission, self._perf(), state, result.plan)
+            try:
+                fp = flight_plan_of(self.frame, mission, result.plan, ev,
+                                    mission_start_sim_s=self.t0_sim)
+            except FlightPlanError as exc:  # the planner gave a plan guidance rejects
+                record["status"] = f"unflyable: {exc}"
+            else:
+                new_active = ActivePlan(len(self.plans), reason, mission, state, result.plan,
+                                        ev, fp, self.t0_sim + t + latency, self._perf())
+                record["verified"] = not ev.violations
+        if self._pending is not None:  # the latest request wins
+            self._pending.record["superseded"] = True
+            self.replans.append(self._pending.record)
+        self._pending = _Pending(self.t0_sim + t + latency, new_active, record)
+        self._note(t, "replan_request", f"replan ({reason}, {mode}) from {iw}: "
+                   f"{record['status']} {' '.join(record['new_path'])}", LogLevel.WARNING)
+
+    def _take_over(self) -> Guidance:
+        pend, self._pending = self._pending, None
+        t = self._t(self.loop.time_s)
+        pend.record["take_over_time_s"] = t
+        self.replans.append(pend.record)
+        found = pend.active is not None
+        self.supervisor.replan_done(t, found and not pend.record["fallback"])
+        if not found:
+            self.fallback_unsafe = True
+            self._note(t, "no_safe_plan", "no admissible plan, not even to a landing waypoint: "
+                       "flying on", LogLevel.ERROR)
+            return Guidance(self.active.fp, envelope=self.table)
+        s = self.loop.read()
+        act = pend.active
+        fp = flight_plan_of(self.frame, act.mission, act.plan, act.ev,
+                            mission_start_sim_s=self.t0_sim,
+                            first=(s.lat_deg, s.lon_deg, s.alt_m))
+        act = ActivePlan(act.index, act.reason, act.mission, act.state, act.plan, act.ev, fp,
+                         self.loop.time_s, act.perf)
+        self.active = act
+        self.plans.append(act)
+        self.loop.plan_index = act.index
+        self._seen_arrivals = len(self.loop.arrivals)
+        self._write_plan(act, t)
+        self._leg_started(act, 0, self.loop.time_s)
+        return Guidance(fp, envelope=self.table)
+
+    def _write_plan(self, act: ActivePlan, t: float) -> None:
+        rec = self.replans[-1] if act.index else {}
+        self.log.write(Topic.PLAN, t, {
+            "time_s": t, "plan_index": act.index, "reason": act.reason,
+            "algorithm": self.sc.algorithm, "status": rec.get("status", "initial"),
+            "path": list(act.plan.node_ids), "durations_s": list(act.plan.durations_s),
+            "speeds_mps": list(act.ev.leg_tas_mps), "fuel_kg": list(act.ev.leg_fuel_kg),
+            "g": act.plan.g,
+            "statistics": {"nodes_developed": rec.get("nodes_developed", 0),
+                           "wall_s": rec.get("wall_s", 0.0)}})
+        self.log.write(Topic.MAP_PLAN, t, geojson_message(path_features(
+            [(w.name, w.lat_deg, w.lon_deg) for w in act.fp.waypoints])))
+

@@ -1,0 +1,150 @@
+"""Replanning in flight, as functions of data: an event's change to the mission, the planning
+state at the predicted start point (a new IW), the search call, and the flight plan of a plan
+in any mission (including waypoints that events added and the IW itself)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bench.events import Event
+from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
+from guidance.frames import LocalFrame
+from planner import changes
+from planner.evaluate import Evaluation
+from planner.mission import DangerZone, Mission, Node, NodeType, Objective
+from planner.performance import PerformanceModel
+from planner.plan import Plan, PlanState
+from planner.replan import insert_start, state_after
+from planner.search import SearchResult, search
+
+
+def apply_event(mission: Mission, event: Event, frame: LocalFrame) -> Mission:
+    """The mission after an operator or payload event (threat, objective, window, wind)."""
+    if event.type == "threat":
+        e, n, _ = frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
+        return changes.add_threat(mission, DangerZone(event.id, (float(e), float(n), 0.0),
+                                                      event.radius_m, event.kill_rate_per_s))
+    if event.type == "objective":
+        def node(w, kind: NodeType) -> Node:
+            e, n, _ = frame.to_enu(w.lat_deg, w.lon_deg, 0.0)
+            return Node(w.id, kind, (float(e), float(n), w.alt_m), (-math.inf, math.inf),
+                        w.in_station_range)
+        ob = Objective(event.id, event.profit, f"W_{event.id}_ENO", f"W_{event.id}_EXO",
+                       event.window_s)
+        return changes.add_objective(
+            mission, ob, entry=tuple(node(w, NodeType.ENO) for w in event.entry),
+            exit=tuple(node(w, NodeType.EXO) for w in event.exit),
+            reachable_from=event.reachable_from, leads_to=event.leads_to)
+    if event.type == "time_window":
+        return changes.set_window(mission, event.waypoint, event.window_s)
+    if event.type == "wind":
+        frm = math.radians(event.wind_from_deg)
+        return changes.set_wind(mission, (-event.wind_mps * math.sin(frm),
+                                          -event.wind_mps * math.cos(frm)))
+    return mission
+
+
+@dataclass(frozen=True)
+class Measured:
+    """What the bench believes of the aircraft when a replan starts (estimates, SI)."""
+
+    time_s: float  # mission clock at the predicted start point
+    position_m: tuple[float, float, float]  # predicted start point, mission ENU
+    fuel_kg: float
+    mass_kg: float
+    p_alive: float
+
+
+def start_state(mission: Mission, perf: PerformanceModel, plan_state: PlanState, plan: Plan,
+                leg: int, measured: Measured, *, iw_id: str) -> tuple[Mission, PlanState]:
+    """Mission with a new start node `iw_id` on leg `leg` of `plan`, and the planning state
+    there: combinatorial state (subsets used, observations pending or done, profit banked) from
+    the plan's legs already flown, physical state from the measurements."""
+    at = state_after(mission, perf, plan_state, plan, leg) if leg > 0 else plan_state
+    last, nxt = plan.node_ids[leg], plan.node_ids[leg + 1]
+    new_m = insert_start(mission, measured.position_m, after_node_id=last, iw_id=iw_id)
+    used = set(at.used_subsets)
+    last_sub = mission.subsets[mission.subset_of[mission.index[last]]]
+    if last_sub.disjunctive:
+        used.add(last_sub.id)
+    observing = None
+    ob = mission.objective_of_leg(mission.index[last], mission.index[nxt])
+    if ob >= 0 and mission.objectives[ob].id not in at.pending | at.done:
+        observing = mission.objectives[ob].id
+    elif leg == 0 and at.observing is not None:
+        observing = at.observing  # still on the observation leg that an earlier IW split
+    state = dataclasses.replace(
+        at, node_id=iw_id, time_s=measured.time_s, fuel_kg=max(measured.fuel_kg, 0.0),
+        mass_kg=measured.mass_kg, p_alive=min(max(measured.p_alive, 0.0), 1.0),
+        used_subsets=frozenset(used), observing=observing)
+    return new_m, state
+
+
+def plan_to_nearest_landing(mission: Mission, state: PlanState, perf: PerformanceModel,
+                            algorithm: str, budget_nodes: int) -> SearchResult:
+    """Fallback: from the start node straight to a landing waypoint (any LW), best such plan."""
+    iw = mission.subsets[mission.subset_of[mission.index[state.node_id]]]
+    lw_subsets = tuple(s.id for s in mission.subsets
+                       if any(mission.node(n).type is NodeType.LW for n in s.node_ids))
+    subsets = tuple(dataclasses.replace(s, successors=lw_subsets) if s.id == iw.id else s
+                    for s in mission.subsets)
+    direct = dataclasses.replace(mission, subsets=subsets)
+    return search(direct, state, perf, algorithm, budget_nodes=budget_nodes, bound0=math.inf)
+
+
+def replan(mission: Mission, state: PlanState, perf: PerformanceModel, algorithm: str,
+           budget_nodes: int) -> SearchResult:
+    """A replan: any admissible plan is better than none in flight (BOUND starts at +inf)."""
+    return search(mission, state, perf, algorithm, budget_nodes=budget_nodes, bound0=math.inf)
+
+
+def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluation, *,
+                   mission_start_sim_s: float,
+                   first: tuple[float, float, float] | None = None) -> FlightPlan:
+    """Guidance's flight plan of `plan` in `mission` (geodetic waypoints from the mission's ENU
+    positions); `first` (lat deg, lon deg, alt m) replaces waypoint 0 (the aircraft's actual
+    position when a replan takes over). Arrival times on the simulation clock."""
+    wps = []
+    for k, nid in enumerate(plan.node_ids):
+        if k == 0 and first is not None:
+            wps.append(Waypoint(nid, *first))
+            continue
+        e, n, up = mission.node(nid).pos_m
+        lat, lon, _ = frame.to_geodetic(e, n, 0.0)
+        wps.append(Waypoint(nid, float(lat), float(lon), float(up)))
+    legs = []
+    for k, tas in enumerate(ev.leg_tas_mps):
+        vs = ev.leg_climb_rate_mps[k]
+        legs.append(LegTarget(tas_mps=tas,
+                              arrival_time_s=mission_start_sim_s + ev.arrival_s[k + 1],
+                              climb_rate_mps=vs if vs > 0 else 2.5,
+                              descent_rate_mps=-vs if vs < 0 else 2.5))
+    return FlightPlan(tuple(wps), tuple(legs))
+
+
+def predicted_position(frame: LocalFrame, lat_deg: float, lon_deg: float, alt_m: float,
+                       v_east_mps: float, v_north_mps: float, ahead_s: float
+                       ) -> tuple[float, float, float]:
+    """Mission ENU position `ahead_s` from now at the present ground velocity (straight line)."""
+    e, n, _ = frame.to_enu(lat_deg, lon_deg, 0.0)
+    return (float(e + v_east_mps * ahead_s), float(n + v_north_mps * ahead_s), float(alt_m))
+
+
+def exposure_rate_per_s(mission: Mission, e_m: float, n_m: float, alt_m: float) -> float:
+    """Sum of the kill rates (1/s) of the zones whose half-ball contains the point."""
+    total = 0.0
+    for z in mission.zones:
+        d = math.sqrt((e_m - z.centre_m[0]) ** 2 + (n_m - z.centre_m[1]) ** 2 + alt_m ** 2)
+        if d < z.radius_m:
+            total += z.kill_rate_per_s
+    return total
+
+
+def distance_to_zone_edge_m(zone_centre_en: tuple[float, float], radius_m: float,
+                            e_m: float, n_m: float) -> float:
+    """Horizontal distance from the point to the zone's ground circle (<0 inside)."""
+    return float(np.hypot(e_m - zone_centre_en[0], n_m - zone_centre_en[1])) - radius_m
