@@ -15,8 +15,7 @@ from aircraft.sim import Aircraft
 from bench.awareness import Alarm, Awareness, Estimate, Truth
 from bench.events import Event
 from bench.flight_loop import FlightLoop
-from bench.mcaplog import LogLevel, RunLogWriter, Topic, geojson_message, log_message
-from bench.mcaplog import path_features
+from bench.mcaplog import LogLevel, RunLogWriter, Topic, geojson_message, log_message, path_features
 from bench.replanning import (
     Measured,
     apply_event,
@@ -35,7 +34,7 @@ from guidance.frames import LocalFrame
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from planner.changes import DegradedPerformance
 from planner.evaluate import Evaluation, evaluate
-from planner.mission import Mission, NodeType
+from planner.mission import Mission
 from planner.performance import PerformanceModel
 from planner.plan import Plan, PlanState
 

@@ -29,7 +29,7 @@ from bench.mission_build import build_mission, initial_state, origin_frame, wind
 from bench.replanning import flight_plan_of
 from bench.scenario import Scenario
 from bench.supervisor import Supervisor
-from guidance.guide import Guidance, GuidanceInput, Setpoints
+from guidance.guide import GuidanceInput, Setpoints
 from planner.evaluate import evaluate
 from planner.search import search
 

@@ -320,5 +320,5 @@ def load_scenario(path: str | Path) -> Scenario:
         fuel_cost_per_kg=c_fuel, time_cost_per_s=c_time, algorithm=algorithm,
         budget_nodes=budget, close_budget_nodes=close_budget, replan_latency_s=latency,
         close_latency_s=close_latency, waypoints=tuple(waypoints), subsets=tuple(subsets),
-        objectives=tuple(objectives), zones=tuple(zones), checks=checks, expect=expect, events=events,
-        text=text)
+        objectives=tuple(objectives), zones=tuple(zones), checks=checks, expect=expect,
+        events=events, text=text)
