@@ -64,37 +64,60 @@ def planned_exposure_at(p: ActivePlan, t_s: float) -> float:
     return a + frac * (b - a)
 
 
+def _combine(values: list[float], weights: list[float]) -> float:
+    """RMS over pieces from their RMS values, weighted by duration (nan pieces skipped)."""
+    pairs = [(v, w) for v, w in zip(values, weights, strict=True) if math.isfinite(v)]
+    if not pairs:
+        return math.nan
+    total = sum(w for _, w in pairs)
+    return math.sqrt(sum(v * v * w for v, w in pairs) / total) if total > 0 else pairs[0][0]
+
+
 def leg_rows(seg: Segment, samples: Sequence[TrackSample],
              arrivals: Sequence[tuple[int, int, float]], t0_sim: float) -> list[dict]:
-    """Per-leg comparison rows of one segment; a leg cut by a replan is a row marked `cut`."""
+    """Per-leg comparison rows of one segment (a bypassed leg's pieces summed into its plan
+    leg); a leg cut by a replan is a row marked `cut`."""
     p = seg.plan
     a0, a1 = seg.start_s + t0_sim, seg.end_s + t0_sim
     mine = [s for s in samples if a0 - 1e-6 <= s.time_s <= a1 + 1e-6]
     arr = [(wp, t) for k, wp, t in arrivals if k == p.index]
-    rows = []
     if len(mine) < 2:
-        return rows
-    report = tracking_report(p.fp, mine, arr, start_time_s=p.start_sim_s)
-    for k, r in enumerate(report):
-        rows.append({"plan": p.index, "from": r.start, "to": r.end,
-                     "fuel_planned_kg": p.ev.leg_fuel_kg[k], "fuel_flown_kg": r.fuel_kg,
-                     "time_planned_s": p.plan.durations_s[k], "time_flown_s": r.duration_s,
-                     "arrival_error_s": r.arrival_error_s, "xtrack_rms_m": r.xtrack_rms_m,
-                     "xtrack_max_m": r.xtrack_max_m, "alt_err_rms_m": r.alt_err_rms_m,
-                     "tas_err_rms_kt": r.tas_err_rms_kt, "cut": False})
-    done = len(report)
-    if not seg.finished and done < len(p.plan.durations_s):
-        t_from = report[-1].arrival_time_s if report else p.start_sim_s
+        return []
+    pieces = tracking_report(p.fp, mine, arr, start_time_s=p.start_sim_s)
+    rows = []
+    n_legs = len(p.plan.durations_s)
+    for k in range(n_legs):
+        mine_k = [r for r in pieces if p.leg_of[r.leg] == k]
+        n_pieces = p.leg_of.count(k)
+        if len(mine_k) < n_pieces:
+            break
+        dur = [r.duration_s for r in mine_k]
+        rows.append({"plan": p.index, "from": p.plan.labels[k], "to": p.plan.labels[k + 1],
+                     "fuel_planned_kg": p.ev.leg_fuel_kg[k],
+                     "fuel_flown_kg": sum(r.fuel_kg for r in mine_k),
+                     "time_planned_s": p.plan.durations_s[k], "time_flown_s": sum(dur),
+                     "arrival_error_s": mine_k[-1].arrival_error_s,
+                     "xtrack_rms_m": _combine([r.xtrack_rms_m for r in mine_k], dur),
+                     "xtrack_max_m": max((r.xtrack_max_m for r in mine_k
+                                          if math.isfinite(r.xtrack_max_m)), default=math.nan),
+                     "alt_err_rms_m": _combine([r.alt_err_rms_m for r in mine_k], dur),
+                     "tas_err_rms_kt": _combine([r.tas_err_rms_kt for r in mine_k], dur),
+                     "cut": False, "_end_s": mine_k[-1].arrival_time_s})
+    done = len(rows)
+    if not seg.finished and done < n_legs:
+        t_from = rows[-1]["_end_s"] if rows else p.start_sim_s
         t = np.array([s.time_s for s in mine])
         fuel = np.array([s.fuel_kg for s in mine])
         flown = float(np.interp(t_from, t, fuel) - np.interp(a1, t, fuel))
         planned = planned_fuel_at(p, a1 - t0_sim) - planned_fuel_at(p, t_from - t0_sim)
-        rows.append({"plan": p.index, "from": p.fp.waypoints[done].name,
-                     "to": p.fp.waypoints[done + 1].name, "fuel_planned_kg": planned,
+        rows.append({"plan": p.index, "from": p.plan.labels[done],
+                     "to": p.plan.labels[done + 1], "fuel_planned_kg": planned,
                      "fuel_flown_kg": flown, "time_planned_s": a1 - t_from,
                      "time_flown_s": a1 - t_from, "arrival_error_s": None,
                      "xtrack_rms_m": math.nan, "xtrack_max_m": math.nan,
                      "alt_err_rms_m": math.nan, "tas_err_rms_kt": math.nan, "cut": True})
+    for row in rows:
+        row.pop("_end_s", None)
     return rows
 
 

@@ -55,6 +55,14 @@ class ActivePlan:
     fp: FlightPlan
     start_sim_s: float
     perf: PerformanceModel
+    leg_of: tuple[int, ...]  # plan leg of each flight-plan leg (a bypass is several)
+
+    def node_of_waypoint(self, wp: int) -> int | None:
+        """Plan node index of flight-plan waypoint `wp`, None for a detour vertex."""
+        if wp == 0:
+            return 0
+        k = self.leg_of[wp - 1]
+        return k + 1 if wp == len(self.leg_of) or self.leg_of[wp] != k else None
 
 
 @dataclass
@@ -152,14 +160,15 @@ class InFlight:
         new = self.loop.arrivals[self._seen_arrivals:]
         self._seen_arrivals = len(self.loop.arrivals)
         for plan_index, wp, when in new:
-            if plan_index != self.active.index:
+            node = self.active.node_of_waypoint(wp)
+            if plan_index != self.active.index or node is None:
                 continue
-            nid = self.active.plan.node_ids[wp]
+            nid = self.active.plan.node_ids[node]
             kind = self.active.mission.node(nid).type
             self._note(self._t(when), "waypoint_reached", f"reached {nid}", waypoint=nid)
             self.supervisor.waypoint_reached(t, kind.value)
-            if wp < len(self.active.plan.node_ids) - 1:
-                self._leg_started(self.active, wp, sim_s)
+            if node < len(self.active.plan.node_ids) - 1:
+                self._leg_started(self.active, node, sim_s)
 
     def _leg_started(self, active: ActivePlan, leg: int, sim_s: float) -> None:
         a, b = active.plan.node_ids[leg], active.plan.node_ids[leg + 1]
@@ -258,7 +267,8 @@ class InFlight:
         self._iw_count += 1
         iw = f"IW{self._iw_count}"
         act = self.active
-        mission, state = start_state(self._mission, self._perf(), act.state, act.plan, sp.leg,
+        leg = act.leg_of[sp.leg]
+        mission, state = start_state(self._mission, self._perf(), act.state, act.plan, leg,
                                      measured, iw_id=iw)
         self._mission = mission
         budget = self.sc.close_budget_nodes if mode == "fast" else self.sc.budget_nodes
@@ -276,13 +286,13 @@ class InFlight:
             "request_time_s": t, "reason": reason, "source": source, "mode": mode,
             "start": {"node": iw, "time_s": state.time_s, "fuel_kg": state.fuel_kg,
                       "mass_kg": state.mass_kg, "p_alive": state.p_alive,
-                      "position_m": list(measured.position_m), "after": act.plan.node_ids[sp.leg]},
+                      "position_m": list(measured.position_m), "after": act.plan.node_ids[leg]},
             "performance": dict(self._degraded) or {"nominal": True},
             "budget_nodes": budget, "latency_s": latency, "wall_s": wall,
             "status": result.status.value, "reason_text": result.reason,
             "fallback": fell_back or mode == "abort",
             "nodes_developed": result.stats.nodes_developed, "fw_calls": result.stats.fw_calls,
-            "old_path": list(act.plan.node_ids[sp.leg:]),
+            "old_path": list(act.plan.labels[leg:]),
             "new_path": list(result.plan.labels) if result.plan else [],
             "g": result.plan.g if result.plan else None,
         }
@@ -290,13 +300,14 @@ class InFlight:
         if result.plan is not None:
             ev = evaluate(mission, self._perf(), state, result.plan)
             try:
-                fp = flight_plan_of(self.frame, mission, result.plan, ev,
-                                    mission_start_sim_s=self.t0_sim)
+                fp, leg_of = flight_plan_of(self.frame, mission, result.plan, ev,
+                                            mission_start_sim_s=self.t0_sim)
             except FlightPlanError as exc:  # the planner gave a plan guidance rejects
                 record["status"] = f"unflyable: {exc}"
             else:
                 new_active = ActivePlan(len(self.plans), reason, mission, state, result.plan,
-                                        ev, fp, self.t0_sim + t + latency, self._perf())
+                                        ev, fp, self.t0_sim + t + latency, self._perf(),
+                                        leg_of)
                 record["verified"] = not ev.violations
         if self._pending is not None:  # the latest request wins
             self._pending.record["superseded"] = True
@@ -319,11 +330,11 @@ class InFlight:
             return Guidance(self.active.fp, envelope=self.table)
         s = self.loop.read()
         act = pend.active
-        fp = flight_plan_of(self.frame, act.mission, act.plan, act.ev,
-                            mission_start_sim_s=self.t0_sim,
-                            first=(s.lat_deg, s.lon_deg, s.alt_m))
+        fp, leg_of = flight_plan_of(self.frame, act.mission, act.plan, act.ev,
+                                    mission_start_sim_s=self.t0_sim,
+                                    first=(s.lat_deg, s.lon_deg, s.alt_m))
         act = ActivePlan(act.index, act.reason, act.mission, act.state, act.plan, act.ev, fp,
-                         self.loop.time_s, act.perf)
+                         self.loop.time_s, act.perf, leg_of)
         self.active = act
         self.plans.append(act)
         self.loop.plan_index = act.index

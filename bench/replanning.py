@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bench.detour import detour_vertices, polyline_lengths_m
 from bench.events import Event
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.frames import LocalFrame
@@ -103,27 +104,44 @@ def replan(mission: Mission, state: PlanState, perf: PerformanceModel, algorithm
 
 
 def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluation, *,
-                   mission_start_sim_s: float,
-                   first: tuple[float, float, float] | None = None) -> FlightPlan:
+                   mission_start_sim_s: float, first: tuple[float, float, float] | None = None
+                   ) -> tuple[FlightPlan, tuple[int, ...]]:
     """Guidance's flight plan of `plan` in `mission` (geodetic waypoints from the mission's ENU
-    positions); `first` (lat deg, lon deg, alt m) replaces waypoint 0 (the aircraft's actual
-    position when a replan takes over). Arrival times on the simulation clock."""
-    wps = []
-    for k, nid in enumerate(plan.node_ids):
-        if k == 0 and first is not None:
-            wps.append(Waypoint(nid, *first))
-            continue
-        e, n, up = mission.node(nid).pos_m
+    positions; a bypassed leg becomes fly-by vertices round its zones) and, for each of its legs,
+    the plan leg it belongs to. `first` (lat deg, lon deg, alt m) replaces waypoint 0 (the
+    aircraft's actual position when a replan takes over). Arrival times on the simulation
+    clock; a bypassed leg's time is shared among its pieces in proportion to their lengths."""
+    def geodetic(e: float, n: float) -> tuple[float, float]:
         lat, lon, _ = frame.to_geodetic(e, n, 0.0)
-        wps.append(Waypoint(nid, float(lat), float(lon), float(up)))
-    legs = []
+        return float(lat), float(lon)
+
+    nodes = [np.asarray(mission.node(nid).pos_m, dtype=float) for nid in plan.node_ids]
+    wps = [Waypoint(plan.node_ids[0], *first) if first is not None
+           else Waypoint(plan.node_ids[0], *geodetic(*nodes[0][:2]), float(nodes[0][2]))]
+    legs: list[LegTarget] = []
+    leg_of: list[int] = []
     for k, tas in enumerate(ev.leg_tas_mps):
+        p, q = nodes[k], nodes[k + 1]
         vs = ev.leg_climb_rate_mps[k]
-        legs.append(LegTarget(tas_mps=tas,
-                              arrival_time_s=mission_start_sim_s + ev.arrival_s[k + 1],
-                              climb_rate_mps=vs if vs > 0 else 2.5,
-                              descent_rate_mps=-vs if vs < 0 else 2.5))
-    return FlightPlan(tuple(wps), tuple(legs))
+        climb, descent = (vs if vs > 0 else 2.5), (-vs if vs < 0 else 2.5)
+        t_from = mission_start_sim_s + ev.arrival_s[k]
+        t_to = mission_start_sim_s + ev.arrival_s[k + 1]
+        vertices = detour_vertices(p, q, mission.zones) if plan.bypass[k] else []
+        pts = [tuple(p[:2]), *vertices, tuple(q[:2])]
+        lengths = polyline_lengths_m(pts)
+        total = sum(lengths)
+        elapsed = 0.0
+        dest = plan.node_ids[k + 1]
+        for i, length in enumerate(lengths):
+            elapsed += length
+            last = i == len(lengths) - 1
+            name = dest if last else f"{dest}~{i + 1}"
+            wps.append(Waypoint(name, *geodetic(*pts[i + 1]), float(q[2])))
+            legs.append(LegTarget(tas_mps=tas,
+                                  arrival_time_s=t_from + (t_to - t_from) * elapsed / total,
+                                  climb_rate_mps=climb, descent_rate_mps=descent))
+            leg_of.append(k)
+    return FlightPlan(tuple(wps), tuple(legs)), tuple(leg_of)
 
 
 def predicted_position(frame: LocalFrame, lat_deg: float, lon_deg: float, alt_m: float,

@@ -108,8 +108,6 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
                                      1.0, "bool"))
     if plan is None:
         return result
-    if any(plan.bypass):
-        raise NotImplementedError("flying bypass arcs (method B) is not supported yet")
     ev = evaluate(mission, table, state, plan)
     result.checks.append(CheckResult("plan_verified", not ev.violations,
                                      float(len(ev.violations)), 0.0, "violations"))
@@ -142,7 +140,7 @@ def _fly_and_check(sc, seed, mission, state, table, plan, ev, search_result, log
     if sc.turbulence:
         ac.set_turbulence(severity=sc.turbulence, wind_20ft_mps=15.0, seed=seed)
     t0 = ac.time_s
-    fp = flight_plan_of(frame, mission, plan, ev, mission_start_sim_s=t0)
+    fp, leg_of = flight_plan_of(frame, mission, plan, ev, mission_start_sim_s=t0)
     stats = search_result.stats
     log.write(Topic.PLAN, 0.0, {
         "time_s": 0.0, "plan_index": 0, "reason": "initial", "algorithm": sc.algorithm,
@@ -183,7 +181,7 @@ def _fly_and_check(sc, seed, mission, state, table, plan, ev, search_result, log
     supervisor.plan_ready(0.0)
     loop = FlightLoop(ac, guidance_hz=5.0, observer=observe, observe_hz=state_hz)
     loop.plan_index = 0
-    active = ActivePlan(0, "initial", mission, state, plan, ev, fp, t0, table)
+    active = ActivePlan(0, "initial", mission, state, plan, ev, fp, t0, table, leg_of)
     flight = InFlight(sc=sc, frame=frame, table=table, ac=ac, loop=loop, log=log,
                       awareness=Awareness(table, seed=seed, fuel_kg0=sc.fuel_kg),
                       supervisor=supervisor, t0_sim=t0, active=active)
@@ -226,7 +224,10 @@ def _compare_and_check(sc, flight: InFlight, loop: FlightLoop, finished: bool, l
     worst_window = 0.0
     for k, wp, t in loop.arrivals:
         p = flight.plans[k]
-        lo, hi = p.mission.windows_s[p.mission.index[p.plan.node_ids[wp]]]
+        node = p.node_of_waypoint(wp)
+        if node is None:
+            continue
+        lo, hi = p.mission.windows_s[p.mission.index[p.plan.node_ids[node]]]
         worst_window = max(worst_window, lo - (t - t0), (t - t0) - hi)
     expo_flown = flight.exposure
     fuel_err = abs(result.fuel_flown_kg - fuel_planned) / fuel_planned * 100.0
