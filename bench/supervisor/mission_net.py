@@ -41,8 +41,9 @@ from __future__ import annotations
 from collections.abc import Callable, Collection, Mapping
 
 from bench.supervisor.petri import PetriNet, PetriPlayer, SupervisorError, Transition
+from planner.mission import NodeType
 
-NODE_TYPES = ("TOW", "ENU", "EXU", "ENO", "EXO", "TW", "LW", "IW")
+NODE_TYPES = tuple(t.value for t in NodeType)  # TOW ENU EXU ENO EXO TW LW IW
 REASONS = ("threat_far", "threat_close", "objective", "time_window", "weather", "failure",
            "abort")
 DEFAULT_FAST_REASONS = frozenset({"threat_close", "failure"})
@@ -89,6 +90,20 @@ def mission_net() -> PetriNet:
     return PetriNet(PHASES + PLANNING, tuple(ts), (("INIT_PLANNING", 1), ("NO_PLAN", 1)))
 
 
+def guard_text(fast_reasons: Collection[str] = DEFAULT_FAST_REASONS) -> dict[str, str]:
+    """What each guard of `mission_net()` asks of the context, for error messages."""
+    fast = sorted(fast_reasons)
+    best = [r for r in REASONS if r not in fast and r != "abort"]
+    text = {"reason_abort": "reason=abort", "reason_fast": f"reason in {fast}",
+            "reason_best": f"reason in {best}", "found": "found=True", "not_found": "found=False",
+            "to_OPE_ENO2EXO": "to_type=EXO from_type in [ENO, IW]"}
+    for phase, node in DESTINATION.items():
+        text[f"at_{node}"] = f"node_type={node}"
+        if phase not in ("TO", "OPE_ENO2EXO"):
+            text[f"to_{phase}"] = f"to_type={node}"
+    return text
+
+
 def mission_guards(fast_reasons: Collection[str] = DEFAULT_FAST_REASONS
                    ) -> dict[str, Callable[[Mapping], bool]]:
     """Predicates for every guard of `mission_net()`, on the contexts of the event table."""
@@ -123,6 +138,7 @@ class Supervisor:
         if unknown:
             raise ValueError(f"fast_reasons: {unknown} not among {REASONS[:-1]}")
         self._player = PetriPlayer(MISSION_NET, mission_guards(fast_reasons))
+        self._guard_text = guard_text(fast_reasons)
         self._on_change = on_change
         self._time_s: float | None = None
         self.history: list[tuple[float, str]] = []
@@ -205,7 +221,7 @@ class Supervisor:
 
     def _accepted(self) -> str:
         m = self._player.marking
-        items = sorted({f"{t.event}[{t.guard}]" if t.guard else t.event
+        items = sorted({f"{t.event}({self._guard_text[t.guard]})" if t.guard else t.event
                         for t in MISSION_NET.transitions if all(m.tokens(p) for p in t.inputs)})
         return ", ".join(items) or "nothing (mission over)"
 
