@@ -19,21 +19,23 @@ not freeze physics during a replan):
 
 Events (the `Supervisor` method of the same name signals each):
 
-| event              | context                       | effect                                      |
-| ------------------ | ----------------------------- | ------------------------------------------- |
-| plan_ready         | —                             | INIT_PLANNING, NO_PLAN -> TO, PLAN_OK       |
-| plan_rejected      | —                             | INIT_PLANNING, NO_PLAN -> END, NO_PLAN      |
-| leg_started        | from_type, to_type (NODE_TYPES)| flying phase -> phase of the destination   |
-| waypoint_reached   | node_type                     | none (checks it is the phase's destination) |
-| replanning_request | reason (REASONS)              | -> REPLANNING / REPLANNING_FAST; abort:     |
-|                    |                               | -> GO2LW, FALLBACK; in FALLBACK: none       |
-| replan_done        | found (bool)                  | -> PLAN_OK; not found: -> GO2LW, FALLBACK   |
-| landed             | —                             | GO2LW, any planning -> END, NO_PLAN         |
+| event              | context                          | effect                                   |
+| ------------------ | -------------------------------- | ---------------------------------------- |
+| plan_ready         | —                                | INIT_PLANNING, NO_PLAN -> TO, PLAN_OK    |
+| plan_rejected      | —                                | INIT_PLANNING, NO_PLAN -> END, NO_PLAN   |
+| leg_started        | from_type, to_type (NODE_TYPES)  | flying phase -> phase of the destination |
+| waypoint_reached   | node_type (TOW in TO)            | none; checks the phase's destination     |
+| replanning_request | reason (REASONS)                 | -> REPLANNING / REPLANNING_FAST; abort:  |
+|                    |                                  | -> GO2LW, FALLBACK; in FALLBACK: none    |
+| replan_done        | found (bool)                     | -> PLAN_OK; not found: -> GO2LW, FALLBACK|
+| landed             | —                                | GO2LW, any planning -> END, NO_PLAN      |
 
 A replanning_request while replanning is accepted: the bench restarts the planner on the latest
 situation. The mode stays fast once a fast request is pending (a close threat does not go away
-because a far one was reported after it); a best request only upgrades PLAN_OK. In FALLBACK every
-request is accepted and leaves the net as it is ("abort": keep going to the nearest LW).
+because a far one was reported after it); a best request moves PLAN_OK or REPLANNING to
+REPLANNING. In FALLBACK every request is accepted and leaves the net as it is ("abort": keep
+going to the nearest LW). After an abort or a failed replan the phase is GO2LW until the bench
+starts the first leg of its route home (which may be IW -> EXU, then EXU -> LW).
 """
 
 from __future__ import annotations
