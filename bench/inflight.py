@@ -41,6 +41,10 @@ from planner.plan import Plan, PlanState
 CLOSE_THREAT_M = 4000.0  # the paper's "close threat" distance (§2.3)
 
 
+def _finite(x: float | None) -> float | None:
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
 @dataclass(frozen=True)
 class ActivePlan:
     """A plan in force: the mission it was made in, its start state, its evaluation and the
@@ -166,6 +170,8 @@ class InFlight:
             nid = self.active.plan.node_ids[node]
             kind = self.active.mission.node(nid).type
             self._note(self._t(when), "waypoint_reached", f"reached {nid}", waypoint=nid)
+            if self.supervisor.planning == "FALLBACK" and self._pending is not None:
+                continue  # the net is already on its way home; the old plan only fills the gap
             self.supervisor.waypoint_reached(t, kind.value)
             if node < len(self.active.plan.node_ids) - 1:
                 self._leg_started(self.active, node, sim_s)
@@ -235,7 +241,7 @@ class InFlight:
 
     # ----- replanning ----------------------------------------------------------------------
     def _latency_s(self, mode: str) -> float:
-        return self.sc.close_latency_s if mode == "fast" else self.sc.replan_latency_s
+        return self.sc.replan_latency_s if mode == "best" else self.sc.close_latency_s
 
     def _can_start(self, sp: Setpoints, s: GuidanceInput, reason: str) -> bool:
         """A replan starts only if the aircraft stays on its leg until the new plan takes over
@@ -292,6 +298,7 @@ class InFlight:
             "status": result.status.value, "reason_text": result.reason,
             "fallback": fell_back or mode == "abort",
             "nodes_developed": result.stats.nodes_developed, "fw_calls": result.stats.fw_calls,
+            "first_admissible_g": result.stats.first_g, "best_g": result.stats.best_g,
             "old_path": list(act.plan.labels[leg:]),
             "new_path": list(result.plan.labels) if result.plan else [],
             "g": result.plan.g if result.plan else None,
@@ -322,7 +329,8 @@ class InFlight:
         pend.record["take_over_time_s"] = t
         self.replans.append(pend.record)
         found = pend.active is not None
-        self.supervisor.replan_done(t, found and not pend.record["fallback"])
+        if pend.record["mode"] != "abort":
+            self.supervisor.replan_done(t, found and not pend.record["fallback"])
         if not found:
             self.fallback_unsafe = True
             self._note(t, "no_safe_plan", "no admissible plan, not even to a landing waypoint: "
@@ -352,7 +360,8 @@ class InFlight:
             "speeds_mps": list(act.ev.leg_tas_mps), "fuel_kg": list(act.ev.leg_fuel_kg),
             "g": act.plan.g,
             "statistics": {"nodes_developed": rec.get("nodes_developed", 0),
-                           "wall_s": rec.get("wall_s", 0.0)}})
+                           "first_admissible_g": _finite(rec.get("first_admissible_g")),
+                           "best_g": _finite(rec.get("best_g"))}})
         self.log.write(Topic.MAP_PLAN, t, geojson_message(path_features(
             [(w.name, w.lat_deg, w.lon_deg) for w in act.fp.waypoints])))
 
