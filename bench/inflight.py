@@ -34,7 +34,7 @@ from guidance.frames import LocalFrame
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from planner.changes import DegradedPerformance
 from planner.evaluate import Evaluation, evaluate
-from planner.mission import Mission
+from planner.mission import Mission, NodeType
 from planner.performance import PerformanceModel
 from planner.plan import Plan, PlanState
 
@@ -100,6 +100,8 @@ class InFlight:
     exposure: float = 0.0  # flown Σ λ·dt inside zones
     estimate: Estimate | None = None
     fallback_unsafe: bool = False
+    ended: str = ""  # why the flight ended before its plan did (e.g. below the floor)
+    floor_m: float = 100.0  # lowest altitude the bench flies (MSL; no terrain model)
     _mission: Mission | None = None
     _pending: _Pending | None = None
     _deferred: list[tuple[str, str]] = field(default_factory=list)
@@ -108,6 +110,7 @@ class InFlight:
     _last_aware_s: float = -math.inf
     _last_tick_s: float = math.nan
     _iw_count: int = 0
+    _net_follows: bool = True  # the net's phase follows the active plan (not while going home)
     _degraded: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -133,6 +136,8 @@ class InFlight:
         while True:
             outcome = self.loop.fly(guidance, until_time_s=self.t0_sim + max_time_s,
                                     monitor=self._monitor, new_plan=False)
+            if self.ended:
+                return "ended"
             if outcome != "stopped":
                 if outcome == "finished":
                     self.supervisor.landed(self._t(self.loop.time_s))
@@ -143,6 +148,10 @@ class InFlight:
         t = self._t(s.time_s)
         dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
         self._last_tick_s = s.time_s
+        if s.alt_m < self.floor_m:
+            self.ended = f"below {self.floor_m:.0f} m MSL at {t:.0f} s"
+            self._note(t, "flight_ended", f"flight ended: {self.ended}", LogLevel.ERROR)
+            return True
         e, n, _ = self.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
         self.exposure += exposure_rate_per_s(self._mission, e, n, s.alt_m) * dt
         self._arrivals(t, s.time_s)
@@ -170,13 +179,14 @@ class InFlight:
             nid = self.active.plan.node_ids[node]
             kind = self.active.mission.node(nid).type
             self._note(self._t(when), "waypoint_reached", f"reached {nid}", waypoint=nid)
-            if self.supervisor.planning == "FALLBACK" and self._pending is not None:
+            if not self._net_follows:
                 continue  # the net is already on its way home; the old plan only fills the gap
             self.supervisor.waypoint_reached(t, kind.value)
             if node < len(self.active.plan.node_ids) - 1:
                 self._leg_started(self.active, node, sim_s)
 
     def _leg_started(self, active: ActivePlan, leg: int, sim_s: float) -> None:
+        self._net_follows = True
         a, b = active.plan.node_ids[leg], active.plan.node_ids[leg + 1]
         m = active.mission
         self.supervisor.leg_started(self._t(sim_s), m.node(a).type.value, m.node(b).type.value)
@@ -195,7 +205,10 @@ class InFlight:
             self._degraded = {"max_tas_factor": min(1.0, est.max_tas_factor),
                               "fuel_flow_factor": max(1.0, est.fuel_flow_factor),
                               "extra_flow_kg_s": max(0.0, est.leak_est_kg_s)}
-            self._deferred.append(("failure", alarm.kind))
+            if alarm.kind == "engine_stop":  # no powered plan exists: the net's fallback
+                self._deferred.append(("abort", alarm.kind))
+            elif not any(a.kind == "engine_stop" for a in self.alarms[:-1]):
+                self._deferred.append(("failure", alarm.kind))
 
     # ----- events --------------------------------------------------------------------------
     def _trigger_events(self, t: float, s: GuidanceInput, e: float, n: float) -> None:
@@ -256,6 +269,8 @@ class InFlight:
     def _request(self, t: float, reason: str, source: str, s: GuidanceInput,
                  sp: Setpoints) -> None:
         mode = self.supervisor.replanning_request(t, reason)
+        if mode == "abort":
+            self._net_follows = False
         latency = self._latency_s(mode)
         est = self.estimate
         fuel_now = est.fuel_est_kg if est is not None else self.ac.fuel_kg
@@ -279,13 +294,15 @@ class InFlight:
         self._mission = mission
         budget = self.sc.close_budget_nodes if mode == "fast" else self.sc.budget_nodes
         wall0 = time.perf_counter()
-        result = (plan_to_nearest_landing(mission, state, self._perf(), self.sc.algorithm,
-                                          budget) if mode == "abort"
-                  else replan(mission, state, self._perf(), self.sc.algorithm, budget))
+        if mode == "abort":
+            mission, result = plan_to_nearest_landing(mission, state, self._perf(),
+                                                      self.sc.algorithm, budget)
+        else:
+            result = replan(mission, state, self._perf(), self.sc.algorithm, budget)
         fell_back = False
         if result.plan is None and mode != "abort":
-            result = plan_to_nearest_landing(mission, state, self._perf(), self.sc.algorithm,
-                                             self.sc.budget_nodes)
+            mission, result = plan_to_nearest_landing(mission, state, self._perf(),
+                                                      self.sc.algorithm, self.sc.budget_nodes)
             fell_back = True
         wall = time.perf_counter() - wall0
         record = {
@@ -303,19 +320,22 @@ class InFlight:
             "new_path": list(result.plan.labels) if result.plan else [],
             "g": result.plan.g if result.plan else None,
         }
-        new_active = None
-        if result.plan is not None:
-            ev = evaluate(mission, self._perf(), state, result.plan)
-            try:
-                fp, leg_of = flight_plan_of(self.frame, mission, result.plan, ev,
-                                            mission_start_sim_s=self.t0_sim)
-            except FlightPlanError as exc:  # the planner gave a plan guidance rejects
-                record["status"] = f"unflyable: {exc}"
-            else:
-                new_active = ActivePlan(len(self.plans), reason, mission, state, result.plan,
-                                        ev, fp, self.t0_sim + t + latency, self._perf(),
-                                        leg_of)
-                record["verified"] = not ev.violations
+        plan = result.plan
+        if plan is None:  # not even a landing is admissible: head for the nearest LW anyway
+            plan = _direct_to_nearest_landing(mission, state, max(s.tas_mps, 1.0))
+            record["unsafe"] = True
+            record["new_path"] = list(plan.labels)
+        ev = evaluate(mission, self._perf(), state, plan)
+        try:
+            fp, leg_of = flight_plan_of(self.frame, mission, plan, ev,
+                                        mission_start_sim_s=self.t0_sim)
+        except FlightPlanError as exc:  # the planner gave a plan guidance rejects
+            record["status"] = f"unflyable: {exc}"
+            new_active = None
+        else:
+            new_active = ActivePlan(len(self.plans), reason, mission, state, plan, ev, fp,
+                                    self.t0_sim + t + latency, self._perf(), leg_of)
+            record["verified"] = not ev.violations
         if self._pending is not None:  # the latest request wins
             self._pending.record["superseded"] = True
             self.replans.append(self._pending.record)
@@ -329,11 +349,17 @@ class InFlight:
         pend.record["take_over_time_s"] = t
         self.replans.append(pend.record)
         found = pend.active is not None
+        unsafe = bool(pend.record.get("unsafe"))
         if pend.record["mode"] != "abort":
             self.supervisor.replan_done(t, found and not pend.record["fallback"])
-        if not found:
+        self._net_follows = False if pend.record["fallback"] or unsafe else self._net_follows
+        if unsafe:
             self.fallback_unsafe = True
             self._note(t, "no_safe_plan", "no admissible plan, not even to a landing waypoint: "
+                       f"straight to {pend.record['new_path'][-1]}", LogLevel.ERROR)
+        if not found:
+            self.fallback_unsafe = True
+            self._note(t, "no_safe_plan", f"no flyable plan ({pend.record['status']}): "
                        "flying on", LogLevel.ERROR)
             return Guidance(self.active.fp, envelope=self.table)
         s = self.loop.read()
@@ -358,10 +384,18 @@ class InFlight:
             "algorithm": self.sc.algorithm, "status": rec.get("status", "initial"),
             "path": list(act.plan.node_ids), "durations_s": list(act.plan.durations_s),
             "speeds_mps": list(act.ev.leg_tas_mps), "fuel_kg": list(act.ev.leg_fuel_kg),
-            "g": act.plan.g,
+            "g": next((g for g in (act.plan.g, act.ev.g) if math.isfinite(g)), 0.0),
             "statistics": {"nodes_developed": rec.get("nodes_developed", 0),
                            "first_admissible_g": _finite(rec.get("first_admissible_g")),
                            "best_g": _finite(rec.get("best_g"))}})
         self.log.write(Topic.MAP_PLAN, t, geojson_message(path_features(
             [(w.name, w.lat_deg, w.lon_deg) for w in act.fp.waypoints])))
 
+
+def _direct_to_nearest_landing(mission: Mission, state: PlanState, tas_mps: float) -> Plan:
+    """The last resort when nothing is admissible: straight to the closest LW at `tas_mps`."""
+    here = np.asarray(mission.node(state.node_id).pos_m[:2])
+    lws = [n for n in mission.nodes if n.type is NodeType.LW]
+    lw = min(lws, key=lambda n: float(np.hypot(*(np.asarray(n.pos_m[:2]) - here))))
+    dist = float(np.hypot(*(np.asarray(lw.pos_m[:2]) - here)))
+    return Plan((state.node_id, lw.id), (False,), (dist / tas_mps,), math.nan, 0.0)

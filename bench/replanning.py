@@ -86,15 +86,17 @@ def start_state(mission: Mission, perf: PerformanceModel, plan_state: PlanState,
 
 
 def plan_to_nearest_landing(mission: Mission, state: PlanState, perf: PerformanceModel,
-                            algorithm: str, budget_nodes: int) -> SearchResult:
-    """Fallback: from the start node straight to a landing waypoint (any LW), best such plan."""
+                            algorithm: str, budget_nodes: int) -> tuple[Mission, SearchResult]:
+    """Fallback: from the start node straight to a landing waypoint (any LW), best such plan;
+    with the mission in which the start node leads to the landing waypoints only."""
     iw = mission.subsets[mission.subset_of[mission.index[state.node_id]]]
     lw_subsets = tuple(s.id for s in mission.subsets
                        if any(mission.node(n).type is NodeType.LW for n in s.node_ids))
     subsets = tuple(dataclasses.replace(s, successors=lw_subsets) if s.id == iw.id else s
                     for s in mission.subsets)
     direct = dataclasses.replace(mission, subsets=subsets)
-    return search(direct, state, perf, algorithm, budget_nodes=budget_nodes, bound0=math.inf)
+    return direct, search(direct, state, perf, algorithm, budget_nodes=budget_nodes,
+                          bound0=math.inf)
 
 
 def replan(mission: Mission, state: PlanState, perf: PerformanceModel, algorithm: str,
