@@ -1,0 +1,141 @@
+"""Time profiles, planned against flown: altitude, speeds against their set-point, and fuel
+remaining against the plan's prediction and the reserve.
+
+Planned curves follow the planner's model: a leg is a straight 3-D segment flown in its
+planned duration, so altitude and fuel vary linearly in time along it (fuel per leg from the
+plan's `fuel_kg`). A replan's curve starts at its own time, from the flown value then.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from bench.report.figures import COMMAND, FLOWN, at, new_figure, no_data, plan_style
+from bench.report.load import PlanRecord, RunData, Waypoint
+
+MIN = 60.0  # s per minute: the figures' time axis is in minutes
+
+
+def planned_altitude(plan: PlanRecord, waypoints: dict[str, Waypoint], run: RunData
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """(time_s, alt_m) over the plan's nodes; a node of unknown altitude is NaN, except the
+    first, which is where the aircraft was when the plan was made."""
+    alt = np.array([waypoints[n].alt_m if n in waypoints else math.nan for n in plan.path])
+    if alt.size and not math.isfinite(alt[0]):
+        alt[0] = at(plan.time_s, run.flown.time_s, run.flown.alt_m)
+    return plan.node_times_s, alt
+
+
+def planned_fuel(plan: PlanRecord, run: RunData) -> tuple[np.ndarray, np.ndarray] | None:
+    """(time_s, fuel_remaining_kg) predicted by the plan, from the fuel flown at its start;
+    None when the plan carries no per-leg fuel."""
+    if len(plan.fuel_kg) != len(plan.durations_s) or not plan.fuel_kg:
+        return None
+    start = at(plan.time_s, run.flown.time_s, run.flown.fuel_kg)
+    return plan.node_times_s, start - np.concatenate([[0.0], np.cumsum(plan.fuel_kg)])
+
+
+def _planned_steps(plan: PlanRecord) -> tuple[np.ndarray, np.ndarray]:
+    """Planned true airspeed per leg as a step curve (time_s, tas_mps)."""
+    t = plan.node_times_s
+    v = np.asarray(plan.speeds_mps, dtype=float)
+    return np.repeat(t, 2)[1:-1], np.repeat(v, 2)
+
+
+def altitude_figure(run: RunData) -> Figure:
+    """Altitude planned (every plan, the latest emphasised), commanded and flown, vs time."""
+    fig = new_figure()
+    ax = fig.add_subplot()
+    for plan in run.plans:
+        t, alt = planned_altitude(plan, run.waypoints, run)
+        ax.plot(t / MIN, alt, marker="o", ms=3, **plan_style(plan, run.plans[-1]))
+        for name, ti, ai in zip(plan.path, t, alt, strict=True):
+            if plan is run.plans[-1] and math.isfinite(ai):
+                ax.annotate(name, (ti / MIN, ai), textcoords="offset points", xytext=(2, 5),
+                            fontsize=7, color="0.3")
+    if run.commanded.time_s.size:
+        ax.plot(run.commanded.time_s / MIN, run.commanded.alt_m, color=COMMAND, lw=0.8,
+                ls=":", label="altitude set-point")
+    if run.flown.time_s.size:
+        ax.plot(run.flown.time_s / MIN, run.flown.alt_m, color=FLOWN, lw=1.2, label="flown",
+                zorder=4)
+    elif not run.plans:
+        no_data(ax, "plan or state")
+    ax.set_xlabel("time since start, min")
+    ax.set_ylabel("altitude (MSL), m")
+    ax.set_title(f"{run.scenario}: altitude, planned vs flown")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def speed_figure(run: RunData) -> Figure:
+    """True airspeed and ground speed flown against the TAS set-point and the planned speeds."""
+    fig = new_figure()
+    ax = fig.add_subplot()
+    for plan in run.plans:
+        t, v = _planned_steps(plan)
+        style = plan_style(plan, run.plans[-1])
+        ax.plot(t / MIN, v, **{**style, "lw": style["lw"] * 0.7,
+                               "label": "planned TAS, " + style["label"]})
+    if run.commanded.time_s.size:
+        ax.plot(run.commanded.time_s / MIN, run.commanded.tas_mps, color=COMMAND, lw=1.0,
+                ls=":", label="TAS set-point")
+    if run.flown.time_s.size:
+        ax.plot(run.flown.time_s / MIN, run.flown.tas_mps, color=FLOWN, lw=1.0, zorder=4,
+                label="TAS flown")
+        ax.plot(run.flown.time_s / MIN, run.flown.gs_mps, color="tab:purple", lw=0.8,
+                alpha=0.8, label="ground speed flown")
+    else:
+        no_data(ax, "state")
+    ax.set_xlabel("time since start, min")
+    ax.set_ylabel("speed, m/s")
+    ax.set_title(f"{run.scenario}: airspeed and ground speed vs set-point")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def fuel_figure(run: RunData) -> Figure:
+    """Fuel remaining flown against every plan's prediction, with the reserve line; below,
+    flown minus planned (the curves overlap at the scale of the reserve)."""
+    fig = new_figure(9.0, 6.5)
+    ax, dx = fig.subplots(2, 1, sharex=True, height_ratios=(2, 1))
+    flown = run.flown
+    for plan in run.plans:
+        curve = planned_fuel(plan, run)
+        if curve is None:
+            continue
+        style = plan_style(plan, run.plans[-1])
+        ax.plot(curve[0] / MIN, curve[1], marker="o", ms=3, **style)
+        inside = (flown.time_s >= curve[0][0]) & (flown.time_s <= curve[0][-1])
+        if inside.any():
+            t = flown.time_s[inside]
+            dx.plot(t / MIN, flown.fuel_kg[inside] - np.interp(t, *curve),
+                    **{**style, "marker": None})
+    if flown.time_s.size:
+        ax.plot(flown.time_s / MIN, flown.fuel_kg, color=FLOWN, lw=1.2, label="flown", zorder=4)
+    else:
+        no_data(ax, "state")
+    if run.awareness is not None and run.awareness.time_s.size:
+        aw = run.awareness
+        ax.plot(aw.time_s / MIN, aw.fuel_est_kg, color="tab:orange", lw=0.8,
+                label="awareness estimate")
+        ax.fill_between(aw.time_s / MIN, aw.fuel_est_kg - 2 * aw.fuel_std_kg,
+                        aw.fuel_est_kg + 2 * aw.fuel_std_kg, color="tab:orange", alpha=0.2,
+                        lw=0, label="estimate ± 2σ")
+    if run.reserve_kg is not None:
+        ax.axhline(run.reserve_kg, color="k", lw=1.0, ls="-.",
+                   label=f"reserve {run.reserve_kg:g} kg")
+    dx.axhline(0.0, color="k", lw=0.6)
+    dx.set_xlabel("time since start, min")
+    dx.set_ylabel("flown − planned, kg")
+    ax.set_ylabel("fuel remaining, kg")
+    ax.set_title(f"{run.scenario}: fuel remaining, planned vs flown")
+    for a in (ax, dx):
+        a.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return fig
