@@ -4,6 +4,7 @@ its own process; a crashed worker is that run's failure, not the batch's."""
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from concurrent.futures import Executor, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -49,12 +50,18 @@ def scenario_paths(paths: list[Path]) -> list[Path]:
 
 
 def run_batch(paths: list[Path], *, jobs: int, seed: int = 0, out_dir: Path = Path("logs"),
-              executor: Executor | None = None, progress=None) -> list[BatchRow]:
-    """Run every scenario; rows in the order of `paths`."""
+              executor: Executor | None = None, progress=None,
+              worker: Callable[[str, int, str], BatchRow] = _run_one) -> list[BatchRow]:
+    """Run every scenario; rows in the order of `paths`.
+
+    `executor` is any `concurrent.futures.Executor` (default: a ProcessPoolExecutor of `jobs`
+    processes, shut down at the end; a given one is left open), e.g. a Dask client's
+    `get_executor()`. `worker(path, seed, out_dir)` runs one scenario (tests pass fakes).
+    """
     own = executor is None
     pool = executor or ProcessPoolExecutor(max_workers=jobs)
     try:
-        futures = [pool.submit(_run_one, str(p), seed, str(out_dir)) for p in paths]
+        futures = [pool.submit(worker, str(p), seed, str(out_dir)) for p in paths]
         rows = []
         for p, fut in zip(paths, futures, strict=True):
             try:
@@ -71,6 +78,12 @@ def run_batch(paths: list[Path], *, jobs: int, seed: int = 0, out_dir: Path = Pa
     finally:
         if own:
             pool.shutdown()
+
+
+def row_dicts(rows: list[BatchRow]) -> list[dict]:
+    """The `--json` objects: each run's `bench run --json` object with path, exit_code, error."""
+    return [{"path": r.path, "exit_code": r.exit_code, "error": r.error, **r.result}
+            for r in rows]
 
 
 def worst_exit(rows: list[BatchRow]) -> int:

@@ -54,3 +54,9 @@ def at(t_s: float, time_s: np.ndarray, values: np.ndarray) -> float:
     if time_s.size == 0:
         return float("nan")
     return float(np.interp(t_s, time_s, values))
+
+
+def legend(ax) -> None:
+    """A legend when something labelled was drawn (matplotlib warns on an empty one)."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="best", fontsize=8)

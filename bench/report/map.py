@@ -8,7 +8,7 @@ import pymap3d
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
-from bench.report.figures import FLOWN, LATEST_PLAN, OLD_PLAN, at, new_figure, no_data
+from bench.report.figures import FLOWN, LATEST_PLAN, OLD_PLAN, at, legend, new_figure, no_data
 from bench.report.figures import plan_style as _style
 from bench.report.load import PlanRecord, RunData
 
@@ -91,5 +91,5 @@ def map_figure(run: RunData) -> Figure:
     ax.set_title(f"{run.scenario}: planned path vs flown track (▲ waypoints, filled: on the "
                  "latest plan)", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    legend(ax)
     return fig

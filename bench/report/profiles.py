@@ -13,7 +13,7 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
-from bench.report.figures import COMMAND, FLOWN, at, new_figure, no_data, plan_style
+from bench.report.figures import COMMAND, FLOWN, at, legend, new_figure, no_data, plan_style
 from bench.report.load import PlanRecord, RunData, Waypoint
 
 MIN = 60.0  # s per minute: the figures' time axis is in minutes
@@ -68,7 +68,7 @@ def altitude_figure(run: RunData) -> Figure:
     ax.set_ylabel("altitude (MSL), m")
     ax.set_title(f"{run.scenario}: altitude, planned vs flown")
     ax.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    legend(ax)
     return fig
 
 
@@ -95,7 +95,7 @@ def speed_figure(run: RunData) -> Figure:
     ax.set_ylabel("speed, m/s")
     ax.set_title(f"{run.scenario}: airspeed and ground speed vs set-point")
     ax.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    legend(ax)
     return fig
 
 
@@ -137,5 +137,5 @@ def fuel_figure(run: RunData) -> Figure:
     ax.set_title(f"{run.scenario}: fuel remaining, planned vs flown")
     for a in (ax, dx):
         a.grid(alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
+    legend(ax)
     return fig
