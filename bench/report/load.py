@@ -284,6 +284,39 @@ def from_source(src: _Source, path: Path, *, status: str, notes: list[str]) -> R
         awareness=awareness, reserve_kg=reserve, notes=tuple(notes))
 
 
+_TOPICS = (Topic.STATE, Topic.SETPOINTS, Topic.PLAN, Topic.AWARENESS, Topic.SUPERVISOR,
+           Topic.COMPARISON, Topic.CHECKS, Topic.MAP_PLAN, Topic.MAP_DANGER_ZONES, Topic.EVENTS)
+
+
+@dataclass(frozen=True)
+class _Decoded:
+    """Every topic the report reads, decoded up front (so a corrupt file fails in one place)."""
+
+    metadata: dict[str, dict[str, str]]
+    topics: dict[str, list[Any]]
+
+    def topic(self, topic: str) -> list[Any]:
+        return self.topics.get(topic, [])
+
+
+def _decode_all(path: Path) -> tuple[_Source, str, list[str]]:
+    notes: list[str] = []
+    if path.name.endswith(".partial"):
+        rec = recover_partial(path)
+        if not rec.messages:
+            raise ReportError(f"{path}: unfinished log with no readable message "
+                              f"({rec.stopped_because or 'empty'})")
+        if not rec.finished:
+            notes.append(f"unfinished log: {rec.chunks} complete chunks read, "
+                         f"{rec.bytes_lost} bytes lost ({rec.stopped_because})")
+        return rec, "completed" if rec.finished else "incomplete", notes
+    with read_run(path) as log:
+        by_topic: dict[str, list[Any]] = {t: [] for t in _TOPICS}
+        for m in log.messages(list(_TOPICS)):
+            by_topic[m.topic].append(m.data)
+        return _Decoded(log.metadata, by_topic), log.status, notes
+
+
 def load_run(path: str | Path) -> RunData:
     """Read a finished `NAME.mcap`, or what can be recovered of a killed writer's `.partial`.
 
@@ -292,22 +325,15 @@ def load_run(path: str | Path) -> RunData:
     path = Path(path)
     if not path.is_file():
         raise ReportError(f"{path}: no such log file")
-    notes: list[str] = []
     try:
-        if path.name.endswith(".partial"):
-            rec = recover_partial(path)
-            if not rec.messages:
-                raise ReportError(f"{path}: unfinished log with no readable message "
-                                  f"({rec.stopped_because or 'empty'})")
-            if not rec.finished:
-                notes.append(f"unfinished log: {rec.chunks} complete chunks read, "
-                             f"{rec.bytes_lost} bytes lost ({rec.stopped_because})")
-            status = "completed" if rec.finished else "incomplete"
-            return from_source(rec, path, status=status, notes=notes)
-        with read_run(path) as log:
-            return from_source(log, path, status=log.status, notes=notes)
-    except LogReadError as exc:
+        src, status, notes = _decode_all(path)
+    except (LogReadError, ReportError) as exc:
         raise ReportError(str(exc)) from None
+    except Exception as exc:  # corrupt bytes: the MCAP reader, zstd or JSON raise their own
+        reason = f"{type(exc).__name__}: {exc}".splitlines()[0]
+        raise ReportError(f"{path}: corrupt log ({reason})") from None
+    try:
+        return from_source(src, path, status=status, notes=notes)
     except (KeyError, TypeError, ValueError, IndexError) as exc:  # a message not as schemas say
         raise ReportError(f"{path}: malformed message in the log "
                           f"({type(exc).__name__}: {exc})") from None

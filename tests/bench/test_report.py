@@ -279,3 +279,24 @@ def test_report_process_leaves_pyplot_alone_and_errors_without_traceback(log_pat
                           cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert done.stderr.strip() == f"bench report: error: {tmp_path / 'no.mcap'}: no such log file"
+
+
+def test_corrupted_bytes_give_a_report_error_naming_the_file_never_another_exception(
+        log_path, tmp_path):
+    from bench.report import ReportError
+
+    data = log_path.read_bytes()
+    rng = np.random.default_rng(5)
+    refused = 0
+    for k in range(20):
+        bad = bytearray(data)
+        at = int(rng.integers(16, len(data) - 64))
+        bad[at:at + 48] = rng.integers(0, 256, 48, dtype=np.uint8).tobytes()
+        path = tmp_path / f"bad{k}.mcap"
+        path.write_bytes(bytes(bad))
+        try:
+            load_run(path)
+        except ReportError as exc:
+            refused += 1
+            assert str(exc).startswith(f"{path}: ") and "\n" not in str(exc)
+    assert refused >= 10  # 12 of these 20 (seed 5): the rest hit bytes the reader skips
