@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from bench.report.load import PlanRecord
+from bench.report.load import PlanRecord, RunData
 
 FLOWN = "tab:red"
 LATEST_PLAN = "tab:blue"
@@ -60,3 +60,11 @@ def legend(ax) -> None:
     """A legend when something labelled was drawn (matplotlib warns on an empty one)."""
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="best", fontsize=8)
+
+
+def time_unit(run: RunData) -> tuple[float, str]:
+    """Seconds per unit of the time axes and the unit's name: min up to 4 h of run, else h."""
+    ends = [float(run.flown.time_s[-1])] if run.flown.time_s.size else []
+    ends += [float(p.node_times_s[-1]) for p in run.plans]
+    ends += [e.time_s for e in run.events]
+    return (3600.0, "h") if max(ends, default=0.0) > 4 * 3600.0 else (60.0, "min")

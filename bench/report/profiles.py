@@ -13,10 +13,17 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
-from bench.report.figures import COMMAND, FLOWN, at, legend, new_figure, no_data, plan_style
+from bench.report.figures import (
+    COMMAND,
+    FLOWN,
+    at,
+    legend,
+    new_figure,
+    no_data,
+    plan_style,
+    time_unit,
+)
 from bench.report.load import PlanRecord, RunData, Waypoint
-
-MIN = 60.0  # s per minute: the figures' time axis is in minutes
 
 
 def planned_altitude(plan: PlanRecord, waypoints: dict[str, Waypoint], run: RunData
@@ -47,24 +54,25 @@ def _planned_steps(plan: PlanRecord) -> tuple[np.ndarray, np.ndarray]:
 
 def altitude_figure(run: RunData) -> Figure:
     """Altitude planned (every plan, the latest emphasised), commanded and flown, vs time."""
+    u, unit = time_unit(run)
     fig = new_figure()
     ax = fig.add_subplot()
     for plan in run.plans:
         t, alt = planned_altitude(plan, run.waypoints, run)
-        ax.plot(t / MIN, alt, marker="o", ms=3, **plan_style(plan, run.plans[-1]))
+        ax.plot(t / u, alt, marker="o", ms=3, **plan_style(plan, run.plans[-1]))
         for name, ti, ai in zip(plan.path, t, alt, strict=True):
             if plan is run.plans[-1] and math.isfinite(ai):
-                ax.annotate(name, (ti / MIN, ai), textcoords="offset points", xytext=(2, 5),
+                ax.annotate(name, (ti / u, ai), textcoords="offset points", xytext=(2, 5),
                             fontsize=7, color="0.3")
     if run.commanded.time_s.size:
-        ax.plot(run.commanded.time_s / MIN, run.commanded.alt_m, color=COMMAND, lw=0.8,
+        ax.plot(run.commanded.time_s / u, run.commanded.alt_m, color=COMMAND, lw=0.8,
                 ls=":", label="altitude set-point")
     if run.flown.time_s.size:
-        ax.plot(run.flown.time_s / MIN, run.flown.alt_m, color=FLOWN, lw=1.2, label="flown",
+        ax.plot(run.flown.time_s / u, run.flown.alt_m, color=FLOWN, lw=1.2, label="flown",
                 zorder=4)
     elif not run.plans:
         no_data(ax, "plan or state")
-    ax.set_xlabel("time since start, min")
+    ax.set_xlabel(f"time since start, {unit}")
     ax.set_ylabel("altitude (MSL), m")
     ax.set_title(f"{run.scenario}: altitude, planned vs flown")
     ax.grid(alpha=0.3)
@@ -74,24 +82,25 @@ def altitude_figure(run: RunData) -> Figure:
 
 def speed_figure(run: RunData) -> Figure:
     """True airspeed and ground speed flown against the TAS set-point and the planned speeds."""
+    u, unit = time_unit(run)
     fig = new_figure()
     ax = fig.add_subplot()
     for plan in run.plans:
         t, v = _planned_steps(plan)
         style = plan_style(plan, run.plans[-1])
-        ax.plot(t / MIN, v, **{**style, "lw": style["lw"] * 0.7,
+        ax.plot(t / u, v, **{**style, "lw": style["lw"] * 0.7,
                                "label": "planned TAS, " + style["label"]})
     if run.commanded.time_s.size:
-        ax.plot(run.commanded.time_s / MIN, run.commanded.tas_mps, color=COMMAND, lw=1.0,
+        ax.plot(run.commanded.time_s / u, run.commanded.tas_mps, color=COMMAND, lw=1.0,
                 ls=":", label="TAS set-point")
     if run.flown.time_s.size:
-        ax.plot(run.flown.time_s / MIN, run.flown.tas_mps, color=FLOWN, lw=1.0, zorder=4,
+        ax.plot(run.flown.time_s / u, run.flown.tas_mps, color=FLOWN, lw=1.0, zorder=4,
                 label="TAS flown")
-        ax.plot(run.flown.time_s / MIN, run.flown.gs_mps, color="tab:purple", lw=0.8,
+        ax.plot(run.flown.time_s / u, run.flown.gs_mps, color="tab:purple", lw=0.8,
                 alpha=0.8, label="ground speed flown")
     else:
         no_data(ax, "state")
-    ax.set_xlabel("time since start, min")
+    ax.set_xlabel(f"time since start, {unit}")
     ax.set_ylabel("speed, m/s")
     ax.set_title(f"{run.scenario}: airspeed and ground speed vs set-point")
     ax.grid(alpha=0.3)
@@ -102,6 +111,7 @@ def speed_figure(run: RunData) -> Figure:
 def fuel_figure(run: RunData) -> Figure:
     """Fuel remaining flown against every plan's prediction, with the reserve line; below,
     flown minus planned (the curves overlap at the scale of the reserve)."""
+    u, unit = time_unit(run)
     fig = new_figure(9.0, 6.5)
     ax, dx = fig.subplots(2, 1, sharex=True, height_ratios=(2, 1))
     flown = run.flown
@@ -110,28 +120,28 @@ def fuel_figure(run: RunData) -> Figure:
         if curve is None:
             continue
         style = plan_style(plan, run.plans[-1])
-        ax.plot(curve[0] / MIN, curve[1], marker="o", ms=3, **style)
+        ax.plot(curve[0] / u, curve[1], marker="o", ms=3, **style)
         inside = (flown.time_s >= curve[0][0]) & (flown.time_s <= curve[0][-1])
         if inside.any():
             t = flown.time_s[inside]
-            dx.plot(t / MIN, flown.fuel_kg[inside] - np.interp(t, *curve),
+            dx.plot(t / u, flown.fuel_kg[inside] - np.interp(t, *curve),
                     **{**style, "marker": None})
     if flown.time_s.size:
-        ax.plot(flown.time_s / MIN, flown.fuel_kg, color=FLOWN, lw=1.2, label="flown", zorder=4)
+        ax.plot(flown.time_s / u, flown.fuel_kg, color=FLOWN, lw=1.2, label="flown", zorder=4)
     else:
         no_data(ax, "state")
     if run.awareness is not None and run.awareness.time_s.size:
         aw = run.awareness
-        ax.plot(aw.time_s / MIN, aw.fuel_est_kg, color="tab:orange", lw=0.8,
+        ax.plot(aw.time_s / u, aw.fuel_est_kg, color="tab:orange", lw=0.8,
                 label="awareness estimate")
-        ax.fill_between(aw.time_s / MIN, aw.fuel_est_kg - 2 * aw.fuel_std_kg,
+        ax.fill_between(aw.time_s / u, aw.fuel_est_kg - 2 * aw.fuel_std_kg,
                         aw.fuel_est_kg + 2 * aw.fuel_std_kg, color="tab:orange", alpha=0.2,
                         lw=0, label="estimate ± 2σ")
     if run.reserve_kg is not None:
         ax.axhline(run.reserve_kg, color="k", lw=1.0, ls="-.",
                    label=f"reserve {run.reserve_kg:g} kg")
     dx.axhline(0.0, color="k", lw=0.6)
-    dx.set_xlabel("time since start, min")
+    dx.set_xlabel(f"time since start, {unit}")
     dx.set_ylabel("flown − planned, kg")
     ax.set_ylabel("fuel remaining, kg")
     ax.set_title(f"{run.scenario}: fuel remaining, planned vs flown")

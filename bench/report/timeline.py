@@ -5,9 +5,8 @@ from __future__ import annotations
 
 from matplotlib.figure import Figure
 
-from bench.report.figures import new_figure
+from bench.report.figures import new_figure, time_unit
 from bench.report.load import RunData
-from bench.report.profiles import MIN
 
 WARNING = 3  # foxglove.LogLevel.WARNING: this level and above are alarms
 
@@ -42,6 +41,7 @@ def phase_spans(run: RunData, end_s: float) -> list[tuple[float, float, str]]:
 
 def timeline_figure(run: RunData) -> Figure:
     """One row per kind of event against simulated time; labels beside the markers."""
+    u, unit = time_unit(run)
     rows = event_rows(run)
     end_s = max([float(run.flown.time_s[-1]) if run.flown.time_s.size else 0.0]
                 + [t for r in rows.values() for t, _ in r]
@@ -54,22 +54,22 @@ def timeline_figure(run: RunData) -> Figure:
     for y, name in enumerate(names):
         if name == "supervisor phase":
             for k, (t0, t1, phase) in enumerate(phase_spans(run, end_s)):
-                ax.broken_barh([(t0 / MIN, max(t1 - t0, 1e-9) / MIN)], (y - 0.3, 0.6),
+                ax.broken_barh([(t0 / u, max(t1 - t0, 1e-9) / u)], (y - 0.3, 0.6),
                                facecolors=f"C{k % 10}", alpha=0.45)
-                ax.text(t0 / MIN, y + 0.35, phase, fontsize=7, rotation=20, va="bottom")
+                ax.text(t0 / u, y + 0.35, phase, fontsize=7, rotation=20, va="bottom")
             continue
         for k, (t, label) in enumerate(rows[name]):
-            ax.plot(t / MIN, y, marker="|" if name == "waypoints" else "o", ms=12 if
+            ax.plot(t / u, y, marker="|" if name == "waypoints" else "o", ms=12 if
                     name == "waypoints" else 6, color=colours[name], ls="none")
-            ax.annotate(label[:40], (t / MIN, y), textcoords="offset points",
-                        xytext=(3, 6 + 7 * (k % 2)), fontsize=7, rotation=20)
+            ax.annotate(label[:40], (t / u, y), textcoords="offset points",
+                        xytext=(3, 6 + 10 * (k % 3)), fontsize=7, rotation=20)
     if run.flown.time_s.size:
-        ax.axvline(run.flown.time_s[-1] / MIN, color="k", lw=0.6, ls=":")
+        ax.axvline(run.flown.time_s[-1] / u, color="k", lw=0.6, ls=":")
     ax.set_yticks(range(len(names)), [f"{n} ({len(rows.get(n, run.phases))})"
                                       for n in names])
     ax.set_ylim(-0.6, len(names) - 0.1)
-    ax.set_xlim(-0.02 * end_s / MIN, 1.08 * max(end_s, 1.0) / MIN)
-    ax.set_xlabel("time since start, min (dotted: last logged state)")
+    ax.set_xlim(-0.02 * end_s / u, 1.08 * max(end_s, 1.0) / u)
+    ax.set_xlabel(f"time since start, {unit} (dotted: last logged state)")
     ax.set_title(f"{run.scenario}: events")
     ax.grid(axis="x", alpha=0.3)
     return fig
