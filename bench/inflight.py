@@ -15,7 +15,15 @@ from aircraft.sim import Aircraft
 from bench.awareness import Alarm, Awareness, Estimate, Truth
 from bench.events import Event
 from bench.flight_loop import FlightLoop
-from bench.mcaplog import LogLevel, RunLogWriter, Topic, geojson_message, log_message, path_features
+from bench.mcaplog import (
+    LogLevel,
+    RunLogWriter,
+    Topic,
+    danger_zone_features,
+    geojson_message,
+    log_message,
+    path_features,
+)
 from bench.replanning import (
     Measured,
     apply_event,
@@ -229,7 +237,7 @@ class InFlight:
 
     def _fire(self, t: float, event: Event, s: GuidanceInput, e: float, n: float) -> None:
         self._note(t, event.type, f"event {event.id} ({event.type}, {event.trigger.describe()})",
-                   LogLevel.WARNING, event=event.as_dict())
+                   LogLevel.INFO, event=event.as_dict())
         if event.is_failure:
             self.failures.append((event, t))
             if event.type == "fuel_leak":
@@ -244,6 +252,11 @@ class InFlight:
             wn = -event.wind_mps * math.cos(math.radians(event.wind_from_deg))
             self.ac.set_wind_ned(wn, we)
         self._mission = apply_event(self._mission, event, self.frame)
+        if event.type == "threat":  # the map shows every zone known so far
+            zones = [(z.id, *self.frame.to_geodetic(z.centre_m[0], z.centre_m[1], 0.0)[:2],
+                      z.radius_m) for z in self._mission.zones]
+            self.log.write(Topic.MAP_DANGER_ZONES, t, geojson_message(danger_zone_features(
+                [(zid, float(lat), float(lon), r) for zid, lat, lon, r in zones])))
         reason = {"threat": "threat_far", "objective": "objective", "wind": "weather",
                   "time_window": "time_window", "abort": "abort"}[event.type]
         if event.type == "threat":
@@ -341,7 +354,7 @@ class InFlight:
             self.replans.append(self._pending.record)
         self._pending = _Pending(self.t0_sim + t + latency, new_active, record)
         self._note(t, "replan_request", f"replan ({reason}, {mode}) from {iw}: "
-                   f"{record['status']} {' '.join(record['new_path'])}", LogLevel.WARNING)
+                   f"{record['status']} {' '.join(record['new_path'])}", LogLevel.INFO)
 
     def _take_over(self) -> Guidance:
         pend, self._pending = self._pending, None

@@ -235,6 +235,8 @@ def _events(src: _Source) -> list[Event]:
     events = [Event(m["timestamp"]["sec"] + 1e-9 * m["timestamp"]["nsec"], int(m["level"]),
                     str(m.get("name", "")), str(m.get("message", "")))
               for m in src.topic(Topic.EVENTS)]
+    if any(e.source == "alarm" for e in events):
+        return sorted(events, key=lambda e: e.time_s)  # the bench logged its alarms itself
     active: set[str] = set()
     for a in src.topic(Topic.AWARENESS):  # an alarm's onset is an event of its own
         now = set(a.get("alarms", []))
