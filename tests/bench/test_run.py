@@ -81,10 +81,15 @@ def test_violated_check_exits_1_and_names_it(tmp_path):
     assert "FAIL" in line and "limit 0.01" in line
 
 
-def test_plan_with_bypass_arcs_is_refused_cleanly(tmp_path):
-    # guidance flies straight legs only: a bypass plan (method B) is a clear exit 3 for now
+def test_a_bypass_plan_is_flown_round_its_zones(tmp_path):
+    # method B on the nominal mission bypasses DG1 and DG2: flown as detours, no exposure at all
     nominal = SMOKE.parent / "nominal.toml"
-    proc = bench_run(str(nominal), "--algorithm", "FBH3E2R2", "--out", str(tmp_path))
-    assert proc.returncode == 3
-    assert "bypass" in proc.stderr and "Traceback" not in proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1
+    proc = bench_run(str(nominal), "--algorithm", "FBH3E2R2", "--out", str(tmp_path), "--json")
+    result = json.loads(proc.stdout)
+    assert any(label.endswith("'") for label in result["path"])
+    checks = {c["name"]: c for c in result["checks"]}
+    for name in ("landing_reached", "fuel_reserve", "time_windows", "danger_exposure"):
+        assert checks[name]["passed"], checks[name]
+    assert checks["danger_exposure"]["value"] == 0.0
+    # one comparison row per planned leg, the detour's pieces summed into it
+    assert [leg["to"] for leg in result["legs"]] == result["path"][1:]
