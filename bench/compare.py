@@ -132,3 +132,67 @@ def mission_planned(segs: Sequence[Segment]) -> tuple[float, float, float]:
         exposure += planned_exposure_at(p, end) - planned_exposure_at(p, seg.start_s)
     last = segs[-1].plan
     return fuel, float(last.ev.arrival_s[-1]), exposure
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """Profits and survival of the flight as flown, against the plans' (money, probability)."""
+
+    profit_planned: float  # banked by the plans' bookkeeping + what the last plan transmits
+    profit_achieved: float  # transmitted along the flown track (observations inside windows)
+    expected_profit_achieved: float  # Σ profit × survival at transmission, flown
+    survival_planned: float
+    survival_flown: float
+
+
+def outcome(plans: Sequence[ActivePlan], arrivals: Sequence[tuple[int, int, float]],
+            t0_sim: float, exposure_at, survival_planned: float, *,
+            window_tol_s: float) -> Outcome:
+    """Replay the flown arrivals through the observation and transmission rules of the
+    criterion (an observation is the leg ENO → EXO of one area, both arrivals inside their
+    windows; data go down at a TW or an EXO in ground-station range). `exposure_at(t_s)` is the
+    flown exposure by mission time t_s."""
+    visits = []  # (mission time, plan, node index in that plan's path)
+    for p in plans[1:]:
+        visits.append((p.start_sim_s - t0_sim, p, 0))  # the start node of a replan (IW)
+    for k, wp, t in arrivals:
+        node = plans[k].node_of_waypoint(wp)
+        if node is not None:
+            visits.append((t - t0_sim, plans[k], node))
+    visits.sort(key=lambda v: v[0])
+    pending: dict[str, float] = {}
+    done: set[str] = set()
+    achieved = expected = 0.0
+    prev = None  # (plan, node id, arrival time)
+    for t, p, node in visits:
+        m = p.mission
+        nid = p.plan.node_ids[node]
+        j = m.index[nid]
+        lo, hi = m.windows_s[j]
+        in_window = lo - window_tol_s <= t <= hi + window_tol_s
+        for ob in m.objectives:
+            if ob.id in done or ob.id in pending:
+                continue
+            exit_ok = m.subsets[m.subset_of[j]].id == ob.exit_subset and in_window
+            if not exit_ok or prev is None:
+                continue
+            pp, pid, pt = prev
+            pm = pp.mission
+            i = pm.index[pid]
+            from_entry = (pm.subsets[pm.subset_of[i]].id == ob.entry_subset
+                          and pm.windows_s[i][0] - window_tol_s <= pt
+                          <= pm.windows_s[i][1] + window_tol_s)
+            split = pid.startswith("IW") and pp.state.observing == ob.id
+            if from_entry or split:
+                pending[ob.id] = ob.profit
+        prev = (p, nid, t)
+        if m.transmits(j):
+            survival = math.exp(-exposure_at(t))
+            for oid, profit in pending.items():
+                achieved += profit
+                expected += profit * survival
+                done.add(oid)
+            pending.clear()
+    last = plans[-1]
+    return Outcome(last.state.banked_profit + last.ev.profit, achieved, expected,
+                   survival_planned, math.exp(-exposure_at(math.inf)))

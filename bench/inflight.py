@@ -106,6 +106,7 @@ class InFlight:
     alarms: list[Alarm] = field(default_factory=list)
     failures: list[tuple[Event, float]] = field(default_factory=list)  # (event, onset mission s)
     exposure: float = 0.0  # flown Σ λ·dt inside zones
+    exposure_trace: list[tuple[float, float]] = field(default_factory=list)  # (mission s, Σλdt)
     estimate: Estimate | None = None
     fallback_unsafe: bool = False
     ended: str = ""  # why the flight ended before its plan did (e.g. below the floor)
@@ -165,6 +166,7 @@ class InFlight:
         self._arrivals(t, s.time_s)
         if t - self._last_aware_s >= 1.0 - 1e-9:
             self._last_aware_s = t
+            self.exposure_trace.append((t, self.exposure))
             self._aware(t)
         self._trigger_events(t, s, e, n)
         if self._deferred:
@@ -174,6 +176,13 @@ class InFlight:
                 self._deferred.clear()
                 self._request(t, reason, source, s, sp)
         return self._pending is not None and s.time_s >= self._pending.ready_sim_s
+
+    def exposure_at(self, t_s: float) -> float:
+        """Flown exposure by mission time t_s (1 Hz trace; the total beyond its end)."""
+        if not self.exposure_trace or t_s >= self.exposure_trace[-1][0]:
+            return self.exposure
+        ts, es = zip(*self.exposure_trace, strict=True)
+        return float(np.interp(t_s, ts, es))
 
     def _arrivals(self, t: float, sim_s: float) -> None:
         """Arrivals (closest approach, detected a tick later): logged at their time; the

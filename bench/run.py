@@ -13,7 +13,7 @@ from aircraft.flight import start_trimmed
 from aircraft.performance import PerformanceTable
 from aircraft.sim import Aircraft
 from bench.awareness import Awareness
-from bench.compare import leg_rows, mission_planned, segments
+from bench.compare import leg_rows, mission_planned, outcome, segments
 from bench.flight_loop import FlightLoop
 from bench.inflight import ActivePlan, InFlight
 from bench.mcaplog import (
@@ -73,6 +73,11 @@ class RunResult:
     duration_planned_s: float = math.nan
     duration_flown_s: float = math.nan
     realtime_factor: float = math.nan
+    profit_planned: float = math.nan
+    profit_achieved: float = math.nan
+    expected_profit_achieved: float = math.nan
+    survival_planned: float = math.nan
+    survival_flown: float = math.nan
     path: list[str] = field(default_factory=list)
     events: list[dict] = field(default_factory=list)
     replans: list[dict] = field(default_factory=list)
@@ -90,6 +95,9 @@ class RunResult:
             "fuel_planned_kg": self.fuel_planned_kg, "fuel_flown_kg": self.fuel_flown_kg,
             "duration_planned_s": self.duration_planned_s,
             "duration_flown_s": self.duration_flown_s, "legs": self.legs,
+            "profit_planned": self.profit_planned, "profit_achieved": self.profit_achieved,
+            "expected_profit_achieved": self.expected_profit_achieved,
+            "survival_planned": self.survival_planned, "survival_flown": self.survival_flown,
             "events": self.events, "replans": self.replans,
             "realtime_factor": self.realtime_factor, "mcap": self.mcap,
         })
@@ -230,6 +238,14 @@ def _compare_and_check(sc, flight: InFlight, loop: FlightLoop, finished: bool, l
         lo, hi = p.mission.windows_s[p.mission.index[p.plan.node_ids[node]]]
         worst_window = max(worst_window, lo - (t - t0), (t - t0) - hi)
     expo_flown = flight.exposure
+    out = outcome(flight.plans, loop.arrivals, t0, flight.exposure_at,
+                  flight.plans[0].state.p_alive * math.exp(-expo_planned),
+                  window_tol_s=checks.window_tol_s)
+    result.profit_planned = out.profit_planned
+    result.profit_achieved = out.profit_achieved
+    result.expected_profit_achieved = out.expected_profit_achieved
+    result.survival_planned = out.survival_planned
+    result.survival_flown = out.survival_flown
     fuel_err = abs(result.fuel_flown_kg - fuel_planned) / fuel_planned * 100.0
     time_err = abs(result.duration_flown_s - end_planned) / end_planned * 100.0
     expo_limit = expo_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol

@@ -45,6 +45,16 @@ def test_json_has_the_documented_keys(smoke):
                 "alt_err_rms_m", "tas_err_rms_kt"} <= set(leg)
 
 
+def test_profit_and_survival_achieved_along_the_flown_track(smoke):
+    # smoke: one objective (30,000) observed ENO11 -> EXO11 and sent at EXO11 (in range); the
+    # plan skirts DG1, so survival flown matches the plan's to within the exposure tolerance
+    _, r, _ = smoke
+    assert r["profit_planned"] == r["profit_achieved"] == 30000.0
+    assert r["expected_profit_achieved"] == pytest.approx(30000.0 * r["survival_flown"], rel=1e-3)
+    assert r["survival_flown"] == pytest.approx(r["survival_planned"], abs=1e-4)
+    assert 0.99 < r["survival_flown"] < 1.0
+
+
 def test_planned_and_flown_fuel_and_time_agree(smoke):
     _, r, _ = smoke
     assert r["fuel_flown_kg"] == pytest.approx(r["fuel_planned_kg"], rel=0.03)
