@@ -135,6 +135,17 @@ class AnalyticPerformance:
         dp = (3.0 * a * v**2 - b / v**2) / self.prop_efficiency
         return self._bsfc_kg_per_j() * dp * dfloor
 
+    def fuel_flow_and_slope(
+        self, tas_mps: ArrayLike, alt_m: float, mass_kg: float, vs_mps: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Fuel flow (kg/s) and its tas-slope (kg/s per m/s) in one evaluation."""
+        v = np.asarray(tas_mps, dtype=float)
+        a, b, wvs = self._coeffs(alt_m, mass_kg, vs_mps)
+        shaft, dfloor = self._floored((a * v**3 + b / v + wvs) / self.prop_efficiency)
+        dp = (3.0 * a * v**2 - b / v**2) / self.prop_efficiency
+        k = self._bsfc_kg_per_j()
+        return k * shaft, k * dp * dfloor
+
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Nominal climb rate, reduced to a fraction of the excess-power rate when that is lower."""
         alt_m, tas_mps, mass_kg = float(alt_m), float(tas_mps), float(mass_kg)

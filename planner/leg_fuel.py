@@ -43,8 +43,12 @@ def leg_fuel_kg(
     """
     n = len(duration_s)
     v2 = np.concatenate([tas_mps, tas_mps])
-    ff = flows(perf, v2, alt2_m, mass2_kg, vs2_mps)
-    sl = flows(perf, v2, alt2_m, mass2_kg, vs2_mps, slope=True)
+    both = getattr(perf, "fuel_flow_and_slope", None)
+    if both is not None and getattr(perf, "broadcasts_arguments", False):
+        ff, sl = both(v2, alt2_m, mass2_kg, vs2_mps)
+    else:
+        ff = flows(perf, v2, alt2_m, mass2_kg, vs2_mps)
+        sl = flows(perf, v2, alt2_m, mass2_kg, vs2_mps, slope=True)
     level_s = duration_s - climb_s
     fuel = ff[:n] * climb_s + ff[n:] * level_s
     dfuel = (sl[:n] * climb_s + sl[n:] * level_s) * dtas_dt + ff[n:]

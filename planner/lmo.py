@@ -7,7 +7,6 @@ convex piecewise-linear value functions, then a forward clip of each stage's min
 
 from __future__ import annotations
 
-import bisect
 from dataclasses import dataclass
 
 import numpy as np
@@ -76,43 +75,56 @@ def feasible_near(poly: ChainPolytope, target_s: np.ndarray, *, snap_s: float = 
     return out
 
 
-def _interp(xs: list[float], ys: list[float], x: float) -> float:
-    k = bisect.bisect_left(xs, x)
-    if k <= 0:
-        return ys[0]
-    if k >= len(xs):
-        return ys[-1]
-    x0, x1 = xs[k - 1], xs[k]
-    if x1 <= x0:
-        return ys[k]
-    return ys[k - 1] + (ys[k] - ys[k - 1]) * (x - x0) / (x1 - x0)
-
-
 def linear_minimiser(poly: ChainPolytope, c: np.ndarray) -> np.ndarray:
     """Vertex argmin_T c·T over the chain polytope (exact)."""
+    box = np.where(c > 0, poly.lo_s, poly.hi_s)
     if poly.box_only:
-        return np.where(c > 0, poly.lo_s, poly.hi_s)
+        return box
+    cum = np.cumsum(box)  # the box's minimiser is exact when it meets every arrival window
+    if np.all(cum >= poly.arr_lo_s - 1e-9) and np.all(cum <= poly.arr_hi_s + 1e-9):
+        return box
     n = len(c)
-    d = np.append(c[:-1] - c[1:], c[-1])
-    big_l, big_u, lo, hi = poly.arr_lo_s, poly.arr_hi_s, poly.lo_s, poly.hi_s
-    xs = [float(big_l[-1]), float(big_u[-1])]
-    ys = [d[-1] * xs[0], d[-1] * xs[1]]
+    cl = c.tolist()
+    d = [cl[j] - cl[j + 1] for j in range(n - 1)] + [cl[-1]]
+    big_l, big_u = poly.arr_lo_s.tolist(), poly.arr_hi_s.tolist()
+    lo, hi = poly.lo_s.tolist(), poly.hi_s.tolist()
+    # V_j(s), convex piecewise linear on [x0, x0 + Σ lens]: segments of increasing slope, stored
+    # as base slopes plus a common offset (adding d_j·s to V shifts every slope by d_j)
+    x0, lens, base, off = big_l[-1], [big_u[-1] - big_l[-1]], [0.0], d[-1]
     argmins = [0.0] * n
     for j in range(n - 1, -1, -1):
-        m = ys.index(min(ys))
-        argmins[j] = xs[m]
+        pos, k = x0, 0
+        while k < len(base) and base[k] + off < 0.0:
+            pos += lens[k]
+            k += 1
+        argmins[j] = pos
         if j == 0:
             break
-        # window minimum of V_j over [s + lo_j, s + hi_j]: left branch shifted by hi, right by lo
-        wx = [x - hi[j] for x in xs[: m + 1]] + [x - lo[j] for x in xs[m:]]
-        wy = ys[: m + 1] + ys[m:]
-        a, b = float(big_l[j - 1]), float(big_u[j - 1])
-        ya, yb = _interp(wx, wy, a), _interp(wx, wy, b)
-        inner = [(x, y) for x, y in zip(wx, wy, strict=True) if a < x < b]
-        xs = [a] + [p[0] for p in inner] + [b]
-        ys = [ya] + [p[1] for p in inner] + [yb]
-        dj = float(d[j - 1])
-        ys = [y + dj * x for x, y in zip(xs, ys, strict=True)]
+        # window minimum over [s + lo_j, s + hi_j]: decreasing part shifted by hi, increasing
+        # part by lo, a flat piece of length hi − lo between them
+        if hi[j] > lo[j]:
+            base.insert(k, -off)
+            lens.insert(k, hi[j] - lo[j])
+        x0 -= hi[j]
+        a, b = big_l[j - 1], big_u[j - 1]  # restrict to the (tightened) domain of S_{j-1}
+        cut = a - x0
+        while cut > 0.0 and lens:
+            if lens[0] <= cut:
+                cut -= lens.pop(0)
+                base.pop(0)
+            else:
+                lens[0] -= cut
+                cut = 0.0
+        x0 = a
+        excess = sum(lens) - max(b - a, 0.0)
+        while excess > 0.0 and lens:
+            if lens[-1] <= excess:
+                excess -= lens.pop()
+                base.pop()
+            else:
+                lens[-1] -= excess
+                excess = 0.0
+        off += d[j - 1]
     s_prev, out = 0.0, np.empty(n)
     for j in range(n):
         a = max(big_l[j], s_prev + lo[j])

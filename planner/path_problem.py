@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.leg_fuel import ground_speed_mps, leg_fuel_kg, tas_from_duration
+from planner.leg_fuel import leg_fuel_kg, tas_from_duration
 from planner.mission import Mission
 from planner.performance import PerformanceModel
 from planner.plan import Leg, PlanState, Status
@@ -33,52 +33,68 @@ class PathData:
     ends_landed: bool
 
 
-def path_data(mission: Mission, state: PlanState, legs: tuple[Leg, ...]) -> PathData:
-    """Geometry, windows and transmission events of the path from state.node_id along legs."""
-    start = mission.index[state.node_id]
+def _arc_entry(mission: Mission, state: PlanState, i: int, j: int, bypass: bool) -> tuple:
+    """Duration-independent scalars of arc i→j: ground, along/cross wind, exposure, window."""
     arcs = mission.arcs
+    if not arcs.exists[i, j]:
+        raise ValueError(f"no arc {mission.nodes[i].id} -> {mission.nodes[j].id}")
+    if bypass:
+        ground, frac = float(arcs.bypass_ground_m[i, j]), arcs.bypass_zone_frac[i, j]
+    else:
+        ground, frac = float(arcs.ground_m[i, j]), arcs.zone_frac[i, j]
+    expo = sum(z.kill_rate_per_s * float(f) for z, f in zip(mission.zones, frac, strict=True))
+    u = arcs.course[i, j]
+    we, wn = mission.wind_mps
+    along, cross = float(we * u[0] + wn * u[1]), float(we * u[1] - wn * u[0])
+    lo, hi = (float(x) for x in mission.windows_s[j] - state.time_s)
+    ob = mission.objective_of_leg(i, j)
+    ob_id = mission.objectives[ob].id if ob >= 0 else None
+    exit_sub = mission.subsets[mission.subset_of[j]].id
+    is_exo = mission.nodes[j].type.value == "EXO"
+    return ground, along, cross, expo, lo, hi, ob_id, mission.transmits(j), exit_sub, is_exo
+
+
+def path_data(
+    mission: Mission, state: PlanState, legs: tuple[Leg, ...], *, cache: dict | None = None
+) -> PathData:
+    """Geometry, windows and transmission events of the path from state.node_id along legs.
+
+    cache: a dict kept for one (mission, state), e.g. by one search, holding per-arc scalars.
+    """
+    start = mission.index[state.node_id]
     nodes = (start, *tuple(lg.node for lg in legs))
     n = len(legs)
-    ground, along, cross = np.empty(n), np.empty(n), np.empty(n)
-    expo, lo, hi, tx = np.empty(n), np.empty(n), np.empty(n), np.zeros(n)
-    lam = np.array([z.kill_rate_per_s for z in mission.zones])
-    wind = np.asarray(mission.wind_mps, dtype=float)
     pending = set(state.pending)
     observed = set(state.pending) | set(state.done)
     profit = {ob.id: ob.profit for ob in mission.objectives}
+    rows = []
+    tx = [0.0] * n
     for k, lg in enumerate(legs):
         i, j = nodes[k], nodes[k + 1]
-        if not arcs.exists[i, j]:
-            raise ValueError(f"no arc {mission.nodes[i].id} -> {mission.nodes[j].id}")
-        if lg.bypass:
-            ground[k] = arcs.bypass_ground_m[i, j]
-            frac = arcs.bypass_zone_frac[i, j]
-        else:
-            ground[k] = arcs.ground_m[i, j]
-            frac = arcs.zone_frac[i, j]
-        expo[k] = float(lam @ frac) if len(lam) else 0.0
-        u = arcs.course[i, j]
-        along[k] = float(wind @ u)
-        cross[k] = float(wind[0] * u[1] - wind[1] * u[0])
-        lo[k], hi[k] = mission.windows_s[j] - state.time_s
-        ob = mission.objective_of_leg(i, j)
-        if k == 0 and state.observing is not None and mission.nodes[j].type.value == "EXO":
+        key = (i, j, lg.bypass)
+        e = cache.get(key) if cache is not None else None
+        if e is None:
+            e = _arc_entry(mission, state, i, j, lg.bypass)
+            if cache is not None:
+                cache[key] = e
+        rows.append(e[:6])
+        if k == 0 and state.observing is not None and e[9]:
             ob_id = state.observing
-            exit_ok = any(o.id == ob_id and o.exit_subset == mission.subsets[
-                mission.subset_of[j]].id for o in mission.objectives)
+            exit_ok = any(o.id == ob_id and o.exit_subset == e[8] for o in mission.objectives)
             if exit_ok and ob_id not in observed:
                 pending.add(ob_id)
                 observed.add(ob_id)
-        if ob >= 0 and mission.objectives[ob].id not in observed:
-            pending.add(mission.objectives[ob].id)
-            observed.add(mission.objectives[ob].id)
-        if mission.transmits(j) and pending:
+        if e[6] is not None and e[6] not in observed:
+            pending.add(e[6])
+            observed.add(e[6])
+        if e[7] and pending:
             tx[k] = sum(profit[o] for o in pending)
             pending.clear()
+    cols = np.array(rows, dtype=float).reshape(n, 6).T
     z = np.array([mission.nodes[x].pos_m[2] for x in nodes])
-    return PathData(nodes, tuple(lg.bypass for lg in legs), ground, along, cross, z[:-1], z[1:],
-                    expo, lo, hi, tx, frozenset(pending), frozenset(observed),
-                    mission.nodes[nodes[-1]].type.value == "LW")
+    return PathData(nodes, tuple(lg.bypass for lg in legs), cols[0], cols[1], cols[2], z[:-1],
+                    z[1:], cols[3], cols[4], cols[5], np.array(tx), frozenset(pending),
+                    frozenset(observed), mission.nodes[nodes[-1]].type.value == "LW")
 
 
 @dataclass(frozen=True)
@@ -101,6 +117,7 @@ class SpeedProblem:
     alt2_m: np.ndarray = None  # climb then level phase of every leg, stacked (2n) for one call
     mass2_kg: np.ndarray = None
     vs2_mps: np.ndarray = None
+    leg_fuel_ref_kg: np.ndarray = None  # fuel per leg at the reference durations (kg)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "alt2_m", np.concatenate([self.alt_climb_m, self.data.alt_end_m]))
@@ -113,6 +130,47 @@ class SpeedProblem:
         return len(self.lo_s)
 
 
+def _band(
+    data: PathData, k: int, perf: PerformanceModel, masses_kg: tuple[float, float],
+    band_margin: float,
+) -> tuple[float, float] | None:
+    """Duration bounds (s) of leg k valid at every mass in masses_kg (heaviest and lightest).
+
+    Speed limits and climb rates are monotone in mass, so the band at both extremes holds over
+    the whole flight; it depends on the arc only, not on the durations (cacheable per arc).
+    """
+    a0, a1 = float(data.alt_start_m[k]), float(data.alt_end_m[k])
+    lims = [perf.tas_limits_mps(a, m) for a in (a0, a1) for m in masses_kg]
+    vmin = max(x[0] for x in lims) * (1.0 + band_margin)
+    vmax = min(x[1] for x in lims) * (1.0 - band_margin)
+    ground, along, cross = float(data.ground_m[k]), float(data.along_mps[k]), float(
+        data.cross_mps[k])
+    if not vmax > vmin or not vmax > abs(cross):
+        return None
+    gmax = along + math.sqrt(max(vmax * vmax - cross * cross, 0.0))
+    v_lo = max(vmin, abs(cross))
+    gmin = along + math.sqrt(max(v_lo * v_lo - cross * cross, 0.0))
+    if gmax <= 0:
+        return None
+    gmin = max(gmin, 1e-3 * gmax)
+    lo, hi = ground / gmax, ground / gmin
+    dz = a1 - a0
+    if dz != 0:
+        rate_fn = perf.climb_rate_mps if dz > 0 else perf.descent_rate_mps
+        alt = 0.5 * (a0 + a1)
+
+        def slack(t_s: float) -> float:
+            v = math.hypot(ground / t_s - along, cross)
+            r = min(rate_fn(v, alt, m) for m in masses_kg)
+            return t_s - abs(dz) / r if r > 0 else -math.inf
+
+        t_min = _shortest_leg_with_climb(slack, lo, hi)
+        if t_min is None:
+            return None
+        lo = min(t_min * (1.0 + band_margin), hi)
+    return lo, hi
+
+
 def freeze(
     data: PathData,
     mission: Mission,
@@ -121,64 +179,59 @@ def freeze(
     durations_s: np.ndarray | None,
     *,
     band_margin: float = 1e-4,
+    reference: SpeedProblem | None = None,
+    cache: dict | None = None,
 ) -> tuple[SpeedProblem | None, Status]:
-    """Freeze mass, climb time and speed band at reference durations (None: mid-band speeds)."""
+    """Freeze mass, climb time and speed band at reference durations (None: mid-band speeds).
+
+    Leg fuel is evaluated in one batch at the masses of `reference` (a previous freeze of the
+    same path), else twice from the start mass; the refreeze loop of optimise_speeds converges it.
+    """
     n = len(data.ground_m)
-    m_start = state.mass_kg
-    mass, climb, vs = np.empty(n), np.zeros(n), np.zeros(n)
-    alt_c, lo, hi = np.empty(n), np.empty(n), np.empty(n)
-    ref_fuel = np.zeros(n)
+    masses = (state.mass_kg, state.mass_kg - max(state.fuel_kg - mission.reserve_fuel_kg, 0.0))
+    lo, hi = np.empty(n), np.empty(n)
     for k in range(n):
-        a0, a1 = float(data.alt_start_m[k]), float(data.alt_end_m[k])
-        m_mid = m_start - 0.5 * ref_fuel[k]
-        vmin0, vmax0 = perf.tas_limits_mps(a0, m_start)  # heaviest point of the leg binds
-        vmin1, vmax1 = perf.tas_limits_mps(a1, m_start)
-        vmin = max(vmin0, vmin1) * (1.0 + band_margin)
-        vmax = min(vmax0, vmax1) * (1.0 - band_margin)
-        if not vmax > vmin or not vmax > abs(data.cross_mps[k]):
-            return None, Status.SPEED_BAND_EMPTY
-        gmax = float(ground_speed_mps(np.array(vmax), data.along_mps[k], data.cross_mps[k]))
-        gmin = float(ground_speed_mps(np.array(max(vmin, abs(data.cross_mps[k]))),
-                                      data.along_mps[k], data.cross_mps[k]))
-        if gmax <= 0:
-            return None, Status.SPEED_BAND_EMPTY
-        gmin = max(gmin, 1e-3 * gmax)
-        lo[k], hi[k] = data.ground_m[k] / gmax, data.ground_m[k] / gmin
-        t_ref = 0.5 * (lo[k] + hi[k]) if durations_s is None else float(durations_s[k])
-        dz = a1 - a0
-        alt_c[k] = 0.5 * (a0 + a1)
-        if dz != 0:
-            rate_fn = perf.climb_rate_mps if dz > 0 else perf.descent_rate_mps
-
-            def slack(t_s: float, k=k, rate_fn=rate_fn, alt=alt_c[k], m=m_start, dz=dz) -> float:
-                v = float(np.hypot(data.ground_m[k] / t_s - data.along_mps[k], data.cross_mps[k]))
-                r = rate_fn(v, alt, m)
-                return t_s - abs(dz) / r if r > 0 else -np.inf
-
-            t_min = _shortest_leg_with_climb(slack, lo[k], hi[k])
-            if t_min is None:
+        key = ("band", data.nodes[k], data.nodes[k + 1], data.bypass[k])
+        b = cache.get(key) if cache is not None else None
+        if b is None:
+            b = _band(data, k, perf, masses, band_margin)
+            if b is None:
                 return None, Status.SPEED_BAND_EMPTY
-            lo[k] = min(t_min * (1.0 + band_margin), hi[k])
-            t_use = min(max(t_ref, lo[k]), hi[k])
-            v_use = float(np.hypot(data.ground_m[k] / t_use - data.along_mps[k],
-                                   data.cross_mps[k]))
-            rate = rate_fn(v_use, alt_c[k], m_start)
-            vs[k] = rate if dz > 0 else -rate
-            climb[k] = abs(dz) / rate
-        mass[k] = m_mid
-        if durations_s is not None:
-            t = np.array([min(max(t_ref, lo[k]), hi[k])])
-            v, dv = tas_from_duration(data.ground_m[k:k + 1], t, data.along_mps[k:k + 1],
-                                      data.cross_mps[k:k + 1])
-            f, _ = leg_fuel_kg(perf, t, v, dv, climb_s=climb[k:k + 1],
-                               alt2_m=np.array([alt_c[k], data.alt_end_m[k]]),
-                               mass2_kg=np.array([m_mid, m_mid]), vs2_mps=np.array([vs[k], 0.0]))
-            mass[k] = m_start - 0.5 * float(f[0])
-            m_start -= float(f[0])
+            if cache is not None:
+                cache[key] = b
+        lo[k], hi[k] = b
+    t = 0.5 * (lo + hi) if durations_s is None else np.clip(durations_s, lo, hi)
+    tas, dv = tas_from_duration(data.ground_m, t, data.along_mps, data.cross_mps)
+    dz = data.alt_end_m - data.alt_start_m
+    alt_c = 0.5 * (data.alt_start_m + data.alt_end_m)
+    if reference is not None and reference.n == n:
+        fuel = reference.leg_fuel_ref_kg
+        m_start = reference.mass_kg + 0.5 * fuel
+        passes = 1
+    else:
+        fuel = np.zeros(n)
+        m_start = np.full(n, float(state.mass_kg))
+        passes = 2
+    for _ in range(passes):
+        climb, vs = np.zeros(n), np.zeros(n)
+        for k in np.nonzero(dz)[0]:
+            rate_fn = perf.climb_rate_mps if dz[k] > 0 else perf.descent_rate_mps
+            rate = rate_fn(float(tas[k]), float(alt_c[k]), float(m_start[k]))
+            if not rate > 0:
+                return None, Status.SPEED_BAND_EMPTY
+            vs[k] = rate if dz[k] > 0 else -rate
+            climb[k] = min(abs(float(dz[k])) / rate, float(t[k]))
+        mid = m_start - 0.5 * fuel  # mid-leg masses from the previous fuel estimate
+        fuel, _ = leg_fuel_kg(perf, t, tas, dv, climb_s=climb,
+                              alt2_m=np.concatenate([alt_c, data.alt_end_m]),
+                              mass2_kg=np.concatenate([mid, mid]),
+                              vs2_mps=np.concatenate([vs, np.zeros(n)]))
+        m_start = state.mass_kg - np.concatenate([[0.0], np.cumsum(fuel)[:-1]])
+    mass = m_start - 0.5 * fuel
     budget = state.fuel_kg - mission.reserve_fuel_kg
     c = mission.costs
     return SpeedProblem(data, perf, mass, climb, vs, alt_c, lo, hi, state.p_alive, c.price,
-                        c.fuel_per_kg, c.time_per_s, budget), Status.OPTIMAL
+                        c.fuel_per_kg, c.time_per_s, budget, leg_fuel_ref_kg=fuel), Status.OPTIMAL
 
 
 def _shortest_leg_with_climb(slack, lo_s: float, hi_s: float, *, iters: int = 30) -> float | None:

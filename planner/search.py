@@ -77,6 +77,7 @@ class _Ctx:
     stats: dict = field(default_factory=dict)
     lw_failures: dict = field(default_factory=dict)
     other_failures: dict = field(default_factory=dict)
+    cache: dict = field(default_factory=dict)  # per-arc data and speed bands of this search
 
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
@@ -122,6 +123,10 @@ def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozen
                     pending_profit=pending, p_alive=p_cur, p_alive_max=p_max, p_alive_min=p_min)
 
 
+def _count(ctx: _Ctx, key: str) -> None:
+    ctx.stats[key] = ctx.stats.get(key, 0) + 1
+
+
 def _offer_landing(ctx: _Ctx, child: _Node) -> None:
     if child.g < ctx.bound:
         ctx.bound = child.g
@@ -135,7 +140,7 @@ def _offer_landing(ctx: _Ctx, child: _Node) -> None:
 def _optimise(ctx: _Ctx, legs, parent: SpeedSolution | None, *, warm_s=None) -> SpeedSolution:
     ctx.stats["fw_calls"] = ctx.stats.get("fw_calls", 0) + 1
     sol = optimise_speeds(ctx.mission, ctx.state, ctx.perf, legs, parent=parent, warm_s=warm_s,
-                          **ctx.fw_opts)
+                          cache=ctx.cache, **ctx.fw_opts)
     ctx.stats["fw_iterations"] = ctx.stats.get("fw_iterations", 0) + sol.iterations
     return sol
 
@@ -146,8 +151,8 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
     developed = 0
 
     def estimate_g(legs):
-        data = path_data(m, ctx.state, legs)
-        prob, _ = freeze(data, m, ctx.state, ctx.perf, None)
+        data = path_data(m, ctx.state, legs, cache=ctx.cache)
+        prob, _ = freeze(data, m, ctx.state, ctx.perf, None, cache=ctx.cache)
         if prob is None:
             return None
         poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
@@ -236,6 +241,7 @@ def search(
             break
         u = heapq.heappop(p_list)[2] if heap_mode else p_list.pop()
         if u.legs and strat.prunes(u.g, u.h, ctx.bound):
+            _count(ctx, 'pruned_in_p')
             continue
         developed += 1
         kids = []
@@ -250,10 +256,12 @@ def search(
             child = _Node(legs, sol, sol.g, 0.0, used, u.visited | {leg.node})
             if is_lw:
                 ctx.lw_failures["reached"] = ctx.lw_failures.get("reached", 0) + 1
+                _count(ctx, 'landings')
                 _offer_landing(ctx, child)
                 continue
             child.h = _h(ctx, legs, sol, used)
             if strat.prunes(child.g, child.h, ctx.bound):
+                _count(ctx, 'pruned_after_fw')
                 continue
             kids.append(child)
         if heap_mode:
@@ -272,6 +280,7 @@ def search(
         return SearchResult(status, None, stats, reason, strat.name)
     best = ctx.best
     polished = optimise_speeds(mission, state, perf, best.legs, warm_atoms=best.sol.atoms,
+                               cache=ctx.cache,
                                gap_rel_tol=final_gap_rel_tol, max_iter=20 * fw_max_iter,
                                variant=fw_variant)
     if polished.status is Status.OPTIMAL and polished.g <= best.sol.g:

@@ -8,7 +8,7 @@ import numpy as np
 
 from planner.criterion import Breakdown, breakdown
 from planner.frank_wolfe import Atoms, FWResult, frank_wolfe
-from planner.lmo import chain_polytope
+from planner.lmo import chain_polytope, linear_minimiser
 from planner.mission import Mission
 from planner.path_problem import PathData, SpeedProblem, freeze, path_data, refreeze_needed
 from planner.performance import PerformanceModel
@@ -29,19 +29,49 @@ class SpeedSolution:
     data: PathData | None = None
     problem: SpeedProblem | None = None
     atoms: Atoms = ()
+    active: tuple = ()  # final Frank-Wolfe vertices (for children's warm starts)
 
 
 def extend_atoms(atoms: Atoms, fraction_hi: float = 0.5) -> Atoms:
-    """Warm start for a path one leg longer: each parent vertex with the new leg at lo and at hi.
+    """Warm start for a path one leg longer: parent vertices with the new leg at lo or at hi.
 
-    fraction_hi is the weight put on the new leg's upper duration bound (0 → all at lo).
+    fraction_hi is the weight put on the new leg's upper duration bound (0 → all at lo); the
+    atoms are split so that exactly that weight is at hi, with at most one atom cut in two.
     """
     out = []
+    left = fraction_hi  # weight still to be put at hi
     for c, w in atoms:
-        if fraction_hi < 1.0:
-            out.append((np.append(c, 1.0), (1.0 - fraction_hi) * w))
-        if fraction_hi > 0.0:
-            out.append((np.append(c, -1.0), fraction_hi * w))
+        at_hi = min(w, max(left, 0.0))
+        left -= at_hi
+        if at_hi > 0.0:
+            out.append((np.append(c, -1.0), at_hi))
+        if w - at_hi > 0.0:
+            out.append((np.append(c, 1.0), w - at_hi))
+    return tuple(out)
+
+
+def _child_active(parent_active: tuple, poly, fraction_hi: float) -> tuple:
+    """Parent's vertices extended by the new leg at hi (weight fraction_hi) or lo.
+
+    An extended vertex that meets the child's arrival windows is a vertex of the child polytope
+    (one more active bound); one that does not is replaced by the LMO of its objective.
+    """
+    out = []
+    left = fraction_hi
+    for v, w, c in parent_active:
+        at_hi = min(w, max(left, 0.0))
+        left -= at_hi
+        for weight, sign in ((at_hi, -1.0), (w - at_hi, 1.0)):
+            if weight <= 0.0:
+                continue
+            t_new = poly.hi_s[-1] if sign < 0 else poly.lo_s[-1]
+            vert = np.append(v, t_new)
+            c_ext = np.append(c, sign)
+            cum = np.cumsum(vert)
+            if not (np.all(cum >= poly.arr_lo_s - 1e-9) and np.all(cum <= poly.arr_hi_s + 1e-9)
+                    and np.all(vert >= poly.lo_s - 1e-12) and np.all(vert <= poly.hi_s + 1e-12)):
+                vert = linear_minimiser(poly, c_ext)
+            out.append((vert, weight, c_ext))
     return tuple(out)
 
 
@@ -67,24 +97,32 @@ def optimise_speeds(
     refreeze_max: int = 3,
     refreeze_tol: float = 1e-5,
     fuel_tol_kg: float = 1e-4,
+    cache: dict | None = None,
 ) -> SpeedSolution:
     """Frank-Wolfe on the path; the fuel budget enters through a bisected Lagrange multiplier.
 
-    parent: the solution of the path without its last leg, to warm-start masses and atoms.
+    parent: the solution of the path without its last leg, to warm-start masses and vertices.
+    cache: a dict kept for one (mission, state, perf), e.g. by a search (per-arc data, bands).
     """
-    data = path_data(mission, state, legs)
+    data = path_data(mission, state, legs, cache=cache)
     if parent is not None and parent.durations_s is not None and warm_s is None:
         warm_s = _child_warm_start(parent, data)
-    prob, st = freeze(data, mission, state, perf, warm_s)
+    prob, st = freeze(data, mission, state, perf, warm_s, cache=cache)
     if prob is None:
         return SpeedSolution(st, data=data)
-    if warm_s is None:  # start from mid-band speeds with the masses those speeds imply
+    if warm_s is None:  # start from mid-band speeds
         warm_s = 0.5 * (prob.lo_s + prob.hi_s)
-        prob, st = freeze(data, mission, state, perf, warm_s)
-        if prob is None:
-            return SpeedSolution(st, data=data)
-    atoms = warm_atoms
-    if parent is not None and parent.atoms and not atoms:
+    poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
+    if poly is None:
+        return SpeedSolution(Status.WINDOW_UNREACHABLE, data=data)
+    atoms, active = warm_atoms, ()
+    if parent is not None and parent.active and not atoms and parent.problem is not None and (
+            np.array_equal(parent.problem.lo_s, prob.lo_s[:-1])
+            and np.array_equal(parent.problem.hi_s, prob.hi_s[:-1])):
+        lo, hi = prob.lo_s[-1], prob.hi_s[-1]
+        frac = float(np.clip((warm_s[-1] - lo) / (hi - lo), 0.0, 1.0)) if hi > lo else 0.0
+        active = _child_active(parent.active, poly, frac)
+    elif parent is not None and parent.atoms and not atoms:
         lo, hi = prob.lo_s[-1], prob.hi_s[-1]
         frac = float(np.clip((warm_s[-1] - lo) / (hi - lo), 0.0, 1.0)) if hi > lo else 0.0
         atoms = extend_atoms(parent.atoms, frac)
@@ -93,10 +131,7 @@ def optimise_speeds(
     mu = 0.0
     opts = dict(variant=variant, gap_rel_tol=gap_rel_tol, max_iter=max_iter)
     for _ in range(refreeze_max + 1):
-        poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
-        if poly is None:
-            return SpeedSolution(Status.WINDOW_UNREACHABLE, data=data)
-        res = frank_wolfe(prob, poly, atoms=atoms, start_s=x, **opts)  # x: warm durations
+        res = frank_wolfe(prob, poly, atoms=atoms, start_s=x, active=active, **opts)
         total_iter += res.iterations
         mu = 0.0
         if res.fuel_kg > prob.fuel_budget_kg:
@@ -104,8 +139,8 @@ def optimise_speeds(
             total_iter += it
             if res is None:
                 return SpeedSolution(Status.FUEL_SHORT, data=data, iterations=total_iter)
-        x, atoms, solved_on = res.durations_s, res.atoms, prob
-        new, st = freeze(data, mission, state, perf, x)
+        x, atoms, active, solved_on = res.durations_s, res.atoms, res.active, prob
+        new, st = freeze(data, mission, state, perf, x, reference=prob, cache=cache)
         if new is None:
             return SpeedSolution(st, data=data)
         moved = refreeze_needed(new, prob, rel_tol=refreeze_tol)
@@ -114,7 +149,7 @@ def optimise_speeds(
             break
     terms = breakdown(solved_on, x)
     return SpeedSolution(Status.OPTIMAL, x, terms.g, terms, res.gap, total_iter, mu, data,
-                         solved_on, atoms)
+                         solved_on, atoms, active)
 
 
 def _fuel_bisection(
@@ -123,22 +158,22 @@ def _fuel_bisection(
     """Smallest μ ≥ 0 whose Lagrangian minimiser meets the fuel budget (fuel decreases in μ)."""
     budget = prob.fuel_budget_kg
     lo_mu, hi_mu = 0.0, max(1.0, prob.fuel_cost_per_kg)
-    atoms = res0.atoms
+    active = res0.active
     its = 0
     while True:
-        r = frank_wolfe(prob, poly, atoms=atoms, fuel_multiplier=hi_mu, **opts)
+        r = frank_wolfe(prob, poly, active=active, fuel_multiplier=hi_mu, **opts)
         its += r.iterations
         if r.fuel_kg <= budget:
             best = r
             break
         if hi_mu > 1e12:
             return None, hi_mu, its
-        lo_mu, hi_mu, atoms = hi_mu, hi_mu * 10.0, r.atoms
+        lo_mu, hi_mu, active = hi_mu, hi_mu * 10.0, r.active
     for _ in range(60):
         if best.fuel_kg >= budget - fuel_tol_kg:
             break
         mid = 0.5 * (lo_mu + hi_mu)
-        r = frank_wolfe(prob, poly, atoms=best.atoms, fuel_multiplier=mid, **opts)
+        r = frank_wolfe(prob, poly, active=best.active, fuel_multiplier=mid, **opts)
         its += r.iterations
         if r.fuel_kg <= budget:
             best, hi_mu = r, mid
