@@ -134,17 +134,24 @@ def _band(
     data: PathData, k: int, perf: PerformanceModel, masses_kg: tuple[float, float],
     band_margin: float,
 ) -> tuple[float, float] | None:
-    """Duration bounds (s) of leg k valid at every mass in masses_kg (heaviest and lightest).
+    """Duration bounds (s) of leg k valid at every mass in masses_kg (heaviest and lightest)."""
+    return leg_band(float(data.alt_start_m[k]), float(data.alt_end_m[k]), float(data.ground_m[k]),
+                    float(data.along_mps[k]), float(data.cross_mps[k]), perf, masses_kg,
+                    band_margin)
+
+
+def leg_band(
+    a0: float, a1: float, ground: float, along: float, cross: float, perf: PerformanceModel,
+    masses_kg: tuple[float, float], band_margin: float = 1e-4,
+) -> tuple[float, float] | None:
+    """Duration bounds (s) of a leg (altitudes m, ground m, wind along/across m/s) at both masses.
 
     Speed limits and climb rates are monotone in mass, so the band at both extremes holds over
     the whole flight; it depends on the arc only, not on the durations (cacheable per arc).
     """
-    a0, a1 = float(data.alt_start_m[k]), float(data.alt_end_m[k])
     lims = [perf.tas_limits_mps(a, m) for a in (a0, a1) for m in masses_kg]
     vmin = max(x[0] for x in lims) * (1.0 + band_margin)
     vmax = min(x[1] for x in lims) * (1.0 - band_margin)
-    ground, along, cross = float(data.ground_m[k]), float(data.along_mps[k]), float(
-        data.cross_mps[k])
     if not vmax > vmin or not vmax > abs(cross):
         return None
     gmax = along + math.sqrt(max(vmax * vmax - cross * cross, 0.0))

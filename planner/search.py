@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from planner import fixed_speed
 from planner.criterion import breakdown
 from planner.heuristics import HeuristicTables, build_tables, estimate
 from planner.lmo import chain_polytope, feasible_near
@@ -61,6 +62,7 @@ class _Node:
     used: frozenset[int]  # disjunctive subsets entered (indices), state's included
     visited: frozenset[int]
     warm_s: np.ndarray | None = None  # F: fixed-speed durations to start the optimisation from
+    fixed: fixed_speed.FixedSpeed | None = None  # F: the fixed-speed prefix behind g
 
 
 @dataclass
@@ -78,6 +80,8 @@ class _Ctx:
     lw_failures: dict = field(default_factory=dict)
     other_failures: dict = field(default_factory=dict)
     cache: dict = field(default_factory=dict)  # per-arc data and speed bands of this search
+    sub_ids: dict = field(default_factory=dict)
+    profit: dict = field(default_factory=dict)
 
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
@@ -99,21 +103,25 @@ def _children(ctx: _Ctx, node: _Node):
             yield Leg(j, True), used
 
 
-def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozenset[int]) -> float:
+def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozenset[int], *,
+       fixed: fixed_speed.FixedSpeed | None = None) -> float:
     m = ctx.mission
     node = legs[-1].node if legs else m.index[ctx.state.node_id]
-    observed = sol.data.observed if sol is not None else ctx.state.pending | ctx.state.done
-    sub_ids = {s.id: i for i, s in enumerate(m.subsets)}
+    if sol is not None:
+        observed, pend_ids = sol.data.observed, sol.data.untransmitted
+    elif fixed is not None:
+        observed, pend_ids = fixed.observed, fixed.pending
+    else:
+        observed, pend_ids = ctx.state.pending | ctx.state.done, ctx.state.pending
+    sub_ids = ctx.sub_ids
     here = int(m.subset_of[node])
     avail = tuple(k for k, ob in enumerate(m.objectives)
                   if ob.id not in observed and sub_ids[ob.exit_subset] not in used
                   and (sub_ids[ob.entry_subset] not in used or sub_ids[ob.entry_subset] == here))
-    pend_ids = sol.data.untransmitted if sol is not None else ctx.state.pending
-    profit = {ob.id: ob.profit for ob in m.objectives}
-    pending = sum(profit[o] for o in pend_ids)
+    pending = sum(ctx.profit[o] for o in pend_ids)
     p0 = ctx.state.p_alive
     if sol is None:
-        p_cur = p_max = p_min = p0
+        p_cur = p_max = p_min = p0 if fixed is None else p0 * math.exp(-fixed.exposure)
     else:
         e = sol.data.exposure_per_s
         p_cur = sol.terms.p_alive_end
@@ -149,8 +157,9 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
     """Method F: depth-first on fixed-speed estimates, limited developments, then optimise."""
     m = ctx.mission
     developed = 0
+    root.fixed = fixed_speed.root(ctx.state)
 
-    def estimate_g(legs):
+    def estimate_full(legs):  # fallback when a window needs the prefix re-timed
         data = path_data(m, ctx.state, legs, cache=ctx.cache)
         prob, _ = freeze(data, m, ctx.state, ctx.perf, None, cache=ctx.cache)
         if prob is None:
@@ -172,18 +181,30 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
             return False
         developed += 1
         cands = []
+        u = node.legs[-1].node if node.legs else m.index[ctx.state.node_id]
         for leg, used in _children(ctx, node):
             legs = (*node.legs, leg)
-            est = estimate_g(legs)
-            if est is None:
-                continue
+            fx = None
+            if node.fixed is not None:
+                fx = fixed_speed.extend(m, ctx.state, ctx.perf, ctx.cache,
+                                        ctx.tables.econ_tas_mps, node.fixed, u, leg.node,
+                                        leg.bypass)
+            if fx is not None:
+                est = fx.g, np.array(fx.durations_s)
+            else:
+                est = estimate_full(legs)
+                if est is None:
+                    continue
             child = _Node(legs, None, est[0], 0.0, used, node.visited | {leg.node})
-            child.warm_s = est[1]
-            child.h = _h(ctx, legs, None, used) if m.nodes[leg.node].type is not NodeType.LW else 0
+            child.warm_s, child.fixed = est[1], fx
+            if m.nodes[leg.node].type is not NodeType.LW:
+                child.h = _h(ctx, legs, None, used, fixed=fx)
             cands.append(child)
         cands.sort(key=lambda c: c.g + c.h)
         for child in cands:
             if m.nodes[child.legs[-1].node].type is NodeType.LW:
+                if child.g >= ctx.bound + abs(ctx.bound) * 0.05 + 1.0:
+                    continue  # fixed speeds far from worth it: optimising will not save it
                 sol = _optimise(ctx, child.legs, None, warm_s=child.warm_s)
                 if sol.status is Status.OPTIMAL and sol.g < ctx.bound:
                     child.sol, child.g = sol, sol.g
@@ -218,6 +239,7 @@ def search(
     fw_opts = dict(gap_rel_tol=fw_gap_rel_tol, max_iter=fw_max_iter, variant=fw_variant)
     ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0)
     sub_ids = {s.id: i for i, s in enumerate(mission.subsets)}
+    ctx.sub_ids, ctx.profit = sub_ids, {ob.id: ob.profit for ob in mission.objectives}
     start = mission.index[state.node_id]
     used0 = frozenset(sub_ids[s] for s in state.used_subsets)
     if mission.subsets[mission.subset_of[start]].disjunctive:
@@ -228,7 +250,7 @@ def search(
         _fast_first(ctx, root)
     counter = itertools.count()
     heap_mode = strat.ordering in (3, 4)
-    p_list: list = [(strat.key(root.g, root.h), next(counter), root)] if heap_mode else [root]
+    p_list: list = [(strat.key(root.g, root.h), 0, next(counter), root)] if heap_mode else [root]
     developed = 0
     completed = False
     while True:
@@ -239,7 +261,7 @@ def search(
             break
         if budget_s is not None and ctx.elapsed() >= budget_s:
             break
-        u = heapq.heappop(p_list)[2] if heap_mode else p_list.pop()
+        u = heapq.heappop(p_list)[-1] if heap_mode else p_list.pop()
         if u.legs and strat.prunes(u.g, u.h, ctx.bound):
             _count(ctx, 'pruned_in_p')
             continue
@@ -266,7 +288,7 @@ def search(
             kids.append(child)
         if heap_mode:
             for c in kids:
-                heapq.heappush(p_list, (strat.key(c.g, c.h), next(counter), c))
+                heapq.heappush(p_list, (strat.key(c.g, c.h), -len(c.legs), next(counter), c))
         else:
             kids.sort(key=lambda c: strat.key(c.g, c.h), reverse=True)
             p_list.extend(kids)  # best child ends on top of the stack

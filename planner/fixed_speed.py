@@ -1,0 +1,108 @@
+"""Method F's fixed-speed path estimate, extended one leg at a time (O(1) per child).
+
+Each leg is flown at the economy airspeed, clipped to its speed band and stretched or shortened
+to meet its arrival window with the prefix left as it is; g is accumulated term by term exactly
+as the criterion counts it (profits × survival at transmission, loss, fuel, time).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.leg_fuel import leg_fuel_kg, tas_from_duration
+from planner.mission import Mission
+from planner.path_problem import _arc_entry, leg_band
+from planner.performance import PerformanceModel
+from planner.plan import PlanState
+
+
+@dataclass(frozen=True)
+class FixedSpeed:
+    """A fixed-speed prefix: durations (s), time from the state (s), mass and fuel (kg), ∫λ dt."""
+
+    durations_s: tuple[float, ...]
+    time_s: float
+    mass_kg: float
+    fuel_kg: float
+    exposure: float
+    g: float
+    pending: frozenset[str]
+    observed: frozenset[str]
+
+
+def root(state: PlanState) -> FixedSpeed:
+    """The empty prefix at the planning state."""
+    return FixedSpeed((), 0.0, state.mass_kg, 0.0, 0.0, 0.0, state.pending,
+                      state.pending | state.done)
+
+
+def extend(
+    mission: Mission, state: PlanState, perf: PerformanceModel, cache: dict, econ_tas_mps: float,
+    prev: FixedSpeed, i: int, j: int, bypass: bool,
+) -> FixedSpeed | None:
+    """prev plus leg i→j (bypass variant or not); None when band, window or fuel forbid it."""
+    key = (i, j, bypass)
+    e = cache.get(key)
+    if e is None:
+        e = cache[key] = _arc_entry(mission, state, i, j, bypass)
+    ground, along, cross, expo_rate, win_lo, win_hi, ob_id, transmits, exit_sub, is_exo = e
+    a0, a1 = mission.nodes[i].pos_m[2], mission.nodes[j].pos_m[2]
+    bkey = ("band", i, j, bypass)
+    band = cache.get(bkey)
+    if bkey not in cache:
+        masses = (state.mass_kg,
+                  state.mass_kg - max(state.fuel_kg - mission.reserve_fuel_kg, 0.0))
+        band = cache[bkey] = leg_band(a0, a1, ground, along, cross, perf, masses)
+    if band is None:
+        return None
+    lo, hi = band
+    gs = along + math.sqrt(max(econ_tas_mps**2 - cross**2, 0.0))
+    t = min(max(ground / max(gs, 1.0), lo), hi)
+    arrive = prev.time_s + t
+    if arrive < win_lo:
+        t = min(hi, t + win_lo - arrive)
+    elif arrive > win_hi:
+        t = max(lo, t - (arrive - win_hi))
+    arrive = prev.time_s + t
+    if arrive < win_lo - 1e-9 or arrive > win_hi + 1e-9:
+        return None
+    dur = np.array([t])
+    tas, dv = tas_from_duration(np.array([ground]), dur, np.array([along]), np.array([cross]))
+    dz, alt_c = a1 - a0, 0.5 * (a0 + a1)
+    climb, vs = 0.0, 0.0
+    if dz != 0:
+        rate_fn = perf.climb_rate_mps if dz > 0 else perf.descent_rate_mps
+        rate = rate_fn(float(tas[0]), alt_c, prev.mass_kg)
+        if not rate > 0:
+            return None
+        climb, vs = min(abs(dz) / rate, t), (rate if dz > 0 else -rate)
+    m_ref = prev.mass_kg  # an estimate: the leg's fuel at its start mass
+    f, _ = leg_fuel_kg(perf, dur, tas, dv, climb_s=np.array([climb]),
+                       alt2_m=np.array([alt_c, a1]), mass2_kg=np.array([m_ref, m_ref]),
+                       vs2_mps=np.array([vs, 0.0]))
+    fuel = float(f[0])
+    if prev.fuel_kg + fuel > state.fuel_kg - mission.reserve_fuel_kg:
+        return None
+    pending, observed = set(prev.pending), set(prev.observed)
+    ob_now = state.observing if not prev.durations_s and is_exo else None
+    if ob_now is not None and ob_now not in observed and any(
+            o.id == ob_now and o.exit_subset == exit_sub for o in mission.objectives):
+        pending.add(ob_now)
+        observed.add(ob_now)
+    if ob_id is not None and ob_id not in observed:
+        pending.add(ob_id)
+        observed.add(ob_id)
+    expo = prev.exposure + expo_rate * t
+    p_prev = state.p_alive * math.exp(-prev.exposure)
+    p = state.p_alive * math.exp(-expo)
+    c = mission.costs
+    g = prev.g + c.price * (p_prev - p) + c.fuel_per_kg * fuel + c.time_per_s * t
+    if transmits and pending:
+        profit = {o.id: o.profit for o in mission.objectives}
+        g -= sum(profit[o] for o in pending) * p
+        pending.clear()
+    return FixedSpeed((*prev.durations_s, t), arrive, prev.mass_kg - fuel, prev.fuel_kg + fuel,
+                      expo, g, frozenset(pending), frozenset(observed))
