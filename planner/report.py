@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 from planner.mission import Mission
@@ -34,6 +35,40 @@ def result_to_dict(result: SearchResult) -> dict:
         "fw_calls": s.fw_calls,
         "fw_iterations": s.fw_iterations,
         "completed": s.completed,
+    }
+
+
+def optw_to_dict(inst, res, *, decimals: int = 1) -> dict:
+    """The `bench plan --optw --json` object: the same keys, g = −profit, plus an `optw` block."""
+    import numpy as np
+
+    tt = inst.travel_times(decimals=decimals)
+    nodes = [0, *res.route, 0]
+    starts, t = [0.0], 0.0
+    for a, b in itertools.pairwise(nodes):
+        t = t + float(inst.service[a]) + float(tt[a, b])
+        if b != 0:
+            t = max(t, float(inst.open_t[b]))
+        starts.append(t)
+    return {
+        "status": "optimal" if res.optimal else "feasible",
+        "reason": "",
+        "algorithm": "F+ILS+tree",
+        "path": [str(v) for v in nodes],
+        "durations_s": [float(b - a) for a, b in itertools.pairwise(starts)],
+        "g": -res.profit,
+        "profit": res.profit,
+        "first_admissible": {"time_s": _num(res.first_time_s), "g": -res.first_profit},
+        "best": {"time_s": _num(res.best_time_s), "g": -res.profit},
+        "end_time_s": _num(res.end_time_s),
+        "nodes_developed": res.nodes_developed,
+        "fw_calls": 0,
+        "fw_iterations": 0,
+        "completed": res.optimal,
+        "optw": {"instance": inst.name, "customers": int(len(inst.profit) - 1),
+                 "time_budget": inst.time_budget, "route_end": _num(res.end_time),
+                 "service_starts": starts[1:-1], "ils_iterations": res.ils_iterations,
+                 "decimals": decimals, "max_profit": float(np.sum(inst.profit))},
     }
 
 

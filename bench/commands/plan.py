@@ -1,5 +1,6 @@
-"""`bench plan SCENARIO.toml [--algorithm NAME] [--budget-nodes N | --budget-s S] [--json]`:
-plan only, on the JSBSim performance table, and print the search statistics."""
+"""`bench plan SCENARIO.toml | --optw FILE [--algorithm NAME] [--budget-nodes N | --budget-s S]
+[--json]`: plan only (a scenario on the JSBSim performance table, or an OPTW benchmark instance)
+and print the search statistics."""
 
 from __future__ import annotations
 
@@ -11,23 +12,32 @@ from pathlib import Path
 from bench.exit_codes import ExitCode
 
 NAME = "plan"
-HELP = "plan a scenario only and print the search statistics (Table 1 figures)"
+HELP = "plan a scenario (or an OPTW instance) only and print the search statistics"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the sub-command."""
-    parser.add_argument("scenario", type=Path, help="scenario TOML file")
+    what = parser.add_mutually_exclusive_group(required=True)
+    what.add_argument("scenario", type=Path, nargs="?", default=None, help="scenario TOML file")
+    what.add_argument("--optw", type=Path, default=None, metavar="FILE",
+                      help="an OPTW instance (standard text format) instead of a scenario")
     parser.add_argument("--algorithm", default=None, help="variant, e.g. FH2E1R4 (default: the "
-                        "scenario's)")
+                        "scenario's; not used with --optw)")
     budget = parser.add_mutually_exclusive_group()
     budget.add_argument("--budget-nodes", type=int, default=None,
                         help="developed-node budget (deterministic; default: the scenario's)")
     budget.add_argument("--budget-s", type=float, default=None, help="wall-time budget, s")
+    parser.add_argument("--optw-decimals", type=int, default=1, choices=(1, 2),
+                        help="OPTW travel times truncated to this many decimals (1: Solomon-based "
+                        "sets, 2: Cordeau-based)")
+    parser.add_argument("--seed", type=int, default=0, help="OPTW local-search seed")
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
 
 def run(args: argparse.Namespace) -> int:
     """Plan and print; exit 1 when no admissible plan exists."""
+    if args.optw is not None:
+        return _run_optw(args)
     from aircraft.performance import PerformanceTable
     from bench.mission_build import build_mission, initial_state
     from bench.scenario import load_scenario
@@ -52,3 +62,35 @@ def run(args: argparse.Namespace) -> int:
         print(f"{sc.name}: {out['status']} {' '.join(out['path'])}  g = {out['g']}")
         print(table1_text([out]))
     return ExitCode.OK if result.plan is not None else ExitCode.CHECK_FAILED
+
+
+def _run_optw(args: argparse.Namespace) -> int:
+    from planner.optw import read_optw
+    from planner.optw_solver import solve_optw
+    from planner.report import optw_to_dict, table1_text
+
+    if args.algorithm is not None:
+        print("bench plan: error: --algorithm does not apply to --optw (F construction, local "
+              "search, then the tree search)", file=sys.stderr)
+        return ExitCode.BAD_INPUT
+    for flag, value in (("--budget-s", args.budget_s), ("--budget-nodes", args.budget_nodes)):
+        if value is not None and not value > 0:
+            print(f"bench plan: error: {flag} must be > 0, got {value}", file=sys.stderr)
+            return ExitCode.BAD_INPUT
+    try:
+        inst = read_optw(args.optw)
+    except (OSError, ValueError, IndexError) as exc:
+        print(f"bench plan: error: --optw {args.optw}: {exc}", file=sys.stderr)
+        return ExitCode.BAD_INPUT
+    budget_s = args.budget_s if args.budget_s is not None else (
+        None if args.budget_nodes is not None else 1.0)
+    res = solve_optw(inst, budget_s=budget_s, budget_nodes=args.budget_nodes,
+                     decimals=args.optw_decimals, seed=args.seed)
+    out = optw_to_dict(inst, res, decimals=args.optw_decimals)
+    if args.json:
+        print(json.dumps(out, sort_keys=True))
+    else:
+        print(f"{inst.name}: {out['status']} profit {out['profit']:g} route "
+              f"{' '.join(out['path'])}")
+        print(table1_text([out]))
+    return ExitCode.OK

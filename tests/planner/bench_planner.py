@@ -87,8 +87,35 @@ def bench_replan():
           f"{' '.join(r2.plan.labels)} g={r2.plan.g:.1f}")
 
 
+def bench_optw():
+    from pathlib import Path
+
+    from planner.optw import read_optw
+    from planner.optw_solver import exact_optw, solve_optw
+
+    print("\nOPTW (own instances, tests/planner/data): score after 1 s and 10 s; exact DP "
+          "when small")
+    for f in sorted(Path(__file__).parent.joinpath("data").glob("optw_*.txt")):
+        inst = read_optw(f)
+        n = len(inst.profit) - 1
+        row = [f"{inst.name:10s} N={n:3d}"]
+        for b in (1.0, 10.0):
+            r = solve_optw(inst, budget_s=b)
+            assert inst.route_score(list(r.route)) == (r.profit, True)
+            row.append(f"{b:4.0f} s: {r.profit:6.0f} ({'proved' if r.optimal else 'budget'}, "
+                       f"best at {r.best_time_s:.2f} s, F {r.first_profit:.0f} in "
+                       f"{r.first_time_s * 1e3:.1f} ms)")
+        if n <= 14:
+            t = time.perf_counter()
+            row.append(f"DP {exact_optw(inst):.0f} in {time.perf_counter() - t:.2f} s")
+        print("  ".join(row))
+
+
 if __name__ == "__main__":
     quick = "--quick" in sys.argv
+    if "--optw" in sys.argv:
+        bench_optw()
+        sys.exit(0)
     bench_speed()
     bench_replan()
     bench_search(quick)

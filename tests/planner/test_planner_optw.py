@@ -44,3 +44,34 @@ def test_reader_rejects_bad_lines(tmp_path):
     f.write_text("1 1 1 1\n0 0\n0 0 0 0 0 0 0 100\n1 x 1 1 1 1 1 0 10\n")
     with pytest.raises(ValueError, match="bad vertex line"):
         read_optw(f)
+
+
+@pytest.mark.parametrize("seed", range(25))
+def test_solver_reaches_the_dynamic_programme_optimum(tmp_path, seed):
+    """F + ILS + tree search on random 5–9 customer instances against the exact subset DP,
+    the returned route re-scored independently by OptwInstance.route_score."""
+    from planner.optw_solver import exact_optw, solve_optw
+
+    rng = np.random.default_rng(1000 + seed)
+    f = tmp_path / "r.txt"
+    write_instance(f, rng, n=int(rng.integers(5, 10)))
+    inst = read_optw(f)
+    res = solve_optw(inst, budget_s=None, budget_nodes=20_000, seed=seed)
+    score, ok = inst.route_score(list(res.route))
+    assert ok and score == res.profit
+    assert res.optimal  # the tree search finished within the node budget
+    assert res.profit == exact_optw(inst)
+    assert res.first_profit <= res.profit
+
+
+def test_dynamic_programme_matches_brute_force(tmp_path):
+    from planner.optw_solver import exact_optw
+
+    rng = np.random.default_rng(3)
+    f = tmp_path / "b.txt"
+    write_instance(f, rng, n=6)
+    inst = read_optw(f)
+    best = max((inst.route_score(list(r))[0] for k in range(0, 7)
+                for r in itertools.permutations(range(1, 7), k) if inst.route_score(list(r))[1]),
+               default=0.0)
+    assert exact_optw(inst) == best

@@ -1,0 +1,255 @@
+"""OPTW on the planner's search machinery: F (greedy construction), iterated local search,
+then the paper's tree search (lists P/Q, BOUND, E1 pruning with an admissible h) to prove
+optimality when the instance is small enough.
+
+The mission model cannot express an OPTW vertex exactly (an observation is a leg between two
+distinct points flown at a speed in a band; an OPTW service is a stay at one point, travel times
+are truncated distances and waiting is free), so the schedule is evaluated here in O(1) per
+insertion (wait / max-shift bookkeeping) instead of by Frank-Wolfe; the search loop is the same.
+Times are in the instance's own units; profits are the score.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.optw import OptwInstance
+
+
+@dataclass(frozen=True)
+class OptwResult:
+    """Best route (customer indices, depot excluded), its score and Table-1 style statistics."""
+
+    route: tuple[int, ...]
+    profit: float
+    end_time: float  # return time to the depot
+    optimal: bool  # the tree search finished: no better route exists
+    first_time_s: float
+    first_profit: float
+    best_time_s: float
+    end_time_s: float
+    nodes_developed: int
+    ils_iterations: int
+
+
+class _Problem:
+    """Lists of the instance's data for fast scalar access."""
+
+    def __init__(self, inst: OptwInstance, decimals: int):
+        self.tt = inst.travel_times(decimals=decimals).tolist()
+        self.d = inst.service.tolist()
+        self.p = inst.profit.tolist()
+        self.o = inst.open_t.tolist()
+        self.c = inst.close_t.tolist()
+        self.budget = inst.time_budget
+        self.n = len(self.p) - 1
+
+    def schedule(self, route: list[int]) -> tuple[list[float], list[float]] | None:
+        """Service starts and max-shifts of depot + route + depot; None when infeasible."""
+        tt, d, o, c = self.tt, self.d, self.o, self.c
+        nodes = [0, *route, 0]
+        start = [0.0] * len(nodes)
+        for k in range(1, len(nodes)):
+            a = start[k - 1] + d[nodes[k - 1]] + tt[nodes[k - 1]][nodes[k]]
+            start[k] = a if k == len(nodes) - 1 else max(a, o[nodes[k]])
+            limit = self.budget if k == len(nodes) - 1 else c[nodes[k]]
+            if start[k] > limit + 1e-9:
+                return None
+        shift = [0.0] * len(nodes)
+        shift[-1] = self.budget - start[-1]
+        for k in range(len(nodes) - 2, 0, -1):
+            nxt_wait = start[k + 1] - (start[k] + d[nodes[k]] + tt[nodes[k]][nodes[k + 1]])
+            shift[k] = min(c[nodes[k]] - start[k], nxt_wait + shift[k + 1])
+        return start, shift
+
+    def best_insertion(self, route: list[int], start: list[float], shift: list[float],
+                       free: set[int]) -> tuple[float, int, int] | None:
+        """(ratio, customer, position) of the best feasible insertion: profit² / time added."""
+        tt, d, o, c = self.tt, self.d, self.o, self.c
+        nodes = [0, *route, 0]
+        best = None
+        for j in free:
+            pj = self.p[j]
+            if pj <= 0:
+                continue
+            for k in range(1, len(nodes)):
+                i, nk = nodes[k - 1], nodes[k]
+                a = start[k - 1] + d[i] + tt[i][j]
+                if a > c[j]:
+                    continue
+                s = max(a, o[j])
+                arrive_next = s + d[j] + tt[j][nk]
+                old_arrive = start[k - 1] + d[i] + tt[i][nk]
+                wait_next = start[k] - old_arrive
+                added = arrive_next - old_arrive
+                if added - wait_next > shift[k] + 1e-9 and added > wait_next:
+                    continue
+                ratio = pj * pj / max(added, 1e-9)
+                if best is None or ratio > best[0]:
+                    best = (ratio, j, k - 1)
+        return best
+
+
+def _fill(prob: _Problem, route: list[int]) -> list[int]:
+    """Insert customers greedily (best ratio first) until none fits (method F's construction)."""
+    free = set(range(1, prob.n + 1)) - set(route)
+    while True:
+        sch = prob.schedule(route)
+        ins = prob.best_insertion(route, sch[0], sch[1], free)
+        if ins is None:
+            return route
+        _, j, pos = ins
+        route = [*route[:pos], j, *route[pos:]]
+        free.discard(j)
+
+
+def _score(prob: _Problem, route: list[int]) -> float:
+    return float(sum(prob.p[v] for v in route))
+
+
+def _ils(prob: _Problem, start: list[int], rng: np.random.Generator, *, stop, patience: int,
+         t0: float) -> tuple[list[int], float, float, int]:
+    """Iterated local search (Vansteenwegen et al.'s shake of S consecutive customers from
+    position R, then greedy refill); returns best route, its score, when found (s), iterations."""
+    best, best_p = list(start), _score(prob, start)
+    best_time = time.perf_counter() - t0
+    cur, cur_p = list(best), best_p
+    its, stale, s_len, r_pos = 0, 0, 1, 0
+    while stale < patience and not stop(its):
+        its += 1
+        r_pos = r_pos % len(cur) if cur else 0
+        cand = _fill(prob, cur[:r_pos] + cur[r_pos + s_len:])
+        cand_p = _score(prob, cand)
+        if cand_p > best_p + 1e-12:
+            best, best_p, stale, s_len = list(cand), cand_p, 0, 1
+            best_time = time.perf_counter() - t0
+        else:
+            stale += 1
+        if cand_p >= cur_p - 1e-12 or rng.random() < 0.1:
+            cur, cur_p = cand, cand_p
+        if stale and stale % 50 == 0:
+            cur, cur_p = list(best), best_p  # back to the best route now and then
+        r_pos += s_len
+        s_len = s_len + 1 if s_len < max(1, len(cur) // 2) else 1
+    return best, best_p, best_time, its
+
+
+def _tree(prob: _Problem, best: list[int], best_p: float, *, stop, t0: float):
+    """The paper's loop: P as a stack (R2: children by g + h, best on top), BOUND = −best_p,
+    E1 pruning with h = −(profits of customers still reachable), an admissible estimate."""
+    developed, completed, best_time = 0, True, None
+    stack = [((), 0.0, 0.0)]  # (route, service start at its last vertex, profit)
+    tt, d, o, c, p = prob.tt, prob.d, prob.o, prob.c, prob.p
+    slack = 1e-9
+    while stack:
+        if stop(developed):
+            completed = False
+            break
+        route, t_last, prof = stack.pop()
+        last = route[-1] if route else 0
+        reach = []
+        for j in range(1, prob.n + 1):
+            if j in route:
+                continue
+            s = max(t_last + d[last] + tt[last][j], o[j])
+            if s <= c[j] + slack and s + d[j] + tt[j][0] <= prob.budget + slack:
+                reach.append((j, s))
+        if prof + sum(p[j] for j, _ in reach) <= best_p + 1e-12:
+            continue  # E1: g + h ≥ BOUND
+        developed += 1
+        kids = []
+        for j, s in reach:
+            kp = prof + p[j]
+            if kp > best_p + 1e-12:
+                best, best_p, best_time = [*route, j], kp, time.perf_counter() - t0
+            kids.append(((*route, j), s, kp))
+        kids.sort(key=lambda k: k[2])  # best child (largest profit) ends on top
+        stack.extend(kids)
+    return best, best_p, best_time, developed, completed
+
+
+def solve_optw(
+    inst: OptwInstance,
+    *,
+    budget_s: float | None = 1.0,
+    budget_nodes: int | None = None,
+    decimals: int = 1,
+    seed: int = 0,
+    tree_share: float = 0.3,
+    ils_patience: int = 200,
+) -> OptwResult:
+    """Best route within the budgets: F construction, ILS until it stalls, the tree search for
+    at most tree_share of the budget (it proves optimality when it finishes), then ILS again.
+
+    budget_nodes (deterministic) caps each phase's iterations / developments; budget_s caps the
+    wall time.
+    """
+    t0 = time.perf_counter()
+    prob = _Problem(inst, decimals)
+    rng = np.random.default_rng(seed)
+
+    def stopper(until_s: float | None):
+        def stop(count: int) -> bool:
+            if budget_nodes is not None and count >= budget_nodes:
+                return True
+            return until_s is not None and time.perf_counter() - t0 >= until_s
+        return stop
+
+    best = _fill(prob, [])  # method F: a first admissible route without search
+    best_p = _score(prob, best)
+    first_time, first_p = time.perf_counter() - t0, best_p
+    best_time = first_time
+    r, rp, rt, its = _ils(prob, best, rng, stop=stopper(budget_s), patience=ils_patience, t0=t0)
+    if rp > best_p:
+        best, best_p, best_time = r, rp, rt
+    now = time.perf_counter() - t0
+    tree_until = None if budget_s is None else now + tree_share * max(budget_s - now, 0.0)
+    r, rp, rt, developed, completed = _tree(prob, best, best_p, stop=stopper(tree_until), t0=t0)
+    if rp > best_p:
+        best, best_p, best_time = r, rp, rt
+    if not completed:  # no proof: spend what is left on the local search
+        r, rp, rt, its2 = _ils(prob, best, rng, stop=stopper(budget_s), patience=10**9 if
+                               budget_s is not None else ils_patience, t0=t0)
+        its += its2
+        if rp > best_p:
+            best, best_p, best_time = r, rp, rt
+    sch = prob.schedule(best)
+    end = sch[0][-1] if sch is not None else float("nan")
+    return OptwResult(tuple(best), best_p, end, completed, first_time, first_p, best_time,
+                      time.perf_counter() - t0, developed, its)
+
+
+def exact_optw(inst: OptwInstance, *, decimals: int = 1, max_customers: int = 16) -> float:
+    """Optimal score by dynamic programming over subsets (earliest finish per (set, last))."""
+    prob = _Problem(inst, decimals)
+    n = prob.n
+    if n > max_customers:
+        raise ValueError(f"exact_optw: {n} customers is above the limit of {max_customers}")
+    tt, d, o, c, p = prob.tt, prob.d, prob.o, prob.c, prob.p
+    finish: dict[tuple[int, int], float] = {}
+    layer = {}
+    for j in range(1, n + 1):
+        s = max(tt[0][j], o[j])
+        if s <= c[j] + 1e-9 and s + d[j] + tt[j][0] <= prob.budget + 1e-9:
+            layer[(1 << (j - 1), j)] = s + d[j]
+    best = 0.0
+    while layer:
+        finish.update(layer)
+        nxt: dict[tuple[int, int], float] = {}
+        for (mask, last), f in layer.items():
+            best = max(best, sum(p[k + 1] for k in range(n) if mask >> k & 1))
+            for j in range(1, n + 1):
+                bit = 1 << (j - 1)
+                if mask & bit:
+                    continue
+                s = max(f + tt[last][j], o[j])
+                if s > c[j] + 1e-9 or s + d[j] + tt[j][0] > prob.budget + 1e-9:
+                    continue
+                key = (mask | bit, j)
+                if s + d[j] < nxt.get(key, float("inf")):
+                    nxt[key] = s + d[j]
+        layer = nxt
+    return best
