@@ -22,6 +22,7 @@ class HeuristicTables:
     dist_to_lw_m: np.ndarray  # shortest ground distance to any LW (backward Dijkstra)
     exposure_to_lw: np.ndarray  # smallest ∫λ dt to any LW at maximum ground speed
     dist_m: np.ndarray  # all-pairs shortest ground distance (Floyd-Warshall)
+    can_transmit: np.ndarray  # (N,) bool: a transmitting node (TW, EXO in range) lies ahead
 
 
 def _backward_dijkstra(n: int, weight: np.ndarray, exists: np.ndarray, targets: list[int]):
@@ -82,7 +83,10 @@ def build_tables(
     np.fill_diagonal(dist, 0.0)
     for k in range(n):
         dist = np.minimum(dist, dist[:, k:k + 1] + dist[k:k + 1, :])
-    return HeuristicTables(best_v, cost_per_m, d_lw, x_lw, dist)
+    tx = np.array([mission.transmits(j) for j in range(n)], dtype=bool)
+    reach0 = tx | np.isfinite(np.where(tx[None, :], dist, math.inf)).any(axis=1)
+    can_tx = (arcs.exists & reach0[None, :]).any(axis=1)
+    return HeuristicTables(best_v, cost_per_m, d_lw, x_lw, dist, can_tx)
 
 
 def estimate(
@@ -96,8 +100,15 @@ def estimate(
     p_alive: float,
     p_alive_max: float,
     p_alive_min: float,
+    visited: frozenset[int] = frozenset(),
 ) -> float:
-    """h (money) from node: H1 −E, H2 −E·P_max, H3 relaxed constant-speed detours, H4 bound."""
+    """h (money) from node: H1 −E, H2 −E·P_max, H3 relaxed constant-speed detours, H4 bound.
+
+    Pending observations count only when a transmitting node still lies ahead (else they are
+    lost), which keeps H1, H2 and H4 lower bounds and makes all four sharper.
+    """
+    if not tables.can_transmit[node]:
+        pending_profit = 0.0
     e_profit = pending_profit + sum(mission.objectives[k].profit for k in available)
     if which == 0:
         return 0.0
@@ -112,7 +123,8 @@ def estimate(
         return -e_profit + base + loss
     # H3: each remaining objective is worth p·P_alive minus the constant-speed cost of its detour
     d = tables.dist_m
-    tw = [i for i, nd in enumerate(mission.nodes) if nd.type is NodeType.TW]
+    tw = [i for i, nd in enumerate(mission.nodes)
+          if nd.type is NodeType.TW and i not in visited]  # paths are node-simple
     gain = pending_profit * p_alive
     for k in available:
         ob = mission.objectives[k]

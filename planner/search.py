@@ -104,7 +104,8 @@ def _children(ctx: _Ctx, node: _Node):
 
 
 def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozenset[int], *,
-       fixed: fixed_speed.FixedSpeed | None = None) -> float:
+       fixed: fixed_speed.FixedSpeed | None = None, visited: frozenset[int] = frozenset()
+       ) -> float:
     m = ctx.mission
     node = legs[-1].node if legs else m.index[ctx.state.node_id]
     if sol is not None:
@@ -128,7 +129,8 @@ def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozen
         p_max = p0 * math.exp(-float(e @ sol.problem.lo_s))
         p_min = p0 * math.exp(-float(e @ sol.problem.hi_s))
     return estimate(ctx.strat.heuristic, m, ctx.tables, node=node, available=avail,
-                    pending_profit=pending, p_alive=p_cur, p_alive_max=p_max, p_alive_min=p_min)
+                    pending_profit=pending, p_alive=p_cur, p_alive_max=p_max, p_alive_min=p_min,
+                    visited=visited)
 
 
 def _count(ctx: _Ctx, key: str) -> None:
@@ -175,10 +177,20 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
             return None
         return terms.g, t
 
-    def rec(node: _Node) -> bool:
+    landings: list[_Node] = []  # fixed-speed landing paths found within the limit
+
+    def offer(child: _Node) -> bool:
+        sol = _optimise(ctx, child.legs, None, warm_s=child.warm_s)
+        if sol.status is Status.OPTIMAL and sol.g < ctx.bound:
+            child.sol, child.g = sol, sol.g
+            _offer_landing(ctx, child)
+            return True
+        return False
+
+    def rec(node: _Node) -> None:
         nonlocal developed
         if developed >= ctx.strat.f_max_developments:
-            return False
+            return
         developed += 1
         cands = []
         u = node.legs[-1].node if node.legs else m.index[ctx.state.node_id]
@@ -197,25 +209,25 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
                     continue
             child = _Node(legs, None, est[0], 0.0, used, node.visited | {leg.node})
             child.warm_s, child.fixed = est[1], fx
-            if m.nodes[leg.node].type is not NodeType.LW:
-                child.h = _h(ctx, legs, None, used, fixed=fx)
+            if m.nodes[leg.node].type is NodeType.LW:
+                if child.g < (landings[0].g if landings else ctx.bound + 0.05 * abs(
+                        ctx.bound) + 1.0):
+                    landings.insert(0, child)  # best fixed-speed landing first
+                    if ctx.best is None:
+                        offer(child)  # anytime: the first landing is optimised at once
+                continue
+            child.h = _h(ctx, legs, None, used, fixed=fx, visited=child.visited)
             cands.append(child)
         cands.sort(key=lambda c: c.g + c.h)
         for child in cands:
-            if m.nodes[child.legs[-1].node].type is NodeType.LW:
-                if child.g >= ctx.bound + abs(ctx.bound) * 0.05 + 1.0:
-                    continue  # fixed speeds far from worth it: optimising will not save it
-                sol = _optimise(ctx, child.legs, None, warm_s=child.warm_s)
-                if sol.status is Status.OPTIMAL and sol.g < ctx.bound:
-                    child.sol, child.g = sol, sol.g
-                    _offer_landing(ctx, child)
-                    return True
-                continue
-            if rec(child):
-                return True
-        return False
+            if landings and child.g + child.h >= landings[0].g:
+                continue  # E1 on the fixed-speed estimates
+            rec(child)
 
     rec(root)
+    for child in landings[:3]:  # optimise the best fixed-speed landing (next ones if it fails)
+        if child.sol is not None or offer(child):
+            return
 
 
 def search(
@@ -281,7 +293,7 @@ def search(
                 _count(ctx, 'landings')
                 _offer_landing(ctx, child)
                 continue
-            child.h = _h(ctx, legs, sol, used)
+            child.h = _h(ctx, legs, sol, used, visited=child.visited)
             if strat.prunes(child.g, child.h, ctx.bound):
                 _count(ctx, 'pruned_after_fw')
                 continue
@@ -301,8 +313,8 @@ def search(
         status, reason = _failure(ctx)
         return SearchResult(status, None, stats, reason, strat.name)
     best = ctx.best
-    polished = optimise_speeds(mission, state, perf, best.legs, warm_atoms=best.sol.atoms,
-                               cache=ctx.cache,
+    polished = optimise_speeds(mission, state, perf, best.legs, warm_active=best.sol.active,
+                               warm_s=best.sol.durations_s, cache=ctx.cache,
                                gap_rel_tol=final_gap_rel_tol, max_iter=20 * fw_max_iter,
                                variant=fw_variant)
     if polished.status is Status.OPTIMAL and polished.g <= best.sol.g:

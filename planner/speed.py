@@ -50,6 +50,15 @@ def extend_atoms(atoms: Atoms, fraction_hi: float = 0.5) -> Atoms:
     return tuple(out)
 
 
+def _in_polytope(v: np.ndarray, poly) -> bool:
+    """Whether durations v lie in the chain polytope (box and arrival windows, 1e-9 s)."""
+    if len(v) != len(poly.lo_s):
+        return False
+    cum = np.cumsum(v)
+    return bool(np.all(cum >= poly.arr_lo_s - 1e-9) and np.all(cum <= poly.arr_hi_s + 1e-9)
+                and np.all(v >= poly.lo_s - 1e-12) and np.all(v <= poly.hi_s + 1e-12))
+
+
 def _child_active(parent_active: tuple, poly, fraction_hi: float) -> tuple:
     """Parent's vertices extended by the new leg at hi (weight fraction_hi) or lo.
 
@@ -67,9 +76,7 @@ def _child_active(parent_active: tuple, poly, fraction_hi: float) -> tuple:
             t_new = poly.hi_s[-1] if sign < 0 else poly.lo_s[-1]
             vert = np.append(v, t_new)
             c_ext = np.append(c, sign)
-            cum = np.cumsum(vert)
-            if not (np.all(cum >= poly.arr_lo_s - 1e-9) and np.all(cum <= poly.arr_hi_s + 1e-9)
-                    and np.all(vert >= poly.lo_s - 1e-12) and np.all(vert <= poly.hi_s + 1e-12)):
+            if not _in_polytope(vert, poly):
                 vert = linear_minimiser(poly, c_ext)
             out.append((vert, weight, c_ext))
     return tuple(out)
@@ -89,6 +96,7 @@ def optimise_speeds(
     legs: tuple[Leg, ...],
     *,
     warm_atoms: Atoms = (),
+    warm_active: tuple = (),
     warm_s: np.ndarray | None = None,
     parent: SpeedSolution | None = None,
     variant: str = "away",
@@ -101,7 +109,8 @@ def optimise_speeds(
 ) -> SpeedSolution:
     """Frank-Wolfe on the path; the fuel budget enters through a bisected Lagrange multiplier.
 
-    parent: the solution of the path without its last leg, to warm-start masses and vertices.
+    parent: the solution of the path without its last leg, to warm-start masses and vertices;
+    warm_active: Frank-Wolfe vertices of this same path (used when they lie in its polytope).
     cache: a dict kept for one (mission, state, perf), e.g. by a search (per-arc data, bands).
     """
     data = path_data(mission, state, legs, cache=cache)
@@ -116,7 +125,9 @@ def optimise_speeds(
     if poly is None:
         return SpeedSolution(Status.WINDOW_UNREACHABLE, data=data)
     atoms, active = warm_atoms, ()
-    if parent is not None and parent.active and not atoms and parent.problem is not None and (
+    if warm_active and all(_in_polytope(v, poly) for v, _, _ in warm_active):
+        active = warm_active
+    elif parent is not None and parent.active and not atoms and parent.problem is not None and (
             np.array_equal(parent.problem.lo_s, prob.lo_s[:-1])
             and np.array_equal(parent.problem.hi_s, prob.hi_s[:-1])):
         lo, hi = prob.lo_s[-1], prob.hi_s[-1]
