@@ -1,5 +1,5 @@
 """Sub-commands of `bench`; each module has NAME, HELP, add_arguments(parser), run(args)."""
 
-from bench.commands import aircraft_card, batch, calibrate, plan, run
+from bench.commands import aircraft_card, algorithms, batch, calibrate, plan, run
 
-COMMANDS = (aircraft_card, calibrate, plan, run, batch)
+COMMANDS = (aircraft_card, calibrate, plan, algorithms, run, batch)
