@@ -120,11 +120,12 @@ def estimate(
     base = kappa * float(tables.dist_to_lw_m[node])
     if which == 4:
         loss = mission.costs.price * p_alive_min * (1.0 - math.exp(-tables.exposure_to_lw[node]))
-        return -e_profit + base + loss
+        return -_h4_gain(mission, tables, node, available, pending_profit, p_alive_max,
+                         visited) + base + loss
     # H3: each remaining objective is worth p·P_alive minus the constant-speed cost of its detour
     d = tables.dist_m
-    tw = [i for i, nd in enumerate(mission.nodes)
-          if nd.type is NodeType.TW and i not in visited]  # paths are node-simple
+    tw = [i for i in range(mission.n_nodes)  # transmitting nodes; paths are node-simple
+          if mission.transmits(i) and i not in visited]
     gain = pending_profit * p_alive
     for k in available:
         ob = mission.objectives[k]
@@ -140,6 +141,41 @@ def estimate(
         detour = best - tables.dist_to_lw_m[node]
         gain += max(0.0, ob.profit * p_alive - kappa * detour)
     return -gain + base
+
+
+def _h4_gain(mission: Mission, tables: HeuristicTables, node: int, available: tuple[int, ...],
+             pending_profit: float, p_max: float, visited: frozenset[int]) -> float:
+    """Upper bound of the profit still to be earned net of the detours it needs (money).
+
+    A route collecting a set S of objectives flies at least the largest of their shortest
+    detours (ENO → EXO → [a transmitting node not yet visited: TW or EXO in range] → LW,
+    against the shortest way to an LW), so the gain is at most
+    max_S (Σ_S profit·P_max − κ·max_S detour): with objectives sorted by detour, S is a prefix.
+    """
+    d, kappa = tables.dist_m, tables.cost_per_m
+    tw = [i for i in range(mission.n_nodes) if mission.transmits(i) and i not in visited]
+    here = float(tables.dist_to_lw_m[node])
+    items = []
+    for k in available:
+        ob = mission.objectives[k]
+        enos = [mission.index[x] for x in mission.subsets[_sub(mission, ob.entry_subset)].node_ids]
+        exos = [mission.index[x] for x in mission.subsets[_sub(mission, ob.exit_subset)].node_ids]
+        best = math.inf
+        for b in exos:
+            tail = tables.dist_to_lw_m[b]
+            if not mission.nodes[b].in_station_range:
+                tail = min((d[b, t] + tables.dist_to_lw_m[t] for t in tw), default=math.inf)
+            for a in enos:
+                best = min(best, d[node, a] + mission.arcs.ground_m[a, b] + tail
+                           if mission.arcs.exists[a, b] else math.inf)
+        if math.isfinite(best):
+            items.append((max(best - here, 0.0), ob.profit * p_max))
+    items.sort()
+    gain, total = 0.0, 0.0
+    for detour, value in items:
+        total += value
+        gain = max(gain, total - kappa * detour)
+    return gain + pending_profit * p_max
 
 
 def _sub(mission: Mission, subset_id: str) -> int:

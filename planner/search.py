@@ -328,6 +328,10 @@ def _failure(ctx: _Ctx) -> tuple[Status, str]:
     if f.get("reached"):
         return Status.NOT_WORTH_FLYING, (f"{f['reached']} landing paths are admissible but none "
                                          f"has g below BOUND {ctx.bound:g}")
+    pruned = ctx.stats.get("pruned_after_fw", 0) + ctx.stats.get("pruned_in_p", 0)
+    if pruned:
+        return Status.NOT_WORTH_FLYING, (f"{pruned} partial paths were pruned: their estimate "
+                                         f"g + h cannot get below BOUND {ctx.bound:g}")
     start = ctx.mission.index[ctx.state.node_id]
     book = {k: v for k, v in f.items() if isinstance(k, Status)} or ctx.other_failures
     if not book or not math.isfinite(ctx.tables.dist_to_lw_m[start]):
