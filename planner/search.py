@@ -239,7 +239,7 @@ def search(
     budget_nodes: int | None = None,
     budget_s: float | None = None,
     bound0: float = 0.0,
-    fw_gap_rel_tol: float = 1e-6,
+    fw_gap_rel_tol: float = 1e-5,
     final_gap_rel_tol: float = 1e-9,
     fw_max_iter: int = 500,
     fw_variant: str = "pairwise",

@@ -65,20 +65,28 @@ def _child_active(parent_active: tuple, poly, fraction_hi: float) -> tuple:
     An extended vertex that meets the child's arrival windows is a vertex of the child polytope
     (one more active bound); one that does not is replaced by the LMO of its objective.
     """
-    out = []
+    pieces = []  # (parent vertex, weight, +1 lo / −1 hi, objective)
     left = fraction_hi
     for v, w, c in parent_active:
         at_hi = min(w, max(left, 0.0))
         left -= at_hi
-        for weight, sign in ((at_hi, -1.0), (w - at_hi, 1.0)):
-            if weight <= 0.0:
-                continue
-            t_new = poly.hi_s[-1] if sign < 0 else poly.lo_s[-1]
-            vert = np.append(v, t_new)
-            c_ext = np.append(c, sign)
-            if not _in_polytope(vert, poly):
-                vert = linear_minimiser(poly, c_ext)
-            out.append((vert, weight, c_ext))
+        if at_hi > 0.0:
+            pieces.append((v, at_hi, -1.0, c))
+        if w - at_hi > 0.0:
+            pieces.append((v, w - at_hi, 1.0, c))
+    if not pieces:
+        return ()
+    verts = np.empty((len(pieces), len(poly.lo_s)))
+    for r, (v, _, sign, _) in enumerate(pieces):
+        verts[r, :-1] = v
+        verts[r, -1] = poly.hi_s[-1] if sign < 0 else poly.lo_s[-1]
+    cum = np.cumsum(verts, axis=1)
+    ok = ((cum >= poly.arr_lo_s - 1e-9) & (cum <= poly.arr_hi_s + 1e-9)
+          & (verts >= poly.lo_s - 1e-12) & (verts <= poly.hi_s + 1e-12)).all(axis=1)
+    out = []
+    for r, (_, w, sign, c) in enumerate(pieces):
+        c_ext = np.append(c, sign)
+        out.append((verts[r] if ok[r] else linear_minimiser(poly, c_ext), w, c_ext))
     return tuple(out)
 
 
