@@ -46,9 +46,11 @@ def leg_fuel_kg(
     both = getattr(perf, "fuel_flow_and_slope", None)
     if both is not None and getattr(perf, "broadcasts_arguments", False):
         ff, sl = both(v2, alt2_m, mass2_kg, vs2_mps)
-    else:
-        ff = flows(perf, v2, alt2_m, mass2_kg, vs2_mps)
-        sl = flows(perf, v2, alt2_m, mass2_kg, vs2_mps, slope=True)
+    else:  # one model call per phase: skip the climb phases of level legs (weight 0)
+        sel = np.concatenate([climb_s > 0, np.ones(n, dtype=bool)])
+        ff, sl = np.zeros(2 * n), np.zeros(2 * n)
+        ff[sel] = flows(perf, v2[sel], alt2_m[sel], mass2_kg[sel], vs2_mps[sel])
+        sl[sel] = flows(perf, v2[sel], alt2_m[sel], mass2_kg[sel], vs2_mps[sel], slope=True)
     level_s = duration_s - climb_s
     fuel = ff[:n] * climb_s + ff[n:] * level_s
     dfuel = (sl[:n] * climb_s + sl[n:] * level_s) * dtas_dt + ff[n:]
