@@ -22,6 +22,7 @@ class HeuristicTables:
     dist_to_lw_m: np.ndarray  # shortest ground distance to any LW (backward Dijkstra)
     exposure_to_lw: np.ndarray  # smallest ∫λ dt to any LW at maximum ground speed
     dist_m: np.ndarray  # all-pairs shortest ground distance (Floyd-Warshall)
+    can_transmit: np.ndarray  # (N,) bool: a transmitting node (TW, EXO in range) lies ahead
 
 
 def _backward_dijkstra(n: int, weight: np.ndarray, exists: np.ndarray, targets: list[int]):
@@ -82,7 +83,10 @@ def build_tables(
     np.fill_diagonal(dist, 0.0)
     for k in range(n):
         dist = np.minimum(dist, dist[:, k:k + 1] + dist[k:k + 1, :])
-    return HeuristicTables(best_v, cost_per_m, d_lw, x_lw, dist)
+    tx = np.array([mission.transmits(j) for j in range(n)], dtype=bool)
+    reach0 = tx | np.isfinite(np.where(tx[None, :], dist, math.inf)).any(axis=1)
+    can_tx = (arcs.exists & reach0[None, :]).any(axis=1)
+    return HeuristicTables(best_v, cost_per_m, d_lw, x_lw, dist, can_tx)
 
 
 def estimate(
@@ -96,8 +100,15 @@ def estimate(
     p_alive: float,
     p_alive_max: float,
     p_alive_min: float,
+    visited: frozenset[int] = frozenset(),
 ) -> float:
-    """h (money) from node: H1 −E, H2 −E·P_max, H3 relaxed constant-speed detours, H4 bound."""
+    """h (money) from node: H1 −E, H2 −E·P_max, H3 relaxed constant-speed detours, H4 bound.
+
+    Pending observations count only when a transmitting node still lies ahead (else they are
+    lost), which keeps H1, H2 and H4 lower bounds and makes all four sharper.
+    """
+    if not tables.can_transmit[node]:
+        pending_profit = 0.0
     e_profit = pending_profit + sum(mission.objectives[k].profit for k in available)
     if which == 0:
         return 0.0
@@ -109,10 +120,12 @@ def estimate(
     base = kappa * float(tables.dist_to_lw_m[node])
     if which == 4:
         loss = mission.costs.price * p_alive_min * (1.0 - math.exp(-tables.exposure_to_lw[node]))
-        return -e_profit + base + loss
+        return -_h4_gain(mission, tables, node, available, pending_profit, p_alive_max,
+                         visited) + base + loss
     # H3: each remaining objective is worth p·P_alive minus the constant-speed cost of its detour
     d = tables.dist_m
-    tw = [i for i, nd in enumerate(mission.nodes) if nd.type is NodeType.TW]
+    tw = [i for i in range(mission.n_nodes)  # transmitting nodes; paths are node-simple
+          if mission.transmits(i) and i not in visited]
     gain = pending_profit * p_alive
     for k in available:
         ob = mission.objectives[k]
@@ -128,6 +141,41 @@ def estimate(
         detour = best - tables.dist_to_lw_m[node]
         gain += max(0.0, ob.profit * p_alive - kappa * detour)
     return -gain + base
+
+
+def _h4_gain(mission: Mission, tables: HeuristicTables, node: int, available: tuple[int, ...],
+             pending_profit: float, p_max: float, visited: frozenset[int]) -> float:
+    """Upper bound of the profit still to be earned net of the detours it needs (money).
+
+    A route collecting a set S of objectives flies at least the largest of their shortest
+    detours (ENO → EXO → [a transmitting node not yet visited: TW or EXO in range] → LW,
+    against the shortest way to an LW), so the gain is at most
+    max_S (Σ_S profit·P_max − κ·max_S detour): with objectives sorted by detour, S is a prefix.
+    """
+    d, kappa = tables.dist_m, tables.cost_per_m
+    tw = [i for i in range(mission.n_nodes) if mission.transmits(i) and i not in visited]
+    here = float(tables.dist_to_lw_m[node])
+    items = []
+    for k in available:
+        ob = mission.objectives[k]
+        enos = [mission.index[x] for x in mission.subsets[_sub(mission, ob.entry_subset)].node_ids]
+        exos = [mission.index[x] for x in mission.subsets[_sub(mission, ob.exit_subset)].node_ids]
+        best = math.inf
+        for b in exos:
+            tail = tables.dist_to_lw_m[b]
+            if not mission.nodes[b].in_station_range:
+                tail = min((d[b, t] + tables.dist_to_lw_m[t] for t in tw), default=math.inf)
+            for a in enos:
+                best = min(best, d[node, a] + mission.arcs.ground_m[a, b] + tail
+                           if mission.arcs.exists[a, b] else math.inf)
+        if math.isfinite(best):
+            items.append((max(best - here, 0.0), ob.profit * p_max))
+    items.sort()
+    gain, total = 0.0, 0.0
+    for detour, value in items:
+        total += value
+        gain = max(gain, total - kappa * detour)
+    return gain + pending_profit * p_max
 
 
 def _sub(mission: Mission, subset_id: str) -> int:

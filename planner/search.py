@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from planner import fixed_speed
 from planner.criterion import breakdown
 from planner.heuristics import HeuristicTables, build_tables, estimate
 from planner.lmo import chain_polytope, feasible_near
@@ -61,6 +62,7 @@ class _Node:
     used: frozenset[int]  # disjunctive subsets entered (indices), state's included
     visited: frozenset[int]
     warm_s: np.ndarray | None = None  # F: fixed-speed durations to start the optimisation from
+    fixed: fixed_speed.FixedSpeed | None = None  # F: the fixed-speed prefix behind g
 
 
 @dataclass
@@ -77,6 +79,9 @@ class _Ctx:
     stats: dict = field(default_factory=dict)
     lw_failures: dict = field(default_factory=dict)
     other_failures: dict = field(default_factory=dict)
+    cache: dict = field(default_factory=dict)  # per-arc data and speed bands of this search
+    sub_ids: dict = field(default_factory=dict)
+    profit: dict = field(default_factory=dict)
 
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
@@ -98,28 +103,38 @@ def _children(ctx: _Ctx, node: _Node):
             yield Leg(j, True), used
 
 
-def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozenset[int]) -> float:
+def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozenset[int], *,
+       fixed: fixed_speed.FixedSpeed | None = None, visited: frozenset[int] = frozenset()
+       ) -> float:
     m = ctx.mission
     node = legs[-1].node if legs else m.index[ctx.state.node_id]
-    observed = sol.data.observed if sol is not None else ctx.state.pending | ctx.state.done
-    sub_ids = {s.id: i for i, s in enumerate(m.subsets)}
+    if sol is not None:
+        observed, pend_ids = sol.data.observed, sol.data.untransmitted
+    elif fixed is not None:
+        observed, pend_ids = fixed.observed, fixed.pending
+    else:
+        observed, pend_ids = ctx.state.pending | ctx.state.done, ctx.state.pending
+    sub_ids = ctx.sub_ids
     here = int(m.subset_of[node])
     avail = tuple(k for k, ob in enumerate(m.objectives)
                   if ob.id not in observed and sub_ids[ob.exit_subset] not in used
                   and (sub_ids[ob.entry_subset] not in used or sub_ids[ob.entry_subset] == here))
-    pend_ids = sol.data.untransmitted if sol is not None else ctx.state.pending
-    profit = {ob.id: ob.profit for ob in m.objectives}
-    pending = sum(profit[o] for o in pend_ids)
+    pending = sum(ctx.profit[o] for o in pend_ids)
     p0 = ctx.state.p_alive
     if sol is None:
-        p_cur = p_max = p_min = p0
+        p_cur = p_max = p_min = p0 if fixed is None else p0 * math.exp(-fixed.exposure)
     else:
         e = sol.data.exposure_per_s
         p_cur = sol.terms.p_alive_end
         p_max = p0 * math.exp(-float(e @ sol.problem.lo_s))
         p_min = p0 * math.exp(-float(e @ sol.problem.hi_s))
     return estimate(ctx.strat.heuristic, m, ctx.tables, node=node, available=avail,
-                    pending_profit=pending, p_alive=p_cur, p_alive_max=p_max, p_alive_min=p_min)
+                    pending_profit=pending, p_alive=p_cur, p_alive_max=p_max, p_alive_min=p_min,
+                    visited=visited)
+
+
+def _count(ctx: _Ctx, key: str) -> None:
+    ctx.stats[key] = ctx.stats.get(key, 0) + 1
 
 
 def _offer_landing(ctx: _Ctx, child: _Node) -> None:
@@ -135,7 +150,7 @@ def _offer_landing(ctx: _Ctx, child: _Node) -> None:
 def _optimise(ctx: _Ctx, legs, parent: SpeedSolution | None, *, warm_s=None) -> SpeedSolution:
     ctx.stats["fw_calls"] = ctx.stats.get("fw_calls", 0) + 1
     sol = optimise_speeds(ctx.mission, ctx.state, ctx.perf, legs, parent=parent, warm_s=warm_s,
-                          **ctx.fw_opts)
+                          cache=ctx.cache, **ctx.fw_opts)
     ctx.stats["fw_iterations"] = ctx.stats.get("fw_iterations", 0) + sol.iterations
     return sol
 
@@ -144,10 +159,11 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
     """Method F: depth-first on fixed-speed estimates, limited developments, then optimise."""
     m = ctx.mission
     developed = 0
+    root.fixed = fixed_speed.root(ctx.state)
 
-    def estimate_g(legs):
-        data = path_data(m, ctx.state, legs)
-        prob, _ = freeze(data, m, ctx.state, ctx.perf, None)
+    def estimate_full(legs):  # fallback when a window needs the prefix re-timed
+        data = path_data(m, ctx.state, legs, cache=ctx.cache)
+        prob, _ = freeze(data, m, ctx.state, ctx.perf, None, cache=ctx.cache)
         if prob is None:
             return None
         poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
@@ -161,35 +177,57 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
             return None
         return terms.g, t
 
-    def rec(node: _Node) -> bool:
+    landings: list[_Node] = []  # fixed-speed landing paths found within the limit
+
+    def offer(child: _Node) -> bool:
+        sol = _optimise(ctx, child.legs, None, warm_s=child.warm_s)
+        if sol.status is Status.OPTIMAL and sol.g < ctx.bound:
+            child.sol, child.g = sol, sol.g
+            _offer_landing(ctx, child)
+            return True
+        return False
+
+    def rec(node: _Node) -> None:
         nonlocal developed
         if developed >= ctx.strat.f_max_developments:
-            return False
+            return
         developed += 1
         cands = []
+        u = node.legs[-1].node if node.legs else m.index[ctx.state.node_id]
         for leg, used in _children(ctx, node):
             legs = (*node.legs, leg)
-            est = estimate_g(legs)
-            if est is None:
-                continue
+            fx = None
+            if node.fixed is not None:
+                fx = fixed_speed.extend(m, ctx.state, ctx.perf, ctx.cache,
+                                        ctx.tables.econ_tas_mps, node.fixed, u, leg.node,
+                                        leg.bypass)
+            if fx is not None:
+                est = fx.g, np.array(fx.durations_s)
+            else:
+                est = estimate_full(legs)
+                if est is None:
+                    continue
             child = _Node(legs, None, est[0], 0.0, used, node.visited | {leg.node})
-            child.warm_s = est[1]
-            child.h = _h(ctx, legs, None, used) if m.nodes[leg.node].type is not NodeType.LW else 0
+            child.warm_s, child.fixed = est[1], fx
+            if m.nodes[leg.node].type is NodeType.LW:
+                if child.g < (landings[0].g if landings else ctx.bound + 0.05 * abs(
+                        ctx.bound) + 1.0):
+                    landings.insert(0, child)  # best fixed-speed landing first
+                    if ctx.best is None:
+                        offer(child)  # anytime: the first landing is optimised at once
+                continue
+            child.h = _h(ctx, legs, None, used, fixed=fx, visited=child.visited)
             cands.append(child)
         cands.sort(key=lambda c: c.g + c.h)
         for child in cands:
-            if m.nodes[child.legs[-1].node].type is NodeType.LW:
-                sol = _optimise(ctx, child.legs, None, warm_s=child.warm_s)
-                if sol.status is Status.OPTIMAL and sol.g < ctx.bound:
-                    child.sol, child.g = sol, sol.g
-                    _offer_landing(ctx, child)
-                    return True
-                continue
-            if rec(child):
-                return True
-        return False
+            if landings and child.g + child.h >= landings[0].g:
+                continue  # E1 on the fixed-speed estimates
+            rec(child)
 
     rec(root)
+    for child in landings[:3]:  # optimise the best fixed-speed landing (next ones if it fails)
+        if child.sol is not None or offer(child):
+            return
 
 
 def search(
@@ -201,7 +239,7 @@ def search(
     budget_nodes: int | None = None,
     budget_s: float | None = None,
     bound0: float = 0.0,
-    fw_gap_rel_tol: float = 1e-6,
+    fw_gap_rel_tol: float = 1e-5,
     final_gap_rel_tol: float = 1e-9,
     fw_max_iter: int = 500,
     fw_variant: str = "pairwise",
@@ -213,6 +251,7 @@ def search(
     fw_opts = dict(gap_rel_tol=fw_gap_rel_tol, max_iter=fw_max_iter, variant=fw_variant)
     ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0)
     sub_ids = {s.id: i for i, s in enumerate(mission.subsets)}
+    ctx.sub_ids, ctx.profit = sub_ids, {ob.id: ob.profit for ob in mission.objectives}
     start = mission.index[state.node_id]
     used0 = frozenset(sub_ids[s] for s in state.used_subsets)
     if mission.subsets[mission.subset_of[start]].disjunctive:
@@ -223,7 +262,7 @@ def search(
         _fast_first(ctx, root)
     counter = itertools.count()
     heap_mode = strat.ordering in (3, 4)
-    p_list: list = [(strat.key(root.g, root.h), next(counter), root)] if heap_mode else [root]
+    p_list: list = [(strat.key(root.g, root.h), 0, next(counter), root)] if heap_mode else [root]
     developed = 0
     completed = False
     while True:
@@ -234,8 +273,9 @@ def search(
             break
         if budget_s is not None and ctx.elapsed() >= budget_s:
             break
-        u = heapq.heappop(p_list)[2] if heap_mode else p_list.pop()
+        u = heapq.heappop(p_list)[-1] if heap_mode else p_list.pop()
         if u.legs and strat.prunes(u.g, u.h, ctx.bound):
+            _count(ctx, 'pruned_in_p')
             continue
         developed += 1
         kids = []
@@ -250,15 +290,17 @@ def search(
             child = _Node(legs, sol, sol.g, 0.0, used, u.visited | {leg.node})
             if is_lw:
                 ctx.lw_failures["reached"] = ctx.lw_failures.get("reached", 0) + 1
+                _count(ctx, 'landings')
                 _offer_landing(ctx, child)
                 continue
-            child.h = _h(ctx, legs, sol, used)
+            child.h = _h(ctx, legs, sol, used, visited=child.visited)
             if strat.prunes(child.g, child.h, ctx.bound):
+                _count(ctx, 'pruned_after_fw')
                 continue
             kids.append(child)
         if heap_mode:
             for c in kids:
-                heapq.heappush(p_list, (strat.key(c.g, c.h), next(counter), c))
+                heapq.heappush(p_list, (strat.key(c.g, c.h), -len(c.legs), next(counter), c))
         else:
             kids.sort(key=lambda c: strat.key(c.g, c.h), reverse=True)
             p_list.extend(kids)  # best child ends on top of the stack
@@ -271,7 +313,8 @@ def search(
         status, reason = _failure(ctx)
         return SearchResult(status, None, stats, reason, strat.name)
     best = ctx.best
-    polished = optimise_speeds(mission, state, perf, best.legs, warm_atoms=best.sol.atoms,
+    polished = optimise_speeds(mission, state, perf, best.legs, warm_active=best.sol.active,
+                               warm_s=best.sol.durations_s, cache=ctx.cache,
                                gap_rel_tol=final_gap_rel_tol, max_iter=20 * fw_max_iter,
                                variant=fw_variant)
     if polished.status is Status.OPTIMAL and polished.g <= best.sol.g:
@@ -285,6 +328,10 @@ def _failure(ctx: _Ctx) -> tuple[Status, str]:
     if f.get("reached"):
         return Status.NOT_WORTH_FLYING, (f"{f['reached']} landing paths are admissible but none "
                                          f"has g below BOUND {ctx.bound:g}")
+    pruned = ctx.stats.get("pruned_after_fw", 0) + ctx.stats.get("pruned_in_p", 0)
+    if pruned:
+        return Status.NOT_WORTH_FLYING, (f"{pruned} partial paths were pruned: their estimate "
+                                         f"g + h cannot get below BOUND {ctx.bound:g}")
     start = ctx.mission.index[ctx.state.node_id]
     book = {k: v for k, v in f.items() if isinstance(k, Status)} or ctx.other_failures
     if not book or not math.isfinite(ctx.tables.dist_to_lw_m[start]):
