@@ -80,13 +80,14 @@ class DegradedPerformance:
             self.base.fuel_flow_slope(tas_mps, alt_m, mass_kg, vs_mps))
 
     def fuel_flow_and_slope(self, tas_mps: ArrayLike, alt_m, mass_kg, vs_mps=0.0):
-        """Scaled flow and slope in one call when the base model has it."""
+        """Scaled flow (plus the leak) and slope in one call when the base model has it."""
         fn = getattr(self.base, "fuel_flow_and_slope", None)
         if fn is None:
             return (self.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps),
                     self.fuel_flow_slope(tas_mps, alt_m, mass_kg, vs_mps))
         ff, sl = fn(tas_mps, alt_m, mass_kg, vs_mps)
-        return self.fuel_flow_factor * np.asarray(ff), self.fuel_flow_factor * np.asarray(sl)
+        return (self.fuel_flow_factor * np.asarray(ff) + self.extra_flow_kg_s,
+                self.fuel_flow_factor * np.asarray(sl))
 
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Base climb rate (m/s)."""

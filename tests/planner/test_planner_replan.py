@@ -106,3 +106,13 @@ def test_state_validation_messages():
     with pytest.raises(ValueError, match="fuel_kg"):
         dataclasses.replace(STATE, fuel_kg=-1.0)
     assert np.isfinite(STATE.time_s)
+
+
+def test_a_leak_adds_to_the_fuel_flow_whichever_call_is_used():
+    leaky = DegradedPerformance(PERF, fuel_flow_factor=1.1, extra_flow_kg_s=0.01)
+    v = np.array([35.0, 45.0])
+    base = np.asarray(PERF.fuel_flow_kg_s(v, 3000.0, 900.0))
+    np.testing.assert_allclose(leaky.fuel_flow_kg_s(v, 3000.0, 900.0), 1.1 * base + 0.01)
+    flow, slope = leaky.fuel_flow_and_slope(v, 3000.0, 900.0)
+    np.testing.assert_allclose(flow, 1.1 * base + 0.01)
+    np.testing.assert_allclose(slope, 1.1 * np.asarray(PERF.fuel_flow_slope(v, 3000.0, 900.0)))
