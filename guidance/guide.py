@@ -15,8 +15,9 @@ import numpy as np
 
 from guidance.flight_plan import Envelope, FlightPlan
 from guidance.frames import LocalFrame
-from guidance.lateral import L1Settings, l1_command, turn_lead_m
+from guidance.lateral import L1Settings, l1_command
 from guidance.speed import RtaSettings, rta_tas_command
+from guidance.turns import fly_by_turn, plan_wind_en_mps
 from guidance.vertical import vertical_command
 
 
@@ -64,11 +65,16 @@ class _Leg:
 
 
 class Guidance:
-    """Flies `plan` leg by leg; one instance per flight."""
+    """Flies `plan` leg by leg; one instance per flight.
+
+    Turns are anticipated for the wind: `wind_en_mps` (east, north air-mass velocity, m/s) when
+    the caller knows it, else the wind the plan's arrival times imply (`plan_wind_en_mps`), calm
+    when they imply none. `turn_speed_mps` overrides the TAS used for the turn geometry."""
 
     def __init__(self, plan: FlightPlan, *, l1: L1Settings | None = None,
                  rta: RtaSettings | None = None, envelope: Envelope | None = None,
-                 turn_speed_mps: float | None = None):
+                 turn_speed_mps: float | None = None,
+                 wind_en_mps: tuple[float, float] | None = None):
         self.plan = plan
         self.l1 = l1 or L1Settings()
         self.rta = rta or RtaSettings()
@@ -83,16 +89,16 @@ class Guidance:
         for i in range(len(frames) - 1):
             start_i = frames[i + 1].to_enu(wps[i].lat_deg, wps[i].lon_deg, 0.0)
             courses_in.append(math.atan2(-start_i[0], -start_i[1]))
+        self.wind_en_mps = (wind_en_mps if wind_en_mps is not None
+                            else _implied_wind(plan, ends, courses_out, courses_in))
         legs = []
         for i, (frame, end) in enumerate(zip(frames, ends, strict=True)):
-            speed = turn_speed_mps or plan.legs[i].tas_mps
             lead = half_arc = 0.0
             if i + 1 < len(frames):
-                dpsi = courses_out[i + 1] - courses_in[i]
-                dpsi = abs(math.atan2(math.sin(dpsi), math.cos(dpsi)))
-                lead = turn_lead_m(speed, dpsi, self.l1.bank_limit_rad * 0.8)
-                if dpsi > 1e-6:
-                    half_arc = lead / math.tan(min(dpsi, math.radians(150)) / 2) * dpsi / 2
+                speed = turn_speed_mps or max(plan.legs[i].tas_mps, plan.legs[i + 1].tas_mps)
+                turn = fly_by_turn(speed, courses_in[i], courses_out[i + 1], self.wind_en_mps,
+                                   self.l1.bank_limit_rad * 0.8)
+                lead, half_arc = turn.lead_m, turn.half_arc_m
             lead_in = legs[-1].lead_m if legs else 0.0
             legs.append(_Leg(frame, end, lead, lead_in, half_arc))
         self._legs = tuple(legs)
@@ -169,3 +175,19 @@ class Guidance:
         vel = leg.frame.vector_to_enu(s.v_east_mps, s.v_north_mps, 0.0, at_lat_deg=s.lat_deg,
                                       at_lon_deg=s.lon_deg)
         return l1_command(pos, vel, np.zeros(3), leg.end_en, self.l1), leg
+
+
+def _implied_wind(plan: FlightPlan, ends, courses_out, courses_in) -> tuple[float, float]:
+    """The wind of the plan's timed legs (those with both end times), from their ground speeds,
+    mean courses and TAS."""
+    courses, speeds, tas = [], [], []
+    for i in range(1, len(plan.legs)):
+        t0, t1 = plan.legs[i - 1].arrival_time_s, plan.legs[i].arrival_time_s
+        if t0 is None or t1 is None:
+            continue
+        c_end = courses_in[i] if i < len(courses_in) else courses_out[i]
+        courses.append(math.atan2(math.sin(courses_out[i]) + math.sin(c_end),
+                                  math.cos(courses_out[i]) + math.cos(c_end)))
+        speeds.append(float(np.hypot(ends[i][0], ends[i][1])) / (t1 - t0))
+        tas.append(plan.legs[i].tas_mps)
+    return plan_wind_en_mps(courses, speeds, tas)

@@ -41,6 +41,17 @@ def fly_case(table: PerformanceTable, plan, *, wind_kt: float = 0.0, wind_from_d
     return rec, tracking_report(plan, rec.samples, rec.arrivals, start_time_s=rec.start_time_s)
 
 
+def overshoot_max_m(rec) -> float:
+    """Worst swing past a leg to the outside of the turn that joined it (m), over the whole
+    leg: independent of where guidance puts its turn zones."""
+    worst = 0.0
+    for leg in sorted({s.leg for s in rec.samples} - {0}):
+        xs = [s.xtrack_m for s in rec.samples if s.leg == leg]
+        side = math.copysign(1.0, xs[0])  # inside of the turn, where the leg is joined from
+        worst = max(worst, max(-side * x for x in xs))
+    return worst
+
+
 def summary(rec, report) -> dict:
     """Worst figures over the legs."""
     def worst(key):
@@ -50,6 +61,7 @@ def summary(rec, report) -> dict:
         "finished": rec.finished, "legs_flown": len(report),
         "sim_h": (rec.end_time_s - rec.start_time_s) / 3600, "x_realtime": rec.realtime_factor,
         "xtrack_rms_max_m": worst("xtrack_rms_m"), "xtrack_max_m": worst("xtrack_max_m"),
+        "overshoot_max_m": overshoot_max_m(rec),
         "alt_err_max_m": worst("alt_err_max_m"), "tas_err_max_kt": worst("tas_err_max_kt"),
         "arrival_err_max_s": worst("arrival_error_s"),
         "arrival_err_max_frac": max(abs(r.arrival_error_s) / r.duration_s for r in report),
