@@ -62,6 +62,8 @@ class _Leg:
     lead_m: float  # along-track distance before the end at which to turn onto the next leg
     lead_in_m: float  # the same for the turn onto this leg, at its start
     half_arc_m: float  # path length from the turn start to the arc's mid-point (the arrival)
+    turn_in: float = 0.0  # the turn onto this leg: +1 right, -1 left, 0 none
+    turn_in_s: float = 0.0  # its planned duration
 
 
 class Guidance:
@@ -91,16 +93,21 @@ class Guidance:
             courses_in.append(math.atan2(-start_i[0], -start_i[1]))
         self.wind_en_mps = (wind_en_mps if wind_en_mps is not None
                             else _implied_wind(plan, ends, courses_out, courses_in))
-        legs = []
+        self.turn_bank_rad = self.l1.bank_limit_rad * 0.8  # the fly-by turns' bank
+        legs, turn_in, turn_in_s = [], 0.0, 0.0
         for i, (frame, end) in enumerate(zip(frames, ends, strict=True)):
-            lead = half_arc = 0.0
+            lead = half_arc = turn_s = 0.0
             if i + 1 < len(frames):
                 speed = turn_speed_mps or max(plan.legs[i].tas_mps, plan.legs[i + 1].tas_mps)
                 turn = fly_by_turn(speed, courses_in[i], courses_out[i + 1], self.wind_en_mps,
-                                   self.l1.bank_limit_rad * 0.8)
-                lead, half_arc = turn.lead_m, turn.half_arc_m
+                                   self.turn_bank_rad)
+                lead, half_arc, turn_s = turn.lead_m, turn.half_arc_m, turn.duration_s
             lead_in = legs[-1].lead_m if legs else 0.0
-            legs.append(_Leg(frame, end, lead, lead_in, half_arc))
+            legs.append(_Leg(frame, end, lead, lead_in, half_arc, turn_in, turn_in_s))
+            if i + 1 < len(frames):
+                dchi = courses_out[i + 1] - courses_in[i]
+                turn_in = math.copysign(1.0, math.sin(dchi)) if lead > 0 else 0.0
+                turn_in_s = turn_s
         self._legs = tuple(legs)
         self.leg = 0
         self.finished = False
@@ -111,11 +118,12 @@ class Guidance:
         self._last_remaining = math.inf
         self.arrivals: list[tuple[int, float]] = []  # (waypoint index, time of arrival)
         self._captured_leg = (-1, False)  # (leg, its altitude reached)
+        self._turn_until_s: float | None = None  # in a fly-by turn, at the latest until then
 
     def update(self, s: GuidanceInput) -> Setpoints:
         """Set-points for the state `s`; switches legs at the turn-anticipation point."""
         reached = None
-        cmd, leg = self._track(s)
+        cmd, leg, track = self._track(s)
         if self._passing is not None:
             # closest approach to the waypoint just turned at: the origin of this leg's frame
             d = math.hypot(cmd.along_m, cmd.xtrack_m)
@@ -130,7 +138,9 @@ class Guidance:
                 self.arrivals.append((self._passing, s.time_s))
             self.leg += 1
             self._passing, self._passing_d = self.leg, math.inf
-            cmd, leg = self._track(s)
+            cmd, leg, track = self._track(s)
+            if leg.turn_in:
+                self._turn_until_s = s.time_s + 1.5 * leg.turn_in_s + 10.0
             self._last_remaining = cmd.remaining_m
         elif not self.finished and self.leg + 1 == len(self._legs) and cmd.remaining_m <= 0.0:
             # last waypoint: interpolate the instant the along-track distance reached zero
@@ -140,6 +150,18 @@ class Guidance:
             self.arrivals.append((reached, t0 + frac * (s.time_s - t0)))
             self.finished = True
         self._last_remaining = cmd.remaining_m
+        bank = cmd.bank_rad
+        if self._turn_until_s is not None:
+            # the fly-by turn is flown at the bank its lead was computed for, until the ground
+            # track is within a few degrees of the leg: the L1 law then takes a small offset
+            # (left to the L1 law from the turn start, a capture from lead * sin(dchi) off the
+            # leg overshoots by about the bank-limit radius less the L1 distance)
+            course = math.atan2(leg.end_en[0], leg.end_en[1])
+            to_turn = leg.turn_in * math.atan2(math.sin(course - track), math.cos(course - track))
+            if to_turn < math.radians(5.0) or s.time_s > self._turn_until_s:
+                self._turn_until_s = None
+            else:
+                bank = leg.turn_in * self.turn_bank_rad
         target = self.plan.legs[self.leg]
         end_wp = self.plan.waypoints[self.leg + 1]
         if self.leg != self._captured_leg[0]:
@@ -161,7 +183,7 @@ class Guidance:
             settings=self.rta)
         in_turn = cmd.remaining_m < leg.lead_m or cmd.along_m < 2.0 * leg.lead_in_m
         return Setpoints(
-            bank_rad=cmd.bank_rad, altitude_m=vert.altitude_m,
+            bank_rad=bank, altitude_m=vert.altitude_m,
             climb_rate_max_mps=vert.climb_rate_max_mps,
             descent_rate_max_mps=vert.descent_rate_max_mps, tas_mps=self._tas_cmd,
             leg=self.leg, course_rad=math.atan2(leg.end_en[0], leg.end_en[1]),
@@ -174,7 +196,8 @@ class Guidance:
         pos = leg.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
         vel = leg.frame.vector_to_enu(s.v_east_mps, s.v_north_mps, 0.0, at_lat_deg=s.lat_deg,
                                       at_lon_deg=s.lon_deg)
-        return l1_command(pos, vel, np.zeros(3), leg.end_en, self.l1), leg
+        track = math.atan2(float(vel[0]), float(vel[1]))  # ground track in the leg frame
+        return l1_command(pos, vel, np.zeros(3), leg.end_en, self.l1), leg, track
 
 
 def _implied_wind(plan: FlightPlan, ends, courses_out, courses_in) -> tuple[float, float]:
