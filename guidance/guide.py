@@ -2,8 +2,10 @@
 
 `Guidance.update` is called at the guidance rate with the aircraft state (read by the bench
 through the wrapper; guidance never touches JSBSim) and returns bank, altitude, climb/descent
-limits and TAS set-points, plus where the aircraft is on its leg. Its only state is the
-active leg and the filtered TAS command.
+limits and TAS set-points, plus where the aircraft is on its leg. Its state is the active
+leg, whether a fly-by turn is under way, and the filtered TAS command. Fly-by turns start where
+the wind-drifted constant-bank arc (guidance.turns) ends on the next leg, are flown at that
+bank until the ground track is within 5 deg of the leg, and the L1 law then holds the leg.
 """
 
 from __future__ import annotations
@@ -61,7 +63,7 @@ class _Leg:
     end_en: np.ndarray
     lead_m: float  # along-track distance before the end at which to turn onto the next leg
     lead_in_m: float  # the same for the turn onto this leg, at its start
-    half_arc_m: float  # path length from the turn start to the arc's mid-point (the arrival)
+    half_arc_m: float  # ground path from the turn start to the closest approach (the arrival)
     turn_in: float = 0.0  # the turn onto this leg: +1 right, -1 left, 0 none
     turn_in_s: float = 0.0  # its planned duration
 
