@@ -111,6 +111,7 @@ class PerformanceTable:
                      for k in ("tas_mps", "alt_m", "mass_kg", "vs_mps")))
         shape = (ax.tas.size, ax.alt.size, ax.mass.size, ax.vs.size)
         ff = np.full(shape, np.nan)
+        thr_pw = np.full((*shape, 2), np.nan)  # trimmed throttle and shaft power, W
         for r in steady:
             idx = (np.searchsorted(ax.tas, float(r["tas_mps"])),
                    np.searchsorted(ax.alt, float(r["alt_m"])),
@@ -118,12 +119,16 @@ class PerformanceTable:
                    np.searchsorted(ax.vs, float(r["vs_mps"])))
             if r["status"] == "ok":
                 ff[idx] = float(r["fuel_flow_kg_h"]) / 3600.0
+                thr_pw[idx] = (float(r["throttle"]), float(r["shaft_power_kw"]) * 1000.0)
         if np.isnan(ff).all():
             raise PerformanceTableError("performance.csv holds no trimmed point")
         # Climbs beyond full power are filled first along the climb-rate axis (fuel flow is
         # nearly linear in climb power), then what is left along the airspeed axis.
         ff = np.moveaxis(_fill_along_axis0(np.moveaxis(ff, 3, 0), ax.vs), 0, 3)
         ff = _fill_along_axis0(ff, ax.tas)
+        thr_pw = _fill_along_axis0(np.moveaxis(
+            _fill_along_axis0(np.moveaxis(thr_pw, 3, 0), ax.vs), 0, 3), ax.tas)
+        self._thr_pw_spline = PchipInterpolator(ax.tas, thr_pw, axis=0)
         self._axes = ax
         self._alt_axis, self._mass_axis, self._vs_axis = (tuple(float(v) for v in a)
                                                           for a in (ax.alt, ax.mass, ax.vs))
@@ -158,6 +163,15 @@ class PerformanceTable:
                     out = out + fa * fm * fv * grid_values[..., ia + da, im + dm, iv + dv]
         return np.asarray(out)
 
+    def _blend_alt_mass(self, grid_values: np.ndarray, alt_m: float,
+                        mass_kg: float) -> np.ndarray:
+        """Bilinear blend over (alt, mass) of arrays shaped (alt, mass, ...)."""
+        ia, wa = _bracket(self._alt_axis, alt_m)
+        im, wm = _bracket(self._mass_axis, mass_kg)
+        g = grid_values
+        return ((1 - wa) * ((1 - wm) * g[ia, im] + wm * g[ia, im + 1])
+                + wa * ((1 - wm) * g[ia + 1, im] + wm * g[ia + 1, im + 1]))
+
     def _bilinear(self, table: np.ndarray, alt_m: float, mass_kg: float) -> float:
         ia, wa = _bracket(self._alt_axis, alt_m)
         im, wm = _bracket(self._mass_axis, mass_kg)
@@ -176,6 +190,29 @@ class PerformanceTable:
         """d(fuel flow)/d(tas), kg/s per m/s."""
         return self._blend(self._dspline(np.asarray(tas_mps, dtype=float)), alt_m, mass_kg,
                            vs_mps)
+
+    def climb_curves(self, tas_mps: float, alt_m: float,
+                     mass_kg: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Along the table's climb-rate axis at one TAS: (vs_mps, throttle, shaft_power_w,
+        fuel_flow_kg_s) of the healthy engine, each of the axis' length. Same interpolation as
+        `fuel_flow_kg_s`; beyond full power the values are extrapolated (throttle > 0.98 then
+        means "more than the engine can give"). Used to predict what a healthy engine needs."""
+        tas = float(tas_mps)
+        tp = self._blend_alt_mass(self._thr_pw_spline(tas), alt_m, mass_kg)
+        ff = self._blend_alt_mass(self._spline(tas), alt_m, mass_kg)
+        return self._axes.vs.copy(), tp[:, 0], tp[:, 1], ff
+
+    def throttle(self, tas_mps: ArrayLike, alt_m: float, mass_kg: float,
+                 vs_mps: float = 0.0) -> np.ndarray:
+        """Trimmed throttle (0..1) a healthy engine needs in steady flight, vectorised in TAS."""
+        return self._blend(self._thr_pw_spline(np.asarray(tas_mps, dtype=float))[..., 0],
+                           alt_m, mass_kg, vs_mps)
+
+    def shaft_power_w(self, tas_mps: ArrayLike, alt_m: float, mass_kg: float,
+                      vs_mps: float = 0.0) -> np.ndarray:
+        """Shaft power, W, a healthy engine gives in steady flight, vectorised in TAS."""
+        return self._blend(self._thr_pw_spline(np.asarray(tas_mps, dtype=float))[..., 1],
+                           alt_m, mass_kg, vs_mps)
 
     def tas_limits_mps(self, alt_m: float, mass_kg: float) -> tuple[float, float]:
         """Level-flight TAS band: (1.2 x stall speed, maximum level speed at max continuous)."""

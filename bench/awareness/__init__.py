@@ -1,0 +1,15 @@
+"""Situation awareness (DESIGN.md "Situation awareness"): simulated sensors, a Kalman filter
+on fuel and leak rate, a thrust-deficit estimate and latched alarms with persistence."""
+
+from bench.awareness.monitor import Awareness
+from bench.awareness.settings import (
+    AwarenessSettings,
+    FuelFilterSettings,
+    PowerSettings,
+    SensorSpecs,
+    Thresholds,
+)
+from bench.awareness.types import ALARM_KINDS, Alarm, Estimate, Truth
+
+__all__ = ["ALARM_KINDS", "Alarm", "Awareness", "AwarenessSettings", "Estimate",
+           "FuelFilterSettings", "PowerSettings", "SensorSpecs", "Thresholds", "Truth"]

@@ -1,0 +1,103 @@
+"""Kalman filter on x = [fuel_kg, leak_kg_s]: the flowmeter drives the fuel down, the gauge
+corrects it, and what the gauge loses beyond the flowmeter becomes the leak estimate.
+
+    fuel[k+1] = fuel[k] - (flow_meas[k] + leak[k]) dt      leak[k+1] = leak[k] + w_leak
+    gauge[k]  = fuel[k] + v
+
+Process noise: the flowmeter's white noise integrated over dt, and a random walk of the leak
+of density q (kg^2/s^3), discretised exactly for a constant-rate model (Q = q [dt^3/3, -dt^2/2;
+-dt^2/2, dt]). Measurement variance: the gauge's white noise plus its correlated slosh
+inflated by (1 + rho) / (1 - rho).
+
+The gauge's offset is not observable by this state, and would pull the fuel estimate with it:
+the gauge is tared instead against the loaded fuel (known at take-off) over its first
+`tare_s` seconds, during which the filter runs on the flowmeter alone."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from filterpy.kalman import KalmanFilter
+
+from bench.awareness.settings import FuelFilterSettings, SensorSpecs
+
+
+@dataclass(frozen=True)
+class FuelEstimate:
+    """Filter output: fuel and leak with their standard deviations, and the last gauge
+    innovation (kg, and normalised by the filter's predicted sigma)."""
+
+    fuel_kg: float
+    fuel_std_kg: float
+    leak_kg_s: float
+    leak_std_kg_s: float
+    innovation_z: float
+    innovation_kg: float
+
+
+def gauge_variance_kg2(specs: SensorSpecs, dt_s: float = 1.0) -> float:
+    """Variance the filter assigns to one gauge reading, kg^2 (see module docstring)."""
+    rho = math.exp(-dt_s / specs.gauge_slosh_tau_s)
+    return specs.gauge_white_sigma_kg ** 2 + specs.gauge_slosh_sigma_kg ** 2 * (1 + rho) / (1 - rho)
+
+
+class FuelFilter:
+    """filterpy `KalmanFilter` with state [fuel_kg, leak_kg_s], started at `fuel_kg0` with no
+    leak."""
+
+    def __init__(self, fuel_kg0: float, *, specs: SensorSpecs, settings: FuelFilterSettings):
+        self.specs, self.settings = specs, settings
+        kf = KalmanFilter(dim_x=2, dim_z=1, dim_u=1)
+        kf.x = np.array([[float(fuel_kg0)], [0.0]])
+        kf.P = np.diag([settings.fuel0_sigma_kg ** 2, settings.leak0_sigma_kg_s ** 2])
+        kf.H = np.array([[1.0, 0.0]])
+        kf.R = np.array([[gauge_variance_kg2(specs)]])
+        self._kf = kf
+        self.fuel_kg0 = float(fuel_kg0)
+        self._last_t: float | None = None
+        self._t0: float | None = None
+        self._z = 0.0
+        self._y = 0.0
+        self._tare_sum, self._tare_n = 0.0, 0
+        self.tare_kg: float | None = None  # gauge reading minus fuel, once tared
+
+    def step(self, time_s: float, flow_meas_kg_s: float, gauge_kg: float) -> FuelEstimate:
+        """Predict from the last step to `time_s` with the flowmeter, then correct with the
+        gauge. The first call only corrects."""
+        kf, q = self._kf, self.settings.leak_rw_kg2_s3
+        if self._last_t is not None:
+            dt = max(time_s - self._last_t, 0.0)
+            flow_var = (self.specs.flow_white_frac * flow_meas_kg_s * dt) ** 2
+            qm = np.array([[q * dt ** 3 / 3 + flow_var, -q * dt ** 2 / 2],
+                           [-q * dt ** 2 / 2, q * dt]])
+            kf.predict(u=np.array([[flow_meas_kg_s]]), B=np.array([[-dt], [0.0]]),
+                       F=np.array([[1.0, -dt], [0.0, 1.0]]), Q=qm)
+        self._last_t = time_s
+        if self._t0 is None:
+            self._t0 = time_s
+        if self.tare_kg is None:
+            self._tare_sum += gauge_kg - float(kf.x[0, 0])
+            self._tare_n += 1
+            if time_s - self._t0 >= self.settings.tare_s:
+                self.tare_kg = self._tare_sum / self._tare_n
+            return self.estimate()
+        kf.update(np.array([[gauge_kg - self.tare_kg]]))
+        self._y = float(kf.y[0, 0])
+        self._z = self._y / math.sqrt(kf.S[0, 0])
+        return self.estimate()
+
+    def estimate(self) -> FuelEstimate:
+        """Current state and sigmas; the fuel sigma adds what the filter cannot see: the
+        gauge's scale-factor error on the fuel burned since the tare, and the tare's error."""
+        x, p = self._kf.x, self._kf.P
+        unseen = 0.0
+        if self.tare_kg is not None:
+            unseen = ((self.specs.gauge_scale_sigma * (self.fuel_kg0 - x[0, 0])) ** 2
+                      + self._kf.R[0, 0] / self._tare_n)
+        return FuelEstimate(fuel_kg=float(x[0, 0]),
+                            fuel_std_kg=math.sqrt(max(p[0, 0] + unseen, 0.0)),
+                            leak_kg_s=float(x[1, 0]),
+                            leak_std_kg_s=math.sqrt(max(p[1, 1], 0.0)), innovation_z=self._z,
+                            innovation_kg=self._y)

@@ -1,0 +1,141 @@
+"""The situation-awareness monitor: sensors, fuel filter and thrust-deficit estimate at 1 Hz,
+and alarms that need a condition to persist for a run of steps before they are raised
+(a per-step test over hours at 1 Hz raises false alarms; see README)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from aircraft.performance import PerformanceTable
+from bench.awareness.fuel_filter import FuelEstimate, FuelFilter
+from bench.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
+from bench.awareness.sensors import Measurement, Sensors
+from bench.awareness.settings import AwarenessSettings
+from bench.awareness.types import Alarm, Estimate, Truth
+
+
+class _Ema:
+    """First-order low-pass of time constant tau_s, started at its first input."""
+
+    def __init__(self, tau_s: float):
+        self.tau_s = tau_s
+        self.value: float | None = None
+
+    def update(self, x: float, dt_s: float) -> float:
+        if self.value is None:
+            self.value = x
+        else:
+            a = 1.0 - math.exp(-dt_s / self.tau_s) if self.tau_s > 0 else 1.0
+            self.value += a * (x - self.value)
+        return self.value
+
+
+class _Persistence:
+    """Counts consecutive steps a condition held; fires once when the count reaches n."""
+
+    def __init__(self, n: int):
+        self.n, self.count, self.fired = n, 0, False
+
+    def update(self, condition: bool) -> bool:
+        self.count = self.count + 1 if condition else 0
+        if not self.fired and self.count >= self.n:
+            self.fired = True
+            return True
+        return False
+
+
+#: Frozen, so one shared default instance is safe.
+DEFAULT_SETTINGS = AwarenessSettings()
+
+
+def first_persistent(condition: np.ndarray, n: int) -> int | None:
+    """Index of the step at which `condition` has held for n consecutive steps for the first
+    time (what `Awareness` does step by step), None if never."""
+    c = np.asarray(condition, dtype=np.int64)
+    if n < 1 or c.size < n:
+        return None
+    runs = np.convolve(c, np.ones(n, dtype=np.int64), mode="valid")
+    hit = np.flatnonzero(runs == n)
+    return int(hit[0]) + n - 1 if hit.size else None
+
+
+class Awareness:
+    """Situation awareness of one flight. `update` is called at 1 Hz of sim time; the take-off
+    mass is taken from the first Truth (the loaded mass is known), the fuel from `fuel_kg0`."""
+
+    def __init__(self, table: PerformanceTable, *,
+                 settings: AwarenessSettings = DEFAULT_SETTINGS, seed: int = 0,
+                 fuel_kg0: float):
+        if not (math.isfinite(fuel_kg0) and fuel_kg0 >= 0):
+            raise ValueError(f"fuel_kg0 must be a finite mass >= 0 kg, got {fuel_kg0}")
+        self.table, self.settings = table, settings
+        self.fuel_kg0 = float(fuel_kg0)
+        self.sensors = Sensors(settings.sensors, np.random.default_rng(seed))
+        self.fuel = FuelFilter(fuel_kg0, specs=settings.sensors, settings=settings.fuel_filter)
+        self.max_speed = MaxSpeed(table)
+        p, th = settings.power, settings.thresholds
+        self._tas = _Ema(p.tas_rate_tau_s)
+        self._deficit = _Ema(p.tau_s)
+        self._flow_ratio = _Ema(p.tau_s)
+        self._leak_run = _Persistence(th.leak_steps)
+        self._power_run = _Persistence(th.deficit_steps)
+        self._stop_run = _Persistence(th.stop_steps)
+        self._mass0: float | None = None
+        self._last_t: float | None = None
+        self._alarms: list[str] = []
+        self.last_fuel: FuelEstimate | None = None
+        self.last_measurement: Measurement | None = None
+        self.last_power: PowerSample | None = None
+
+    def update(self, truth: Truth) -> tuple[Estimate, list[Alarm]]:
+        """Current estimate and the alarms newly raised at this call (each kind once)."""
+        m = self.sensors.measure(truth)
+        dt = 1.0 if self._last_t is None else max(truth.time_s - self._last_t, 1e-3)
+        self._last_t = truth.time_s
+        if self._mass0 is None:
+            self._mass0 = truth.mass_kg
+        fe = self.fuel.step(m.time_s, m.fuel_flow_kg_s, m.gauge_kg)
+        mass_kg = self._mass0 - (self.fuel_kg0 - fe.fuel_kg)
+        tas_prev = self._tas.value
+        tas_s = self._tas.update(m.tas_mps, dt)
+        dv_dt = 0.0 if tas_prev is None else (tas_s - tas_prev) / dt
+        ps = power_sample(self.table, tas_mps=m.tas_mps, alt_m=m.alt_m, mass_kg=mass_kg,
+                          energy_rate_mps=m.vs_mps + tas_s * dv_dt / G_MPS2,
+                          throttle=m.throttle)
+        deficit = self._deficit.update(1.0 - ps.power_fraction, dt)
+        flow_ratio = self._flow_ratio.update(m.fuel_flow_kg_s / ps.healthy_flow_kg_s, dt)
+        fraction = min(max(1.0 - deficit, 0.0), 1.0)
+        max_tas = self.max_speed.max_tas_mps(fraction, m.alt_m, mass_kg)
+        healthy_max = self.max_speed.healthy_mps(m.alt_m, mass_kg)
+        th = self.settings.thresholds
+        raised = []
+        if self._leak_run.update(fe.leak_kg_s > th.leak_floor_kg_s
+                                 and fe.leak_kg_s > th.leak_k_sigma * fe.leak_std_kg_s):
+            raised.append("fuel_leak")
+        if self._power_run.update(deficit > th.deficit_frac):
+            raised.append("power_loss")
+        if self._stop_run.update(m.fuel_flow_kg_s < th.stop_flow_frac * ps.healthy_flow_kg_s):
+            raised.append("engine_stop")
+        self._alarms.extend(raised)
+        est = Estimate(time_s=truth.time_s, fuel_est_kg=fe.fuel_kg, fuel_std_kg=fe.fuel_std_kg,
+                       leak_est_kg_s=fe.leak_kg_s, leak_std_kg_s=fe.leak_std_kg_s,
+                       thrust_deficit_frac=deficit, max_tas_est_mps=max_tas,
+                       max_tas_factor=min(max_tas / healthy_max, 1.0),
+                       fuel_flow_factor=flow_ratio, alarms=tuple(self._alarms))
+        self.last_fuel, self.last_measurement, self.last_power = fe, m, ps
+        return est, [Alarm(kind=k, time_s=truth.time_s, message=_message(k, est, m),
+                           estimate=est) for k in raised]
+
+
+def _message(kind: str, est: Estimate, m: Measurement) -> str:
+    """One line with the estimate, its sigma and units."""
+    if kind == "fuel_leak":
+        return (f"fuel leak {est.leak_est_kg_s * 3600:.2f} +- {est.leak_std_kg_s * 3600:.2f} "
+                f"kg/h; fuel {est.fuel_est_kg:.1f} +- {est.fuel_std_kg:.1f} kg")
+    if kind == "power_loss":
+        return (f"power loss: thrust deficit {est.thrust_deficit_frac:.0%}, max TAS "
+                f"{est.max_tas_est_mps:.1f} m/s ({est.max_tas_factor:.0%} of healthy)")
+    return (f"engine stop: fuel flow {m.fuel_flow_kg_s * 3600:.2f} kg/h, {m.rpm:.0f} rpm; "
+            f"fuel {est.fuel_est_kg:.1f} +- {est.fuel_std_kg:.1f} kg")

@@ -1,0 +1,88 @@
+"""Thrust deficit and what it costs: the measured throttle against what a healthy engine
+needs for the measured airspeed and energy rate, from the performance table.
+
+At the measured TAS the table gives, along its climb-rate axis, the throttle, shaft power and
+fuel flow of a healthy engine. The power needed now is the shaft power at the energy climb
+rate vs + V dV/dt / g; the power a healthy engine would give at the measured throttle is read
+off the same curve at that throttle. Their ratio is the power fraction; one minus it is the
+deficit (thrust and shaft power differ by the propeller efficiency, nearly the same at the
+same airspeed). The maximum level TAS is the fastest speed whose level power fits in the
+fraction of the healthy engine's maximum continuous power."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aircraft.performance import PerformanceTable
+
+G_MPS2 = 9.80665
+
+
+def _interp_linear(x: float, xs: np.ndarray, ys: np.ndarray) -> float:
+    """Piecewise-linear interpolation, extrapolated linearly beyond the ends (xs increasing)."""
+    if x <= xs[0]:
+        return float(ys[0] + (ys[1] - ys[0]) / (xs[1] - xs[0]) * (x - xs[0]))
+    if x >= xs[-1]:
+        return float(ys[-1] + (ys[-1] - ys[-2]) / (xs[-1] - xs[-2]) * (x - xs[-1]))
+    return float(np.interp(x, xs, ys))
+
+
+@dataclass(frozen=True)
+class PowerSample:
+    """One step: power fraction (measured over healthy at this throttle), W needed, the
+    healthy fuel flow at this condition (kg/s)."""
+
+    power_fraction: float
+    power_needed_w: float
+    healthy_flow_kg_s: float
+
+
+def power_sample(table: PerformanceTable, *, tas_mps: float, alt_m: float, mass_kg: float,
+                 energy_rate_mps: float, throttle: float) -> PowerSample:
+    """Power fraction at one instant (noisy: smooth it)."""
+    vs, thr, pw, ff = table.climb_curves(tas_mps, alt_m, mass_kg)
+    needed = _interp_linear(energy_rate_mps, vs, pw)
+    order = np.argsort(thr)
+    healthy = _interp_linear(throttle, thr[order], pw[order])
+    frac = needed / healthy if healthy > 1.0 else 0.0
+    return PowerSample(power_fraction=frac, power_needed_w=needed,
+                       healthy_flow_kg_s=max(_interp_linear(energy_rate_mps, vs, ff), 1e-6))
+
+
+class MaxSpeed:
+    """Maximum level TAS at a power fraction; level power curves cached per (alt, mass) cell
+    of 50 m and 10 kg, since they change slowly in flight."""
+
+    def __init__(self, table: PerformanceTable, *, step_mps: float = 0.25):
+        self.table = table
+        self.step_mps = step_mps
+        self._cache: dict[tuple[int, int], tuple[np.ndarray, np.ndarray, float]] = {}
+
+    def _curve(self, alt_m: float, mass_kg: float) -> tuple[np.ndarray, np.ndarray, float]:
+        key = (round(alt_m / 50.0), round(mass_kg / 10.0))
+        hit = self._cache.get(key)
+        if hit is None:
+            alt, mass = key[0] * 50.0, key[1] * 10.0
+            v_min, v_max = self.table.tas_limits_mps(alt, mass)
+            tas = np.arange(v_min, v_max + 1e-9, self.step_mps)
+            power = self.table.shaft_power_w(tas, alt, mass, 0.0)
+            hit = (tas, power, float(self.table.shaft_power_w(v_max, alt, mass, 0.0)))
+            if len(self._cache) > 4096:
+                self._cache.clear()
+            self._cache[key] = hit
+        return hit
+
+    def healthy_mps(self, alt_m: float, mass_kg: float) -> float:
+        """Healthy maximum level TAS (the table's limit)."""
+        return float(self._curve(alt_m, mass_kg)[0][-1])
+
+    def max_tas_mps(self, power_fraction: float, alt_m: float, mass_kg: float) -> float:
+        """Fastest level TAS at `power_fraction` of the healthy maximum continuous power; the
+        minimum-power speed when even that does not fit (level flight impossible)."""
+        tas, power, p_max = self._curve(alt_m, mass_kg)
+        if power_fraction >= 1.0:
+            return float(tas[-1])
+        fits = np.flatnonzero(power <= power_fraction * p_max)
+        return float(tas[fits[-1]] if fits.size else tas[int(np.argmin(power))])

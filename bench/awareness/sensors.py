@@ -1,0 +1,68 @@
+"""Simulated sensors: JSBSim truth plus per-flight biases and per-sample noise, drawn from one
+seeded `numpy.random.Generator`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bench.awareness.settings import SensorSpecs
+from bench.awareness.types import Truth
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """One 1 Hz sample of the sensors, SI (`fuel_flow_kg_s` is the engine's burn as the
+    flowmeter reads it)."""
+
+    time_s: float
+    gauge_kg: float
+    fuel_flow_kg_s: float
+    tas_mps: float
+    gs_mps: float
+    vs_mps: float
+    alt_m: float
+    throttle: float
+    rpm: float
+
+
+class Sensors:
+    """Biases drawn at construction; `measure` adds noise (the slosh state makes it a
+    sequence: call it once per sample, in time order)."""
+
+    def __init__(self, specs: SensorSpecs, rng: np.random.Generator):
+        self.specs = specs
+        self._rng = rng
+        s = specs
+        self.gauge_offset_kg = float(rng.normal(0.0, s.gauge_offset_sigma_kg))
+        self.gauge_scale = float(rng.normal(0.0, s.gauge_scale_sigma))
+        self.flow_scale = float(rng.normal(0.0, s.flow_scale_sigma))
+        self.tas_offset_mps = float(rng.normal(0.0, s.tas_offset_sigma_mps))
+        self.alt_offset_m = float(rng.normal(0.0, s.alt_offset_sigma_m))
+        self._slosh_kg = float(rng.normal(0.0, s.gauge_slosh_sigma_kg))
+        self._last_t: float | None = None
+
+    def measure(self, truth: Truth) -> Measurement:
+        """Sensor readings for `truth`."""
+        s, rng = self.specs, self._rng
+        dt = 1.0 if self._last_t is None else max(truth.time_s - self._last_t, 0.0)
+        self._last_t = truth.time_s
+        rho = math.exp(-dt / s.gauge_slosh_tau_s)
+        self._slosh_kg = rho * self._slosh_kg + math.sqrt(1 - rho * rho) * float(
+            rng.normal(0.0, s.gauge_slosh_sigma_kg))
+        w = rng.normal(0.0, 1.0, size=7)
+        gauge = (truth.fuel_kg * (1.0 + self.gauge_scale) + self.gauge_offset_kg
+                 + self._slosh_kg + s.gauge_white_sigma_kg * w[0])
+        flow = truth.fuel_flow_kg_s * (1.0 + self.flow_scale + s.flow_white_frac * w[1])
+        return Measurement(
+            time_s=truth.time_s,
+            gauge_kg=min(max(gauge, 0.0), s.gauge_full_scale_kg),
+            fuel_flow_kg_s=max(flow, 0.0),
+            tas_mps=truth.tas_mps + self.tas_offset_mps + s.tas_white_sigma_mps * w[2],
+            gs_mps=truth.gs_mps + s.gs_white_sigma_mps * w[3],
+            vs_mps=truth.vs_mps + s.vs_white_sigma_mps * w[4],
+            alt_m=truth.alt_m + self.alt_offset_m + s.alt_white_sigma_m * w[5],
+            throttle=truth.throttle,
+            rpm=truth.rpm * (1.0 + s.rpm_white_frac * w[6]))

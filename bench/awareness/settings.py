@@ -1,0 +1,86 @@
+"""Sensor specifications, filter tunings and alarm thresholds, with why they are what they
+are. Sensor figures are stated assumptions in the range of public data sheets; thresholds
+were chosen from the Monte Carlo of `bench.benchmarks.awareness_mc` (see README)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class SensorSpecs:
+    """Noise (white, per 1 Hz sample) and per-flight bias (drawn once, Gaussian sigma).
+
+    Fuel gauge: capacitive probes are specified at about 1-2 % of full scale; full scale here
+    is 300 kg, so a 1 % (3 kg) offset sigma and a 1 % scale-factor sigma, plus fuel slosh as a
+    first-order Gauss-Markov noise (1 kg, 20 s correlation: an assumption) and 0.3 kg white
+    read-out noise. Flowmeter: turbine flowmeters are specified at about +-1 % of reading:
+    0.5 % scale-factor sigma (2 sigma = 1 %) and 1 % white noise. Air data: 0.5 m/s TAS offset,
+    0.3 m/s noise; GNSS ground speed 0.1 m/s; vertical speed 0.2 m/s; baro altitude 10 m offset,
+    1 m noise; rpm 0.5 %. The throttle is the autopilot's own command: exact."""
+
+    gauge_full_scale_kg: float = 300.0
+    gauge_offset_sigma_kg: float = 3.0
+    gauge_scale_sigma: float = 0.01
+    gauge_slosh_sigma_kg: float = 1.0
+    gauge_slosh_tau_s: float = 20.0
+    gauge_white_sigma_kg: float = 0.3
+    flow_scale_sigma: float = 0.005
+    flow_white_frac: float = 0.01
+    tas_offset_sigma_mps: float = 0.5
+    tas_white_sigma_mps: float = 0.3
+    gs_white_sigma_mps: float = 0.1
+    vs_white_sigma_mps: float = 0.2
+    alt_offset_sigma_m: float = 10.0
+    alt_white_sigma_m: float = 1.0
+    rpm_white_frac: float = 0.005
+
+
+@dataclass(frozen=True)
+class FuelFilterSettings:
+    """Kalman filter on [fuel_kg, leak_kg_s]. The gauge variance given to the filter is the
+    white part plus the slosh part inflated by (1 + rho) / (1 - rho), the variance factor of a
+    long average of first-order correlated noise, so that the filter's sigma is honest on the
+    time scales of a leak. `leak_rw_kg_s2` (random-walk density of the leak, kg^2/s^3) sets the
+    filter's memory: smaller means a smaller sigma but a slower response to a new leak. The fuel
+loaded is known to `fuel0_sigma_kg`; the gauge is tared against it over `tare_s`."""
+
+    leak_rw_kg2_s3: float = 1e-11
+    fuel0_sigma_kg: float = 0.5
+    leak0_sigma_kg_s: float = 0.5 / 3600.0
+    tare_s: float = 300.0
+
+
+@dataclass(frozen=True)
+class PowerSettings:
+    """Thrust-deficit estimate: the measured throttle against what a healthy engine needs for
+    the measured airspeed and climb (energy rate: vs + V dV/dt / g), smoothed over `tau_s`."""
+
+    tau_s: float = 30.0
+    tas_rate_tau_s: float = 5.0
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    """Alarm logic. Fuel leak: estimated leak above both `leak_floor_kg_s` and `leak_k_sigma`
+    sigmas for `leak_steps` consecutive 1 Hz steps. Power loss: smoothed deficit above
+    `deficit_frac` for `deficit_steps` steps. Engine stop: flowmeter below `stop_flow_frac` of
+    the healthy flow for `stop_steps` steps."""
+
+    leak_floor_kg_s: float = 1.0 / 3600.0
+    leak_k_sigma: float = 3.0
+    leak_steps: int = 60
+    deficit_frac: float = 0.15
+    deficit_steps: int = 60
+    stop_flow_frac: float = 0.2
+    stop_steps: int = 3
+
+
+@dataclass(frozen=True)
+class AwarenessSettings:
+    """Everything `Awareness` is tuned by."""
+
+    sensors: SensorSpecs = field(default_factory=SensorSpecs)
+    fuel_filter: FuelFilterSettings = field(default_factory=FuelFilterSettings)
+    power: PowerSettings = field(default_factory=PowerSettings)
+    thresholds: Thresholds = field(default_factory=Thresholds)

@@ -1,0 +1,78 @@
+"""Data of situation awareness: what JSBSim says (`Truth`), what the monitor believes
+(`Estimate`) and what it raises (`Alarm`). SI units throughout."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from aircraft.sim import AircraftState
+
+ALARM_KINDS = ("fuel_leak", "power_loss", "engine_stop")
+
+
+@dataclass(frozen=True)
+class Truth:
+    """What JSBSim says, SI; `fuel_flow_kg_s` is the engine's burn (what a flowmeter sees,
+    a leak not included), `vs_mps` positive up, `throttle` 0..1."""
+
+    time_s: float
+    fuel_kg: float
+    fuel_flow_kg_s: float
+    tas_mps: float
+    gs_mps: float
+    vs_mps: float
+    alt_m: float
+    mass_kg: float
+    throttle: float
+    rpm: float
+
+    @classmethod
+    def from_state(cls, st: AircraftState) -> Truth:
+        """The fields of an `aircraft.sim.AircraftState` that sensors measure."""
+        return cls(time_s=st.time_s, fuel_kg=st.fuel_kg, fuel_flow_kg_s=st.fuel_flow_kg_s,
+                   tas_mps=st.tas_mps, gs_mps=st.ground_speed_mps, vs_mps=st.vs_mps,
+                   alt_m=st.alt_m, mass_kg=st.mass_kg, throttle=st.throttle,
+                   rpm=st.engine_rpm)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """What the planner is given: fuel and leak with their sigmas (kg, kg/s), the thrust
+    deficit (fraction of what a healthy engine gives at the same throttle), the estimated
+    maximum level TAS (m/s) and its ratio to the healthy one, the ratio of the engine's fuel
+    flow to the healthy table's at the same condition (a leak is not in it: it is
+    `leak_est_kg_s`), and the latched alarms."""
+
+    time_s: float
+    fuel_est_kg: float
+    fuel_std_kg: float
+    leak_est_kg_s: float
+    leak_std_kg_s: float
+    thrust_deficit_frac: float
+    max_tas_est_mps: float
+    max_tas_factor: float
+    fuel_flow_factor: float
+    alarms: tuple[str, ...]
+
+    def as_log(self) -> dict:
+        """Message for topic /awareness (schema bench.Awareness)."""
+        return {"time_s": max(0.0, float(self.time_s)), "fuel_est_kg": float(self.fuel_est_kg),
+                "fuel_std_kg": float(self.fuel_std_kg),
+                "leak_est_kg_s": float(self.leak_est_kg_s),
+                "leak_std_kg_s": float(self.leak_std_kg_s),
+                "thrust_deficit_frac": float(self.thrust_deficit_frac),
+                "max_tas_est_mps": max(0.0, float(self.max_tas_est_mps)),
+                "alarms": list(self.alarms)}
+
+
+@dataclass(frozen=True)
+class Alarm:
+    """An alarm raised once (latched): kind in `ALARM_KINDS`, sim time of the Truth that
+    raised it, one line with the estimate and its sigma."""
+
+    kind: str
+    time_s: float
+    message: str
+    estimate: Estimate
