@@ -11,8 +11,9 @@ import argparse
 import itertools
 import json
 import math
+import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -288,7 +289,11 @@ def main(argv: list[str] | None = None) -> None:
              for seed in range(args.first_seed, args.first_seed + args.flights)]
     wall0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        results = list(pool.map(run_flight, specs, chunksize=1))
+        futures = [pool.submit(run_flight, spec) for spec in specs]
+        for done, _ in enumerate(as_completed(futures), 1):
+            print(f"{done}/{len(specs)} flights, {time.perf_counter() - wall0:.0f} s",
+                  file=sys.stderr, flush=True)
+        results = [f.result() for f in futures]
     summary = summarise(results)
     summary["wall_s"] = time.perf_counter() - wall0
     summary["flights_per_case"] = args.flights
