@@ -205,11 +205,17 @@ def _delays(results: list[dict], kind: str, key=None) -> dict:
             "p90_delay_s": float(np.percentile(delays, 90)) if delays else None}
 
 
-def _false_alarms(nominal: list[dict], kind: str, key=None) -> dict:
-    hours = len(nominal) * FLIGHT_S / 3600.0
-    count = sum(1 for r in nominal
-                if (r["alarms"].get(kind) if key is None else key(r)) is not None)
-    return {"flight_hours": hours, "flights_with_alarm": count,
+def _false_alarms(results: list[dict], kind: str, key=None) -> dict:
+    """Alarms raised with no fault yet: over the whole hour of nominal flights and before the
+    fault of the others. Alarms latch, so this counts flights with at least one."""
+    seconds, count = 0.0, 0
+    for r in results:
+        clear_s = FLIGHT_S if r["spec"]["fault"] is None else r["spec"]["fault_time_s"]
+        t = r["alarms"].get(kind) if key is None else key(r)
+        seconds += clear_s
+        count += t is not None and t < clear_s
+    hours = seconds / 3600.0
+    return {"fault_free_hours": hours, "false_alarms": count,
             "false_alarms_per_flight_hour": count / hours if hours else math.nan}
 
 
@@ -219,7 +225,7 @@ def summarise(results: list[dict]) -> dict:
     nominal = by_case["nominal"]
     out: dict = {"default_settings": json.loads(json.dumps(
         DEFAULT_SETTINGS, default=lambda o: o.__dict__)), "cases": {}}
-    out["false_alarms"] = {k: _false_alarms(nominal, k)
+    out["false_alarms"] = {k: _false_alarms(results, k)
                            for k in ("fuel_leak", "power_loss", "engine_stop")}
     alarm_of = {"leak": "fuel_leak", "power": "power_loss", "stop": "engine_stop"}
     for name, fault, _ in CASES:
@@ -259,13 +265,15 @@ def summarise(results: list[dict]) -> dict:
 
 def _sweep_table(by_case: dict, sweep: str, cases: tuple[str, ...], kind: str) -> list[dict]:
     nominal = by_case["nominal"]
+    everything = [r for rs in by_case.values() for r in rs]
     keys = next(iter(nominal))["sweep"][sweep].keys() if nominal else []
     rows = []
     for key in keys:
         def read(r, key=key):
             return r["sweep"][sweep][key]
         row = {"setting": key,
-               "fa_per_h": _false_alarms(nominal, kind, read)["false_alarms_per_flight_hour"]}
+               "fa_per_h": _false_alarms(everything, kind, read)["false_alarms_per_flight_hour"],
+               "fa_nominal_flights": _false_alarms(nominal, kind, read)["false_alarms"]}
         for c in cases:
             d = _delays(by_case[c], kind, read)
             row[c] = {k: d[k] for k in ("p_detect", "median_delay_s", "p90_delay_s")}
@@ -281,7 +289,20 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--cases", default=",".join(c[0] for c in CASES))
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--out", default="logs/awareness_mc.json")
+    parser.add_argument("--resummarise", metavar="FILE",
+                        help="recompute the summary of an earlier --out file, fly nothing")
     args = parser.parse_args(argv)
+    if args.resummarise:
+        with open(args.resummarise) as f:
+            saved = json.load(f)
+        summary = {**saved["summary"], **summarise(saved["flights"]),
+                   "default_settings": saved["summary"]["default_settings"]}
+        with open(args.out, "w") as f:
+            json.dump({"summary": summary, "flights": saved["flights"]}, f, indent=1,
+                      default=float)
+        print(json.dumps({k: v for k, v in summary.items() if not k.startswith("sweep")},
+                         indent=1, default=float))
+        return
     table = PerformanceTable()
     wanted = set(args.cases.split(","))
     specs = [draw_spec(name, fault, size, seed, table)
