@@ -106,9 +106,6 @@ class Awareness:
                           throttle=m.throttle)
         deficit = self._deficit.update(1.0 - ps.power_fraction, dt)
         flow_ratio = self._flow_ratio.update(m.fuel_flow_kg_s / ps.healthy_flow_kg_s, dt)
-        fraction = min(max(1.0 - deficit, 0.0), 1.0)
-        max_tas = self.max_speed.max_tas_mps(fraction, m.alt_m, mass_kg)
-        healthy_max = self.max_speed.healthy_mps(m.alt_m, mass_kg)
         th = self.settings.thresholds
         raised = []
         if self._leak_run.update(fe.leak_kg_s > th.leak_floor_kg_s
@@ -119,6 +116,11 @@ class Awareness:
         if self._stop_run.update(m.fuel_flow_kg_s < th.stop_flow_frac * ps.healthy_flow_kg_s):
             raised.append("engine_stop")
         self._alarms.extend(raised)
+        # the speed limit moves only once a power loss is declared: below the alarm the
+        # deficit is noise and bias (a few per cent, see README) that the planner should not see
+        fraction = min(max(1.0 - deficit, 0.0), 1.0) if "power_loss" in self._alarms else 1.0
+        max_tas = self.max_speed.max_tas_mps(fraction, m.alt_m, mass_kg)
+        healthy_max = self.max_speed.healthy_mps(m.alt_m, mass_kg)
         est = Estimate(time_s=truth.time_s, fuel_est_kg=fe.fuel_kg, fuel_std_kg=fe.fuel_std_kg,
                        leak_est_kg_s=fe.leak_kg_s, leak_std_kg_s=fe.leak_std_kg_s,
                        thrust_deficit_frac=deficit, max_tas_est_mps=max_tas,

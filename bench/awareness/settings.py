@@ -45,7 +45,7 @@ class FuelFilterSettings:
     filter's memory: smaller means a smaller sigma but a slower response to a new leak. The fuel
 loaded is known to `fuel0_sigma_kg`; the gauge is tared against it over `tare_s`."""
 
-    leak_rw_kg2_s3: float = 1e-11
+    leak_rw_kg2_s3: float = 3e-11
     fuel0_sigma_kg: float = 0.5
     leak0_sigma_kg_s: float = 0.5 / 3600.0
     tare_s: float = 300.0
@@ -56,7 +56,7 @@ class PowerSettings:
     """Thrust-deficit estimate: the measured throttle against what a healthy engine needs for
     the measured airspeed and climb (energy rate: vs + V dV/dt / g), smoothed over `tau_s`."""
 
-    tau_s: float = 30.0
+    tau_s: float = 10.0
     tas_rate_tau_s: float = 5.0
 
 
@@ -68,7 +68,7 @@ class Thresholds:
     the healthy flow for `stop_steps` steps."""
 
     leak_floor_kg_s: float = 1.0 / 3600.0
-    leak_k_sigma: float = 3.0
+    leak_k_sigma: float = 2.0
     leak_steps: int = 60
     deficit_frac: float = 0.15
     deficit_steps: int = 60

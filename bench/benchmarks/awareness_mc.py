@@ -155,6 +155,26 @@ def _power_sweep(raw_deficit: np.ndarray, times: np.ndarray) -> dict:
     return out
 
 
+def _running_min_peak(x: np.ndarray, n: int) -> float | None:
+    """Largest value that x exceeded for n consecutive steps (max of the n-step running min):
+    how close a fault-free stretch came to a persistence alarm."""
+    if x.size < n:
+        return None
+    return float(np.max(np.lib.stride_tricks.sliding_window_view(x, n).min(axis=1)))
+
+
+def _margins(series: np.ndarray, th) -> dict:
+    """Closest approach of the fault-free part of the default run to each alarm's condition."""
+    if series.size == 0:
+        return {}
+    leak, std, deficit = series[:, 0], series[:, 1], series[:, 2]
+    return {"leak_over_sigma": _running_min_peak(leak / std, th.leak_steps),
+            "leak_kg_h": _running_min_peak(leak * 3600.0, th.leak_steps),
+            "leak_alarm_ratio": _running_min_peak(np.minimum(
+                leak / th.leak_floor_kg_s, leak / (th.leak_k_sigma * std)), th.leak_steps),
+            "deficit": _running_min_peak(deficit, th.deficit_steps)}
+
+
 def run_flight(spec: FlightSpec) -> dict:
     """Fly, run the default Awareness, sweep the thresholds; a small dict of results."""
     wall0 = time.perf_counter()
@@ -163,16 +183,19 @@ def run_flight(spec: FlightSpec) -> dict:
     wall_fly = time.perf_counter() - wall0
     aw = Awareness(table, settings=DEFAULT_SETTINGS, seed=spec.seed, fuel_kg0=spec.fuel_kg)
     alarms: dict[str, float] = {}
-    raw_deficit = []
+    raw_deficit, series = [], []
     for tr in truths:
         est, raised = aw.update(tr)
         raw_deficit.append(1.0 - aw.last_power.power_fraction)
+        series.append((est.leak_est_kg_s, est.leak_std_kg_s, est.thrust_deficit_frac))
         for al in raised:
             alarms[al.kind] = al.time_s
     times = np.array([tr.time_s for tr in truths])
+    clear = times < (spec.fault_time_s if spec.fault else math.inf)
+    margin = _margins(np.array(series)[clear], DEFAULT_SETTINGS.thresholds)
     last = truths[-1]
     return {
-        "spec": spec.__dict__, "alarms": alarms, "wall_fly_s": wall_fly,
+        "spec": spec.__dict__, "alarms": alarms, "wall_fly_s": wall_fly, "margin": margin,
         "wall_total_s": time.perf_counter() - wall0,
         "end": {"fuel_kg": last.fuel_kg, "fuel_est_kg": est.fuel_est_kg,
                 "fuel_std_kg": est.fuel_std_kg, "leak_est_kg_s": est.leak_est_kg_s,
@@ -247,6 +270,10 @@ def summarise(results: list[dict]) -> dict:
             case["leak_end_error_in_sigmas"] = {"mean": float(np.mean(err)),
                                                 "rms": float(np.sqrt(np.mean(np.square(err))))}
         out["cases"][name] = case
+    margins = [r["margin"] for r in results if r.get("margin")]
+    if margins:
+        out["fault_free_margins_max"] = {
+            k: max(m[k] for m in margins if m.get(k) is not None) for k in margins[0]}
     fuel_err = [(r["end"]["fuel_est_kg"] - r["end"]["fuel_kg"]) / r["end"]["fuel_std_kg"]
                 for r in nominal]
     if fuel_err:
