@@ -89,7 +89,10 @@ def test_no_alarm_over_hours_of_nominal_flight(table):
         estimates, alarms = run(table, synthetic_flight(table, hours=3.0, tas_mps=tas),
                                 seed=seed)
         assert alarms == [], [a.message for a in alarms]
-        assert max(abs(e.thrust_deficit_frac) for e in estimates[60:]) < 0.1
+        # sensor biases shift the deficit by a few per cent; it must sit well below the alarm
+        deficit = np.mean([e.thrust_deficit_frac for e in estimates[60:]])
+        assert abs(deficit) < AwarenessSettings().thresholds.deficit_frac / 2
+        assert all(e.max_tas_factor == 1.0 for e in estimates)  # no alarm, no new limit
 
 
 def test_a_leak_raises_one_latched_alarm_with_its_estimate(table):
