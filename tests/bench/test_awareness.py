@@ -175,3 +175,18 @@ def test_first_persistent_against_brute_force():
 def test_bad_initial_fuel_is_refused(table):
     with pytest.raises(ValueError, match="fuel_kg0"):
         Awareness(table, fuel_kg0=-1.0)
+
+
+def test_truth_from_state_reads_the_sensed_fields():
+    from aircraft.sim import AircraftState
+
+    st = AircraftState(time_s=12.0, lat_rad=0.7, lon_rad=0.1, alt_m=2500.0, tas_mps=45.0,
+                       v_north_mps=30.0, v_east_mps=40.0, v_down_mps=-1.5, roll_rad=0.0,
+                       pitch_rad=0.05, heading_rad=0.9, alpha_rad=0.05, beta_rad=0.0,
+                       p_rad_s=0.0, q_rad_s=0.0, r_rad_s=0.0, fuel_kg=200.0, mass_kg=916.0,
+                       fuel_flow_kg_s=0.004, throttle=0.75, engine_rpm=4900.0, thrust_n=650.0)
+    tr = Truth.from_state(st)
+    assert (tr.time_s, tr.fuel_kg, tr.fuel_flow_kg_s, tr.tas_mps) == (12.0, 200.0, 0.004, 45.0)
+    assert tr.gs_mps == pytest.approx(50.0)  # hypot(30, 40)
+    assert tr.vs_mps == pytest.approx(1.5)  # positive up
+    assert (tr.alt_m, tr.mass_kg, tr.throttle, tr.rpm) == (2500.0, 916.0, 0.75, 4900.0)
