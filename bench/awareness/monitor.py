@@ -103,17 +103,22 @@ class Awareness:
         dv_dt = 0.0 if tas_prev is None else (tas_s - tas_prev) / dt
         ps = power_sample(self.table, tas_mps=m.tas_mps, alt_m=m.alt_m, mass_kg=mass_kg,
                           energy_rate_mps=m.vs_mps + tas_s * dv_dt / G_MPS2,
-                          throttle=m.throttle)
-        deficit = self._deficit.update(1.0 - ps.power_fraction, dt)
-        flow_ratio = self._flow_ratio.update(m.fuel_flow_kg_s / ps.healthy_flow_kg_s, dt)
+                          throttle=m.throttle,
+                          min_power_w=self.settings.power.min_power_frac
+                          * self.max_speed.max_power_w(m.alt_m, mass_kg))
+        if ps.valid:  # otherwise both smoothed values are held
+            self._deficit.update(1.0 - ps.power_fraction, dt)
+            self._flow_ratio.update(m.fuel_flow_kg_s / ps.healthy_flow_kg_s, dt)
+        deficit = self._deficit.value if self._deficit.value is not None else 0.0
+        flow_ratio = self._flow_ratio.value if self._flow_ratio.value is not None else 1.0
         th = self.settings.thresholds
         raised = []
         if self._leak_run.update(fe.leak_kg_s > th.leak_floor_kg_s
                                  and fe.leak_kg_s > th.leak_k_sigma * fe.leak_std_kg_s):
             raised.append("fuel_leak")
-        if self._power_run.update(deficit > th.deficit_frac):
+        if self._power_run.update(ps.valid and deficit > th.deficit_frac):
             raised.append("power_loss")
-        if self._stop_run.update(m.fuel_flow_kg_s < th.stop_flow_frac * ps.healthy_flow_kg_s):
+        if self._stop_run.update(m.fuel_flow_kg_s < th.stop_flow_kg_s):
             raised.append("engine_stop")
         self._alarms.extend(raised)
         # the speed limit moves only once a power loss is declared: below the alarm the

@@ -32,23 +32,30 @@ def _interp_linear(x: float, xs: np.ndarray, ys: np.ndarray) -> float:
 @dataclass(frozen=True)
 class PowerSample:
     """One step: power fraction (measured over healthy at this throttle), W needed, the
-    healthy fuel flow at this condition (kg/s)."""
+    healthy fuel flow at this condition (kg/s), and whether the sample can be judged."""
 
     power_fraction: float
     power_needed_w: float
     healthy_flow_kg_s: float
+    valid: bool
 
 
 def power_sample(table: PerformanceTable, *, tas_mps: float, alt_m: float, mass_kg: float,
-                 energy_rate_mps: float, throttle: float) -> PowerSample:
-    """Power fraction at one instant (noisy: smooth it)."""
+                 energy_rate_mps: float, throttle: float, min_power_w: float) -> PowerSample:
+    """Power fraction at one instant (noisy: smooth it). Not `valid` where the ratio is
+    ill-conditioned or outside the table: energy rate beyond the table's climb-rate axis
+    (strong acceleration or deceleration, steep descents), throttle below the table's lowest
+    at this speed (idle), or healthy power at the throttle below `min_power_w`; a
+    power loss is then seen when the engine is loaded again."""
     vs, thr, pw, ff = table.climb_curves(tas_mps, alt_m, mass_kg)
     needed = _interp_linear(energy_rate_mps, vs, pw)
+    flow = max(_interp_linear(energy_rate_mps, vs, ff), 1e-6)
     order = np.argsort(thr)
     healthy = _interp_linear(throttle, thr[order], pw[order])
-    frac = needed / healthy if healthy > 1.0 else 0.0
-    return PowerSample(power_fraction=frac, power_needed_w=needed,
-                       healthy_flow_kg_s=max(_interp_linear(energy_rate_mps, vs, ff), 1e-6))
+    valid = bool(vs[0] <= energy_rate_mps <= vs[-1] and throttle >= thr[order[0]]
+                 and healthy >= min_power_w and needed > 0.0)
+    return PowerSample(power_fraction=needed / healthy if valid else 1.0,
+                       power_needed_w=needed, healthy_flow_kg_s=flow, valid=valid)
 
 
 class MaxSpeed:
@@ -73,6 +80,10 @@ class MaxSpeed:
                 self._cache.clear()
             self._cache[key] = hit
         return hit
+
+    def max_power_w(self, alt_m: float, mass_kg: float) -> float:
+        """Shaft power at the healthy maximum level TAS (maximum continuous), W."""
+        return self._curve(alt_m, mass_kg)[2]
 
     def healthy_mps(self, alt_m: float, mass_kg: float) -> float:
         """Healthy maximum level TAS (the table's limit)."""

@@ -54,25 +54,32 @@ loaded is known to `fuel0_sigma_kg`; the gauge is tared against it over `tare_s`
 @dataclass(frozen=True)
 class PowerSettings:
     """Thrust-deficit estimate: the measured throttle against what a healthy engine needs for
-    the measured airspeed and climb (energy rate: vs + V dV/dt / g), smoothed over `tau_s`."""
+    the measured airspeed and climb (energy rate: vs + V dV/dt / g), smoothed over `tau_s`.
+    Judged only while the healthy power at the measured throttle is at least `min_power_frac`
+    of maximum continuous power: in idle descents the ratio of two small powers is noise
+    (deficits of 0.3 were seen in healthy 2.5 m/s descents)."""
 
     tau_s: float = 10.0
     tas_rate_tau_s: float = 5.0
+    min_power_frac: float = 0.3
 
 
 @dataclass(frozen=True)
 class Thresholds:
     """Alarm logic. Fuel leak: estimated leak above both `leak_floor_kg_s` and `leak_k_sigma`
     sigmas for `leak_steps` consecutive 1 Hz steps. Power loss: smoothed deficit above
-    `deficit_frac` for `deficit_steps` steps. Engine stop: flowmeter below `stop_flow_frac` of
-    the healthy flow for `stop_steps` steps."""
+    `deficit_frac` for `deficit_steps` steps (steps that cannot be judged reset the run).
+    Engine stop: flowmeter below `stop_flow_kg_s` for `stop_steps` steps: a stopped engine
+    reads 0 (mixture cut), a healthy one at idle 1.35 kg/h (measured, 3,000 m, throttle 0.02
+    while decelerating 56 -> 42 m/s; a relative test against the table raised a false stop
+    there)."""
 
     leak_floor_kg_s: float = 1.0 / 3600.0
     leak_k_sigma: float = 2.0
     leak_steps: int = 60
     deficit_frac: float = 0.15
     deficit_steps: int = 60
-    stop_flow_frac: float = 0.2
+    stop_flow_kg_s: float = 0.5 / 3600.0
     stop_steps: int = 3
 
 

@@ -146,12 +146,14 @@ def _power_sweep(raw_deficit: np.ndarray, times: np.ndarray) -> dict:
     for tau in POWER_TAU_S:
         a = 1.0 - math.exp(-1.0 / tau)
         smooth = np.empty_like(raw_deficit)
-        v = raw_deficit[0]
+        valid = np.isfinite(raw_deficit)
+        v = None
         for i, x in enumerate(raw_deficit):
-            v += a * (x - v)
-            smooth[i] = v
+            if valid[i]:
+                v = x if v is None else v + a * (x - v)
+            smooth[i] = 0.0 if v is None else v
         for thr, n in itertools.product(POWER_THRESHOLD, POWER_N):
-            out[f"{tau:g}|{thr:g}|{n}"] = _first_time(times, smooth > thr, n)
+            out[f"{tau:g}|{thr:g}|{n}"] = _first_time(times, valid & (smooth > thr), n)
     return out
 
 
@@ -186,7 +188,8 @@ def run_flight(spec: FlightSpec) -> dict:
     raw_deficit, series = [], []
     for tr in truths:
         est, raised = aw.update(tr)
-        raw_deficit.append(1.0 - aw.last_power.power_fraction)
+        raw_deficit.append(1.0 - aw.last_power.power_fraction if aw.last_power.valid
+                           else math.nan)
         series.append((est.leak_est_kg_s, est.leak_std_kg_s, est.thrust_deficit_frac))
         for al in raised:
             alarms[al.kind] = al.time_s

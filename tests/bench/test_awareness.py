@@ -145,6 +145,7 @@ def test_power_fraction_and_max_speed_against_the_table(table):
     tas, alt, mass = 45.0, 2500.0, 900.0
     # level flight at the throttle that would climb at 2 m/s: the fraction is their power ratio
     ps = power_sample(table, tas_mps=tas, alt_m=alt, mass_kg=mass, energy_rate_mps=0.0,
+                      min_power_w=0.0,
                       throttle=float(table.throttle(tas, alt, mass, 2.0)))
     expected = float(table.shaft_power_w(tas, alt, mass, 0.0) / table.shaft_power_w(
         tas, alt, mass, 2.0))
