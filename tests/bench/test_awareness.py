@@ -191,3 +191,15 @@ def test_truth_from_state_reads_the_sensed_fields():
     assert tr.gs_mps == pytest.approx(50.0)  # hypot(30, 40)
     assert tr.vs_mps == pytest.approx(1.5)  # positive up
     assert (tr.alt_m, tr.mass_kg, tr.throttle, tr.rpm) == (2500.0, 916.0, 0.75, 4900.0)
+
+
+def test_idle_and_descent_are_neither_a_stop_nor_a_power_loss(table):
+    # JSBSim decelerating 56 -> 42 m/s idles at throttle 0.02 and 1.35 kg/h (measured); a
+    # descent flies below the table's throttle range at this speed: no alarm from either
+    from dataclasses import replace
+
+    truths = synthetic_flight(table, hours=0.3)
+    idle = [replace(tr, throttle=0.02, fuel_flow_kg_s=1.35 / 3600, vs_mps=-2.0)
+            if 400 <= tr.time_s < 700 else tr for tr in truths]
+    _, alarms = run(table, idle, seed=8)
+    assert alarms == [], [a.message for a in alarms]
