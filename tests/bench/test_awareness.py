@@ -199,7 +199,7 @@ def test_idle_and_descent_are_neither_a_stop_nor_a_power_loss(table):
     from dataclasses import replace
 
     truths = synthetic_flight(table, hours=0.3)
-    idle = [replace(tr, throttle=0.02, fuel_flow_kg_s=1.35 / 3600, vs_mps=-2.0)
-            if 400 <= tr.time_s < 700 else tr for tr in truths]
+    idle = [replace(tr, tas_mps=55.0, gs_mps=55.0, throttle=0.02, fuel_flow_kg_s=1.35 / 3600,
+                    vs_mps=-2.0) if 400 <= tr.time_s < 700 else tr for tr in truths]
     _, alarms = run(table, idle, seed=8)
     assert alarms == [], [a.message for a in alarms]
