@@ -27,13 +27,14 @@ from bench.awareness.settings import FuelFilterSettings, SensorSpecs
 @dataclass(frozen=True)
 class FuelEstimate:
     """Filter output: fuel and leak with their standard deviations, and the last gauge
-    innovation normalised by its predicted sigma (for the naive per-step test)."""
+    innovation (kg, and normalised by the filter's predicted sigma)."""
 
     fuel_kg: float
     fuel_std_kg: float
     leak_kg_s: float
     leak_std_kg_s: float
     innovation_z: float
+    innovation_kg: float
 
 
 def gauge_variance_kg2(specs: SensorSpecs, dt_s: float = 1.0) -> float:
@@ -58,6 +59,7 @@ class FuelFilter:
         self._last_t: float | None = None
         self._t0: float | None = None
         self._z = 0.0
+        self._y = 0.0
         self._tare_sum, self._tare_n = 0.0, 0
         self.tare_kg: float | None = None  # gauge reading minus fuel, once tared
 
@@ -82,7 +84,8 @@ class FuelFilter:
                 self.tare_kg = self._tare_sum / self._tare_n
             return self.estimate()
         kf.update(np.array([[gauge_kg - self.tare_kg]]))
-        self._z = float(kf.y[0, 0] / math.sqrt(kf.S[0, 0]))
+        self._y = float(kf.y[0, 0])
+        self._z = self._y / math.sqrt(kf.S[0, 0])
         return self.estimate()
 
     def estimate(self) -> FuelEstimate:
@@ -96,4 +99,5 @@ class FuelFilter:
         return FuelEstimate(fuel_kg=float(x[0, 0]),
                             fuel_std_kg=math.sqrt(max(p[0, 0] + unseen, 0.0)),
                             leak_kg_s=float(x[1, 0]),
-                            leak_std_kg_s=math.sqrt(max(p[1, 1], 0.0)), innovation_z=self._z)
+                            leak_std_kg_s=math.sqrt(max(p[1, 1], 0.0)), innovation_z=self._z,
+                            innovation_kg=self._y)
