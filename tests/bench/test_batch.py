@@ -12,7 +12,7 @@ SMOKE = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.toml"
 def test_batch_reports_each_run_and_the_worst_exit(tmp_path):
     strict = tmp_path / "strict.toml"
     strict.write_text(SMOKE.read_text().replace('name = "smoke"', 'name = "strict"')
-                      + "\n[checks]\ntime_rel_tol = 0.00001\n")
+                      + "\n[checks]\nfuel_rel_tol = 0.00001\n")
     broken = tmp_path / "broken.toml"
     broken.write_text("name = 3\n")
     rows = run_batch([SMOKE, strict, broken], jobs=2, out_dir=tmp_path)
@@ -21,8 +21,8 @@ def test_batch_reports_each_run_and_the_worst_exit(tmp_path):
     root = ET.fromstring(junit_xml(rows))
     suites = {s.get("name"): s for s in root}
     assert suites["smoke"].get("failures") == "0"
-    failure = suites["strict"].find("testcase[@name='mission_time_error']/failure")
+    failure = suites["strict"].find("testcase[@name='mission_fuel_error']/failure")
     assert failure is not None and "against limit 0.001" in failure.get("message")
     assert suites["broken"].get("errors") == "1"
     table = "\n".join(summary_lines(rows))
-    assert "mission_time_error" in table and "expected a string" in table
+    assert "mission_fuel_error" in table and "expected a string" in table
