@@ -88,6 +88,19 @@ class FuelFilter:
         self._z = self._y / math.sqrt(kf.S[0, 0])
         return self.estimate()
 
+    def reset_leak(self, leak_kg_s: float, leak_std_kg_s: float) -> None:
+        """Replace the leak state (and its variance, uncorrelated with the fuel) by an outside
+        estimate: the change-point fit made when the leak alarm is raised."""
+        kf = self._kf
+        kf.x[1, 0] = float(leak_kg_s)
+        kf.P[1, 1] = float(leak_std_kg_s) ** 2
+        kf.P[0, 1] = kf.P[1, 0] = 0.0
+
+    @property
+    def gauge_variance_kg2(self) -> float:
+        """Variance the filter assigns to one gauge reading (kg^2)."""
+        return float(self._kf.R[0, 0])
+
     def estimate(self) -> FuelEstimate:
         """Current state and sigmas; the fuel sigma adds what the filter cannot see: the
         gauge's scale-factor error on the fuel burned since the tare, and the tare's error."""

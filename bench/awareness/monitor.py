@@ -5,11 +5,13 @@ and alarms that need a condition to persist for a run of steps before they are r
 from __future__ import annotations
 
 import math
+from collections import deque
 
 import numpy as np
 
 from aircraft.performance import PerformanceTable
 from bench.awareness.fuel_filter import FuelEstimate, FuelFilter
+from bench.awareness.leak_fit import LeakFit, fit_leak
 from bench.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
 from bench.awareness.sensors import Measurement, Sensors
 from bench.awareness.settings import AwarenessSettings
@@ -88,6 +90,10 @@ class Awareness:
         self.last_fuel: FuelEstimate | None = None
         self.last_measurement: Measurement | None = None
         self.last_power: PowerSample | None = None
+        self.leak_fit: LeakFit | None = None
+        # gauge residual r = gauge + ∫ flowmeter dt (kg) over the last hour, for the leak fit
+        self._residual: deque[tuple[float, float]] = deque(maxlen=3600)
+        self._burnt_kg = 0.0
 
     def update(self, truth: Truth) -> tuple[Estimate, list[Alarm]]:
         """Current estimate and the alarms newly raised at this call (each kind once)."""
@@ -97,6 +103,9 @@ class Awareness:
         if self._mass0 is None:
             self._mass0 = truth.mass_kg
         fe = self.fuel.step(m.time_s, m.fuel_flow_kg_s, m.gauge_kg)
+        if self._residual:
+            self._burnt_kg += m.fuel_flow_kg_s * dt
+        self._residual.append((m.time_s, m.gauge_kg + self._burnt_kg))
         mass_kg = self._mass0 - (self.fuel_kg0 - fe.fuel_kg)
         tas_prev = self._tas.value
         tas_s = self._tas.update(m.tas_mps, dt)
@@ -121,6 +130,8 @@ class Awareness:
         if self._stop_run.update(m.fuel_flow_kg_s < th.stop_flow_kg_s):
             raised.append("engine_stop")
         self._alarms.extend(raised)
+        if "fuel_leak" in raised:
+            fe = self._refit_leak(fe)
         # the speed limit moves only once a power loss is declared: below the alarm the
         # deficit is noise and bias (a few per cent, see README) that the planner should not see
         fraction = min(max(1.0 - deficit, 0.0), 1.0) if "power_loss" in self._alarms else 1.0
@@ -134,6 +145,18 @@ class Awareness:
         self.last_fuel, self.last_measurement, self.last_power = fe, m, ps
         return est, [Alarm(kind=k, time_s=truth.time_s, message=_message(k, est, m),
                            estimate=est) for k in raised]
+
+
+    def _refit_leak(self, fe: FuelEstimate) -> FuelEstimate:
+        """At the leak alarm, size the leak by the change-point fit (the slow filter lags a
+        sudden leak) and carry on filtering from it."""
+        t, r = (np.array(v) for v in zip(*self._residual, strict=True))
+        fit = fit_leak(t, r, noise_var_kg2=self.fuel.gauge_variance_kg2)
+        if fit is None or fit.leak_kg_s <= fe.leak_kg_s:
+            return fe
+        self.leak_fit = fit
+        self.fuel.reset_leak(fit.leak_kg_s, fit.leak_std_kg_s)
+        return self.fuel.estimate()
 
 
 def _message(kind: str, est: Estimate, m: Measurement) -> str:
