@@ -118,3 +118,12 @@ kill_rate_per_h = 3.0
     (rec,) = result.replans
     assert rec["reason"] == "threat_far" and rec["mode"] == "best"
     assert _check(result, "danger_exposure").passed
+
+
+def test_a_replanning_run_is_reproducible(leak, tmp_path):
+    # same scenario and seed: the same messages, alarms and replans included (the planner's
+    # wall time is kept out of the log for this reason)
+    sc, first = leak
+    second = run_scenario(sc, seed=3, out_dir=tmp_path)
+    assert _log(first) == _log(second)
+    assert [r["new_path"] for r in first.replans] == [r["new_path"] for r in second.replans]
