@@ -56,8 +56,8 @@ class CheckResult:
     unit: str
 
     def as_dict(self) -> dict:
-        return {"name": self.name, "passed": self.passed, "value": self.value,
-                "limit": self.limit, "unit": self.unit}
+        return {"name": self.name, "passed": bool(self.passed), "value": float(self.value),
+                "limit": float(self.limit), "unit": self.unit}
 
 
 @dataclass
