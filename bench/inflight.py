@@ -223,6 +223,7 @@ class InFlight:
                               "fuel_flow_factor": max(1.0, est.fuel_flow_factor),
                               "extra_flow_kg_s": max(0.0, est.leak_est_kg_s)}
             if alarm.kind == "engine_stop":  # no powered plan exists: the net's fallback
+                self._degraded["max_tas_factor"] = 0.0  # the planner has no glide model
                 self._deferred.append(("abort", alarm.kind))
             elif not any(a.kind == "engine_stop" for a in self.alarms[:-1]):
                 self._deferred.append(("failure", alarm.kind))

@@ -139,7 +139,10 @@ def estimate(
                     tail = min(d[b, t] + tables.dist_to_lw_m[t] for t in tw)
                 best = min(best, d[node, a] + d[a, b] + tail)
         detour = best - tables.dist_to_lw_m[node]
-        gain += max(0.0, ob.profit * p_alive - kappa * detour)
+        cost = kappa * detour
+        if not math.isfinite(cost):  # no speed band (or no route): bound the gain by the profit
+            cost = 0.0
+        gain += max(0.0, ob.profit * p_alive - cost)
     return -gain + base
 
 
