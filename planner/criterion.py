@@ -1,4 +1,4 @@
-"""Criterion g of a path for given durations (the paper's cost, documented in README_SECTION.md).
+"""Criterion g of a path for given durations (the paper's cost; the README's "Criterion").
 
 g = − Σ_k profit_k · P_alive(t_tx,k) + price · (P_alive(0) − P_alive(end))
     + c_fuel · fuel_kg + c_time · duration_s,      P_alive(t) = P_alive(0) · exp(−∫ λ dt).

@@ -17,7 +17,7 @@ def _num(x: float) -> float | None:
 
 
 def result_to_dict(result: SearchResult) -> dict:
-    """The `bench plan --json` object (keys documented in README_SECTION.md)."""
+    """The `bench plan --json` object (keys documented in the README)."""
     s = result.stats
     plan = result.plan
     return {
