@@ -82,7 +82,7 @@ class _Pending:
     """A replan computed and waiting for its start point (the end of its latency)."""
 
     ready_sim_s: float
-    active: ActivePlan | None  # None: no plan found; the fallback result is in `fallback`
+    active: ActivePlan | None  # None: the plan found could not be flown (see record["status"])
     record: dict
 
 
