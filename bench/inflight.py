@@ -24,6 +24,7 @@ from bench.mcaplog import (
     log_message,
     path_features,
 )
+from bench.mission_build import wind_from_to_en_mps
 from bench.replanning import (
     Measured,
     apply_event,
@@ -115,6 +116,7 @@ class InFlight:
     _pending: _Pending | None = None
     _deferred: list[tuple[str, str]] = field(default_factory=list)
     _timeline: list[Event] = field(default_factory=list)
+    _reached: dict[str, float] = field(default_factory=dict)  # waypoint -> last arrival, mission s
     _seen_arrivals: int = 0
     _last_aware_s: float = -math.inf
     _last_tick_s: float = math.nan
@@ -196,6 +198,7 @@ class InFlight:
             nid = self.active.plan.node_ids[node]
             kind = self.active.mission.node(nid).type
             self._note(self._t(when), "waypoint_reached", f"reached {nid}", waypoint=nid)
+            self._reached[nid] = self._t(when)
             if not self._net_follows:
                 continue  # the net is already on its way home; the old plan only fills the gap
             self.supervisor.waypoint_reached(t, kind.value)
@@ -230,8 +233,7 @@ class InFlight:
 
     # ----- events --------------------------------------------------------------------------
     def _trigger_events(self, t: float, s: GuidanceInput, e: float, n: float) -> None:
-        reached = {ev["waypoint"]: ev["time_s"] for ev in self.events
-                   if ev["type"] == "waypoint_reached"}
+        reached = self._reached
         for event in list(self._timeline):
             tr = event.trigger
             if tr.at_s is not None:
@@ -258,8 +260,7 @@ class InFlight:
                 self.ac.stop_engine()
             return
         if event.type == "wind":
-            we = -event.wind_mps * math.sin(math.radians(event.wind_from_deg))
-            wn = -event.wind_mps * math.cos(math.radians(event.wind_from_deg))
+            we, wn = wind_from_to_en_mps(event.wind_from_deg, event.wind_mps)
             self.ac.set_wind_ned(wn, we)
         self._mission = apply_event(self._mission, event, self.frame)
         if event.type == "threat":  # the map shows every zone known so far

@@ -1,5 +1,5 @@
-"""From a validated scenario to the planner's mission (local ENU at the scenario's origin) and
-from a plan to the flight plan guidance flies (geodetic waypoints, TAS, arrival times)."""
+"""From a validated scenario to the planner's mission (local ENU at the scenario's origin), its
+frame, wind and start state. (The flight plan of a plan is `bench.replanning.flight_plan_of`.)"""
 
 from __future__ import annotations
 
@@ -7,11 +7,9 @@ import math
 
 from aircraft.calibrate import EMPTY_MASS_KG
 from bench.scenario import Scenario
-from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.frames import LocalFrame
-from planner.evaluate import Evaluation
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Objective, Subset
-from planner.plan import Plan, PlanState
+from planner.plan import PlanState
 
 
 def origin_frame(sc: Scenario) -> LocalFrame:
@@ -19,10 +17,15 @@ def origin_frame(sc: Scenario) -> LocalFrame:
     return LocalFrame(sc.origin_lat_deg, sc.origin_lon_deg, 0.0)
 
 
+def wind_from_to_en_mps(from_deg: float, speed_mps: float) -> tuple[float, float]:
+    """Air-mass velocity (towards east, north) of a wind blowing from `from_deg` (true)."""
+    frm = math.radians(from_deg)
+    return (-speed_mps * math.sin(frm), -speed_mps * math.cos(frm))
+
+
 def wind_east_north_mps(sc: Scenario) -> tuple[float, float]:
-    """Air-mass velocity (towards east, north) of a wind blowing from `wind_from_deg`."""
-    frm = math.radians(sc.wind_from_deg)
-    return (-sc.wind_mps * math.sin(frm), -sc.wind_mps * math.cos(frm))
+    """The scenario's wind as an air-mass velocity (towards east, north)."""
+    return wind_from_to_en_mps(sc.wind_from_deg, sc.wind_mps)
 
 
 def build_mission(sc: Scenario) -> Mission:
@@ -51,18 +54,3 @@ def initial_state(sc: Scenario) -> PlanState:
     tow = next(w for w in sc.waypoints if w.type == "TOW")
     return PlanState(tow.id, time_s=0.0, fuel_kg=sc.fuel_kg,
                      mass_kg=EMPTY_MASS_KG + sc.payload_kg + sc.fuel_kg)
-
-
-def flight_plan(sc: Scenario, plan: Plan, ev: Evaluation, *, start_time_s: float) -> FlightPlan:
-    """Guidance's flight plan of `plan`: its waypoints, the evaluator's TAS and climb rates, and
-    arrival times (planned, shifted to the simulation clock)."""
-    by_id = {w.id: w for w in sc.waypoints}
-    wps = tuple(Waypoint(nid, by_id[nid].lat_deg, by_id[nid].lon_deg, by_id[nid].alt_m)
-                for nid in plan.node_ids)
-    legs = []
-    for k, tas in enumerate(ev.leg_tas_mps):
-        vs = ev.leg_climb_rate_mps[k]
-        legs.append(LegTarget(tas_mps=tas, arrival_time_s=start_time_s + ev.arrival_s[k + 1],
-                              climb_rate_mps=vs if vs > 0 else 2.5,
-                              descent_rate_mps=-vs if vs < 0 else 2.5))
-    return FlightPlan(wps, tuple(legs))

@@ -12,6 +12,7 @@ import numpy as np
 
 from bench.detour import detour_vertices, polyline_lengths_m
 from bench.events import Event
+from bench.mission_build import wind_from_to_en_mps
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.frames import LocalFrame
 from planner import changes
@@ -43,9 +44,8 @@ def apply_event(mission: Mission, event: Event, frame: LocalFrame) -> Mission:
     if event.type == "time_window":
         return changes.set_window(mission, event.waypoint, event.window_s)
     if event.type == "wind":
-        frm = math.radians(event.wind_from_deg)
-        return changes.set_wind(mission, (-event.wind_mps * math.sin(frm),
-                                          -event.wind_mps * math.cos(frm)))
+        return changes.set_wind(mission, wind_from_to_en_mps(event.wind_from_deg,
+                                                             event.wind_mps))
     return mission
 
 
