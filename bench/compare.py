@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bench.inflight import ActivePlan
+from bench.onboard.active_plan import ActivePlan
 from guidance.tracking import TrackSample, tracking_report
 from planner.evaluate import evaluate
 from planner.plan import Plan

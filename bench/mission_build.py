@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from aircraft.calibrate import EMPTY_MASS_KG
+from bench.events import Event
 from bench.scenario import Scenario
 from guidance.frames import LocalFrame
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Objective, Subset
@@ -54,3 +55,9 @@ def initial_state(sc: Scenario) -> PlanState:
     tow = next(w for w in sc.waypoints if w.type == "TOW")
     return PlanState(tow.id, time_s=0.0, fuel_kg=sc.fuel_kg,
                      mass_kg=EMPTY_MASS_KG + sc.payload_kg + sc.fuel_kg)
+
+
+def threat_zone(event: Event, frame: LocalFrame) -> DangerZone:
+    """The danger zone of a threat event, in the mission frame (a half-ball on the ground)."""
+    e, n, _ = frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
+    return DangerZone(event.id, (float(e), float(n), 0.0), event.radius_m, event.kill_rate_per_s)

@@ -1,5 +1,6 @@
 """`bench run`: load -> plan -> verify -> fly in JSBSim through guidance -> compare -> check
--> log. One function of the scenario and the seed; all state lives in this run."""
+-> log. Orchestration only: the world (`bench.sim`), the on-board system (`bench.onboard`), the
+recorder (`bench.recorder`) and the evaluation (`bench.evaluation`) do the work."""
 
 from __future__ import annotations
 
@@ -7,57 +8,48 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
-from aircraft.flight import start_trimmed
 from aircraft.performance import PerformanceTable
-from aircraft.sim import Aircraft
 from bench.awareness import Awareness
-from bench.compare import leg_rows, mission_planned, outcome, segments
-from bench.flight_loop import FlightLoop
-from bench.inflight import ActivePlan, InFlight
-from bench.mcaplog import (
-    RunLogWriter,
-    Topic,
-    danger_zone_features,
-    geojson_message,
-    location_fix,
-    package_versions,
-    path_features,
-)
+from bench.evaluation.checks import CheckResult, flight_checks, plan_checks
+from bench.evaluation.flown import judge_flight
+from bench.evaluation.record import FlightRecord, detection_delays_s
+from bench.mcaplog import RunLogWriter, package_versions
 from bench.mission_build import build_mission, initial_state, origin_frame, wind_east_north_mps
+from bench.onboard.active_plan import ActivePlan
+from bench.onboard.settings import ReplanSettings
+from bench.onboard.system import OnboardSystem
+from bench.recorder import Recorder, finite_or_none
 from bench.replanning import flight_plan_of
 from bench.scenario import Scenario
+from bench.sim.clock import MissionClock
+from bench.sim.flight import Flight, FlightEnd
+from bench.sim.loop import FlightLoop
+from bench.sim.timeline import Timeline
+from bench.sim.world import World
 from bench.supervisor import Supervisor
-from guidance.guide import GuidanceInput, Setpoints
 from planner.evaluate import evaluate
 from planner.search import search
 
 
+@dataclass(frozen=True, kw_only=True)
+class RunSettings:
+    """Rates and limits of a run, with their units and reasons."""
+
+    state_hz: float = 10.0  # /state, /track, /setpoints log rate
+    guidance_hz: float = 5.0  # guidance (lateral, vertical, speed) update rate
+    time_limit_factor: float = 1.5  # the flight may last this many times the planned duration
+    time_limit_margin_s: float = 600.0  # ... plus this, before it is stopped as a timeout
+
+
 def json_safe(value):
     """Replace non-finite floats (which JSON cannot carry) by None, recursively."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
+    if isinstance(value, float):
+        return finite_or_none(value)
     if isinstance(value, dict):
         return {k: json_safe(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
         return [json_safe(v) for v in value]
     return value
-
-
-@dataclass(frozen=True)
-class CheckResult:
-    """One acceptance check: measured value against its limit."""
-
-    name: str
-    passed: bool
-    value: float
-    limit: float
-    unit: str
-
-    def as_dict(self) -> dict:
-        return {"name": self.name, "passed": bool(self.passed), "value": float(self.value),
-                "limit": float(self.limit), "unit": self.unit}
 
 
 @dataclass
@@ -104,177 +96,114 @@ class RunResult:
 
 
 def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
-                 state_hz: float = 10.0) -> RunResult:
+                 settings: RunSettings | None = None) -> RunResult:
     """Plan, fly, compare and check one scenario; write its MCAP log to `out_dir`."""
+    settings = settings or RunSettings()
     result = RunResult(scenario=sc.name, seed=seed)
     table = PerformanceTable()
     mission = build_mission(sc)
     state = initial_state(sc)
-    search_result = search(mission, state, table, sc.algorithm, budget_nodes=sc.budget_nodes)
-    plan = search_result.plan
-    result.checks.append(CheckResult("plan_found", plan is not None, float(plan is not None),
-                                     1.0, "bool"))
+    found = search(mission, state, table, sc.algorithm, budget_nodes=sc.budget_nodes)
+    plan = found.plan
     if plan is None:
+        result.checks.extend(plan_checks(False, None))
         return result
     ev = evaluate(mission, table, state, plan)
-    result.checks.append(CheckResult("plan_verified", not ev.violations,
-                                     float(len(ev.violations)), 0.0, "violations"))
+    result.checks.extend(plan_checks(True, len(ev.violations)))
     result.path = list(plan.node_ids)
     out_dir.mkdir(parents=True, exist_ok=True)
     mcap_path = out_dir / f"{sc.name}-seed{seed}.mcap"
     metadata = {"scenario": {"path": sc.path, "toml": sc.text},
                 "versions": package_versions("jsbsim", "numpy", "scipy", "mcap", "male-bench")}
     with RunLogWriter(mcap_path, scenario=sc.name, seed=seed, metadata=metadata) as log:
-        _fly_and_check(sc, seed, mission, state, table, plan, ev, search_result, log, result,
-                       state_hz)
+        recorder = Recorder(log, algorithm=sc.algorithm)
+        frame = origin_frame(sc)
+        tow, nxt = (mission.node(nid).pos_m for nid in plan.node_ids[:2])
+        by_id = {w.id: w for w in sc.waypoints}
+        w0 = by_id[plan.node_ids[0]]
+        world = World.start(
+            frame=frame, zones=mission.zones, lat_deg=w0.lat_deg, lon_deg=w0.lon_deg,
+            alt_m=w0.alt_m, tas_mps=ev.leg_tas_mps[0],
+            heading_rad=math.atan2(nxt[0] - tow[0], nxt[1] - tow[1]), fuel_kg=sc.fuel_kg,
+            payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc),
+            turbulence=sc.turbulence, seed=seed)
+        clock = MissionClock(world.ac.time_s)
+        fp, leg_of = flight_plan_of(frame, mission, plan, ev, mission_start_sim_s=clock.t0_sim_s)
+        initial = ActivePlan(0, "initial", mission, state, plan, ev, fp, clock.t0_sim_s, table,
+                             leg_of)
+        stats = found.stats
+        recorder.plan(0.0, initial, status=found.status.value,
+                      nodes_developed=stats.nodes_developed, first_admissible_g=stats.first_g,
+                      best_g=stats.best_g)
+        if sc.zones:
+            recorder.danger_zones(0.0, [(z.id, z.lat_deg, z.lon_deg, z.radius_m)
+                                        for z in sc.zones])
+        supervisor = Supervisor(on_change=recorder.supervisor)
+        supervisor.start(0.0)
+        supervisor.plan_ready(0.0)
+        onboard = OnboardSystem(
+            initial=initial, table=table, frame=frame, clock=clock,
+            awareness=Awareness(table, seed=seed, fuel_kg0=sc.fuel_kg), supervisor=supervisor,
+            recorder=recorder, settings=ReplanSettings(
+                algorithm=sc.algorithm, budget_nodes=sc.budget_nodes,
+                close_budget_nodes=sc.close_budget_nodes, replan_latency_s=sc.replan_latency_s,
+                close_latency_s=sc.close_latency_s))
+
+        def observe(s, sp) -> None:
+            st = world.state()
+            wps = onboard.active.fp.waypoints
+            recorder.state(clock.mission_s(s.time_s), s, st.heading_rad, st.roll_rad,
+                           st.pitch_rad, st.vs_mps, st.fuel_kg, st.fuel_flow_kg_s, st.throttle,
+                           st.engine_rpm, sp, (wps[sp.leg].name, wps[sp.leg + 1].name))
+
+        loop = FlightLoop(world.ac, guidance_hz=settings.guidance_hz, observer=observe,
+                          observe_hz=settings.state_hz)
+        flight = Flight(world=world, onboard=onboard, timeline=Timeline(sc.events, frame),
+                        recorder=recorder, loop=loop, clock=clock, envelope=table)
+        end = flight.fly(max_time_s=settings.time_limit_factor * ev.duration_s
+                         + settings.time_limit_margin_s)
+        record = FlightRecord(
+            clock=clock, samples=tuple(loop.samples), arrivals=tuple(loop.arrivals),
+            plans=tuple(onboard.plans), finished=end is FlightEnd.FINISHED,
+            end_sim_s=loop.time_s, exposure=world.exposure,
+            exposure_trace=tuple(world.exposure_trace), failures=tuple(world.failures),
+            alarm_times_s=tuple(e["time_s"] for e in recorder.events if e["type"] == "alarm"),
+            replans=tuple(recorder.replans), fallback_unsafe=onboard.fallback_unsafe)
+        _alarm_delays(recorder.events, record)
+        result.realtime_factor = loop.realtime_factor
+        result.events = recorder.events
+        result.replans = [r.as_dict() for r in recorder.replans]
+        result.path = list(onboard.active.plan.labels)
+        _judge(sc, record, recorder, result)
     result.mcap = str(mcap_path)
     return result
 
 
-def _fly_and_check(sc, seed, mission, state, table, plan, ev, search_result, log, result,
-                   state_hz):
-    by_id = {w.id: w for w in sc.waypoints}
-    tow, nxt = by_id[plan.node_ids[0]], by_id[plan.node_ids[1]]
-    frame = origin_frame(sc)
-    e0, n0, _ = frame.to_enu(tow.lat_deg, tow.lon_deg, 0.0)
-    e1, n1, _ = frame.to_enu(nxt.lat_deg, nxt.lon_deg, 0.0)
-    ac = Aircraft()
-    start_trimmed(ac, lat_rad=math.radians(tow.lat_deg), lon_rad=math.radians(tow.lon_deg),
-                  alt_m=tow.alt_m, tas_mps=ev.leg_tas_mps[0],
-                  heading_rad=math.atan2(e1 - e0, n1 - n0), fuel_kg=sc.fuel_kg,
-                  payload_kg=sc.payload_kg)
-    we, wn = wind_east_north_mps(sc)
-    ac.set_wind_ned(wn, we)
-    if sc.turbulence:
-        ac.set_turbulence(severity=sc.turbulence, wind_20ft_mps=15.0, seed=seed)
-    t0 = ac.time_s
-    fp, leg_of = flight_plan_of(frame, mission, plan, ev, mission_start_sim_s=t0)
-    stats = search_result.stats
-    log.write(Topic.PLAN, 0.0, {
-        "time_s": 0.0, "plan_index": 0, "reason": "initial", "algorithm": sc.algorithm,
-        "status": search_result.status.value, "path": list(plan.node_ids),
-        "durations_s": list(plan.durations_s), "speeds_mps": list(ev.leg_tas_mps),
-        "fuel_kg": list(ev.leg_fuel_kg), "g": plan.g,
-        "statistics": {"nodes_developed": stats.nodes_developed,
-                       "first_admissible_g": stats.first_g, "best_g": stats.best_g}})
-    log.write(Topic.MAP_PLAN, 0.0, geojson_message(path_features(
-        [(w.name, w.lat_deg, w.lon_deg) for w in fp.waypoints])))
-    if sc.zones:
-        log.write(Topic.MAP_DANGER_ZONES, 0.0, geojson_message(danger_zone_features(
-            [(z.id, z.lat_deg, z.lon_deg, z.radius_m) for z in sc.zones])))
-
-    def observe(s: GuidanceInput, sp: Setpoints) -> None:
-        t = s.time_s - t0
-        st = ac.state()
-        log.write(Topic.STATE, t, {
-            "time_s": t, "lat_deg": s.lat_deg, "lon_deg": s.lon_deg, "alt_m": s.alt_m,
-            "tas_mps": s.tas_mps, "gs_mps": math.hypot(s.v_north_mps, s.v_east_mps),
-            "heading_rad": st.heading_rad, "roll_rad": st.roll_rad, "pitch_rad": st.pitch_rad,
-            "vs_mps": st.vs_mps, "fuel_kg": st.fuel_kg, "fuel_flow_kg_s": st.fuel_flow_kg_s,
-            "throttle": st.throttle, "rpm": st.engine_rpm})
-        log.write(Topic.TRACK, t, location_fix(t, s.lat_deg, s.lon_deg, s.alt_m,
-                                               heading_rad=st.heading_rad))
-        wps = flight.active.fp.waypoints
-        log.write(Topic.SETPOINTS, t, {
-            "time_s": t, "leg_from": wps[sp.leg].name, "leg_to": wps[sp.leg + 1].name,
-            "tas_mps": sp.tas_mps, "alt_m": sp.altitude_m, "course_rad": sp.course_rad,
-            "roll_rad": sp.bank_rad, "xtrack_m": sp.xtrack_m})
-
-    def on_change(t: float, marking: dict, fired: str | None, phase: str) -> None:
-        log.write(Topic.SUPERVISOR, max(t, 0.0), {"time_s": max(t, 0.0), "marking": marking,
-                                                 "fired": fired, "phase": phase})
-
-    supervisor = Supervisor(on_change=on_change)
-    supervisor.start(0.0)
-    supervisor.plan_ready(0.0)
-    loop = FlightLoop(ac, guidance_hz=5.0, observer=observe, observe_hz=state_hz)
-    loop.plan_index = 0
-    active = ActivePlan(0, "initial", mission, state, plan, ev, fp, t0, table, leg_of)
-    flight = InFlight(sc=sc, frame=frame, table=table, ac=ac, loop=loop, log=log,
-                      awareness=Awareness(table, seed=seed, fuel_kg0=sc.fuel_kg),
-                      supervisor=supervisor, t0_sim=t0, active=active)
-    max_time = 1.5 * ev.duration_s + 600.0
-    outcome = flight.run(max_time_s=max_time)
-    result.realtime_factor = loop.realtime_factor
-    result.events = flight.events
-    result.replans = flight.replans
-    result.path = list(flight.active.plan.labels)
-    _compare_and_check(sc, flight, loop, outcome == "finished", log, result)
+def _alarm_delays(events: list[dict], record: FlightRecord) -> None:
+    """Each alarm event says how long after its onset it detected a failure (the evaluation's
+    rule: a failure is detected by the first alarm at or after its onset); null for an alarm
+    that detected none."""
+    detected = {i: d for _, d, i in detection_delays_s(record.failures, record.alarm_times_s)
+                if i is not None}
+    alarms = [e for e in events if e["type"] == "alarm"]
+    for i, e in enumerate(alarms):
+        e["detection_delay_s"] = detected.get(i)
 
 
-def _compare_and_check(sc, flight: InFlight, loop: FlightLoop, finished: bool, log,
-                       result) -> None:
-    t0 = flight.t0_sim
-    samples = loop.samples
-    times = [s.time_s for s in samples]
-    fuel_t = [s.fuel_kg for s in samples]
-    last_plan = flight.active
-    last_wp = len(last_plan.fp.waypoints) - 1
-    end_arrival = [t for k, wp, t in loop.arrivals if k == last_plan.index and wp == last_wp]
-    landed = finished and bool(end_arrival)
-    end_t = end_arrival[0] if end_arrival else loop.time_s
-    segs = segments(flight.plans, t0, end_t, landed)
-    for seg in segs:
-        for row in leg_rows(seg, samples, loop.arrivals, t0):
-            result.legs.append(row)
-            log.write(Topic.COMPARISON, seg.end_s, {"time_s": seg.end_s, "leg_index":
-                      len(result.legs) - 1, **{key: (0.0 if v is None or (isinstance(v, float)
-                                                   and not math.isfinite(v)) else v)
-                                             for key, v in row.items()
-                                             if key not in ("plan", "cut")}})
-    fuel_planned, end_planned, expo_planned = mission_planned(segs)
-    result.fuel_planned_kg = fuel_planned
-    result.fuel_flown_kg = samples[0].fuel_kg - float(np.interp(end_t, times, fuel_t))
-    result.duration_planned_s = end_planned
-    result.duration_flown_s = end_t - t0
-    checks = sc.checks
-    fuel_min = min(fuel_t)
-    worst_window = 0.0
-    for k, wp, t in loop.arrivals:
-        p = flight.plans[k]
-        node = p.node_of_waypoint(wp)
-        if node is None:
-            continue
-        lo, hi = p.mission.windows_s[p.mission.index[p.plan.node_ids[node]]]
-        worst_window = max(worst_window, lo - (t - t0), (t - t0) - hi)
-    expo_flown = flight.exposure
-    out = outcome(flight.plans, loop.arrivals, t0, flight.exposure_at,
-                  flight.plans[0].state.p_alive * math.exp(-expo_planned),
-                  window_tol_s=checks.window_tol_s)
-    result.profit_planned = out.profit_planned
-    result.profit_achieved = out.profit_achieved
+def _judge(sc: Scenario, record: FlightRecord, recorder: Recorder, result: RunResult) -> None:
+    flown = judge_flight(record, window_tol_s=sc.checks.window_tol_s,
+                         supervised=bool(sc.events))
+    for k, (end_s, row) in enumerate(flown.legs):
+        result.legs.append(row)
+        recorder.comparison(end_s, k, row)
+    m, out = flown.measures, flown.outcome
+    result.fuel_planned_kg, result.fuel_flown_kg = m.fuel_planned_kg, m.fuel_flown_kg
+    result.duration_planned_s, result.duration_flown_s = m.duration_planned_s, m.duration_flown_s
+    result.profit_planned, result.profit_achieved = out.profit_planned, out.profit_achieved
     result.expected_profit_achieved = out.expected_profit_achieved
-    result.survival_planned = out.survival_planned
-    result.survival_flown = out.survival_flown
-    fuel_err = abs(result.fuel_flown_kg - fuel_planned) / fuel_planned * 100.0
-    time_err = abs(result.duration_flown_s - end_planned) / end_planned * 100.0
-    expo_limit = expo_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol
-    result.checks.extend([
-        CheckResult("landing_reached", landed, float(landed), 1.0, "bool"),
-        CheckResult("fuel_reserve", fuel_min >= sc.reserve_kg, fuel_min, sc.reserve_kg, "kg"),
-        CheckResult("time_windows", worst_window <= checks.window_tol_s, worst_window,
-                    checks.window_tol_s, "s"),
-        CheckResult("danger_exposure", expo_flown <= expo_limit, expo_flown, expo_limit,
-                    "lambda*s"),
-        CheckResult("mission_fuel_error", fuel_err <= 100 * checks.fuel_rel_tol, fuel_err,
-                    100 * checks.fuel_rel_tol, "%"),
-        CheckResult("mission_time_error", time_err <= 100 * checks.time_rel_tol, time_err,
-                    100 * checks.time_rel_tol, "%"),
-    ])
-    if sc.events:
-        n = sum(1 for r in flight.replans if not r.get("superseded"))
-        exp = sc.expect
-        result.checks.append(CheckResult("replan_count", exp.replans_min <= n <= exp.replans_max,
-                                         float(n), float(exp.replans_max), "replans"))
-        result.checks.append(CheckResult("safe_plan_held", not flight.fallback_unsafe,
-                                         float(not flight.fallback_unsafe), 1.0, "bool"))
-    for event, onset in flight.failures:
-        alarm_t = [e["time_s"] for e in flight.events if e["type"] == "alarm"
-                   and e["time_s"] >= onset]
-        delay = (alarm_t[0] - onset) if alarm_t else math.inf
-        result.checks.append(CheckResult(f"detection_delay[{event.id}]",
-                                         delay <= sc.expect.detection_delay_max_s, delay,
-                                         sc.expect.detection_delay_max_s, "s"))
-    t_end = end_t - t0
+    result.survival_planned, result.survival_flown = out.survival_planned, out.survival_flown
+    result.checks.extend(flight_checks(m, reserve_kg=sc.reserve_kg, checks=sc.checks,
+                                       expect=sc.expect))
+    t_end = m.duration_flown_s
     for c in result.checks:
-        log.write(Topic.CHECKS, t_end, {"time_s": t_end, **c.as_dict()})
+        recorder.check(t_end, c.as_dict())

@@ -17,7 +17,7 @@ from aircraft.performance import PerformanceTable
 from aircraft.sim import Aircraft
 from aircraft.units import MPS_PER_KT
 from bench.benchmarks.plans import reference_plan
-from bench.flight_loop import fly_plan
+from bench.sim.loop import fly_plan
 from guidance.frames import LocalFrame
 from guidance.guide import Guidance
 from guidance.tracking import tracking_report

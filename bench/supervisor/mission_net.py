@@ -42,7 +42,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Collection, Mapping
 
-from bench.supervisor.petri import PetriNet, PetriPlayer, SupervisorError, Transition
+from bench.supervisor.petri import (
+    PetriNet,
+    PetriPlayer,
+    SupervisorError,
+    Transition,
+    enabled,
+)
 from planner.mission import NodeType
 
 NODE_TYPES = tuple(t.value for t in NodeType)  # TOW ENU EXU ENO EXO TW LW IW
@@ -193,6 +199,19 @@ class Supervisor:
             raise SupervisorError(f"replanning_request: reason {reason!r} not among {REASONS}")
         self._signal(time_s, "replanning_request", {"reason": reason})
         return _MODE[self.planning]
+
+    def mode_for(self, reason: str) -> str:
+        """The mode a `replanning_request(reason)` would get now, without asking: the net
+        decides it, so the latency the bench waits for is the one the replan will have."""
+        if reason not in REASONS:
+            raise SupervisorError(f"mode_for: reason {reason!r} not among {REASONS}")
+        ts = enabled(MISSION_NET, self._player.marking, "replanning_request",
+                     self._player.guards, {"reason": reason})
+        if len(ts) != 1:
+            raise SupervisorError(f"supervisor in phase {self.phase} (planning "
+                                  f"{self.planning}) does not accept replanning_request "
+                                  f"{reason!r}; accepted now: {self._accepted()}")
+        return _MODE[next(p for p in ts[0].outputs if p in PLANNING)]
 
     def replan_done(self, time_s: float, found: bool) -> None:
         """The planner answered: an admissible plan (`found`) or none (fallback to an LW)."""

@@ -92,7 +92,7 @@ class FlightLoop:
         self.arrivals: list[tuple[int, int, float]] = []
         self.start_time_s = self.io.t.get_double_value()
         self.wall_s = 0.0
-        self.plan_index = -1
+        self.plan_index = 0  # index of the plan being flown, as the caller numbers them
         self._steps = 0
         self._tick = 0
         ac.set("ap/heading-hold", 0)  # guidance commands bank
@@ -107,11 +107,9 @@ class FlightLoop:
         return self.io.read()
 
     def fly(self, guidance: Guidance, *, until_time_s: float,
-            monitor: Monitor | None = None, new_plan: bool = True) -> str:
+            monitor: Monitor | None = None) -> str:
         """Fly `guidance` until its plan is finished ("finished"), `monitor` returns True at a
         guidance tick ("stopped") or the clock reaches `until_time_s` ("timeout")."""
-        if new_plan:
-            self.plan_index += 1
         seen = len(guidance.arrivals)
         wall0 = time.perf_counter()
         io, ac = self.io, self.ac

@@ -1,0 +1,93 @@
+"""The run's acceptance checks as a function of what was measured and of the scenario's
+tolerances: the same flight can be re-judged under other tolerances without flying it again."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from bench.scenario import Checks, Expectations
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """One acceptance check: measured value against its limit."""
+
+    name: str
+    passed: bool
+    value: float
+    limit: float
+    unit: str
+
+    def as_dict(self) -> dict:
+        """The check as logged on /checks and printed under `checks`."""
+        return {"name": self.name, "passed": bool(self.passed), "value": float(self.value),
+                "limit": float(self.limit), "unit": self.unit}
+
+
+@dataclass(frozen=True)
+class FlightMeasures:
+    """What the checks judge (kg, s, Σλ·s, %); `detection_delays_s` is (failure id, delay)."""
+
+    landed: bool
+    fuel_min_kg: float
+    worst_window_s: float  # largest arrival outside a node's window (s; <= 0 inside all)
+    exposure_planned: float
+    exposure_flown: float
+    fuel_planned_kg: float
+    fuel_flown_kg: float
+    duration_planned_s: float
+    duration_flown_s: float
+    replans: int  # replans that took over or were answered (superseded ones not counted)
+    fallback_unsafe: bool
+    supervised: bool  # the scenario has events: replan count and safety are judged
+    detection_delays_s: tuple[tuple[str, float], ...]
+
+    @property
+    def fuel_error_pct(self) -> float:
+        """|flown − planned| / planned fuel, %."""
+        return abs(self.fuel_flown_kg - self.fuel_planned_kg) / self.fuel_planned_kg * 100.0
+
+    @property
+    def time_error_pct(self) -> float:
+        """|flown − planned| / planned duration, %."""
+        return (abs(self.duration_flown_s - self.duration_planned_s)
+                / self.duration_planned_s * 100.0)
+
+
+def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
+                  expect: Expectations) -> list[CheckResult]:
+    """The checks of a flown mission, in the order they are reported."""
+    expo_limit = m.exposure_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol
+    out = [
+        CheckResult("landing_reached", m.landed, float(m.landed), 1.0, "bool"),
+        CheckResult("fuel_reserve", m.fuel_min_kg >= reserve_kg, m.fuel_min_kg, reserve_kg,
+                    "kg"),
+        CheckResult("time_windows", m.worst_window_s <= checks.window_tol_s, m.worst_window_s,
+                    checks.window_tol_s, "s"),
+        CheckResult("danger_exposure", m.exposure_flown <= expo_limit, m.exposure_flown,
+                    expo_limit, "lambda*s"),
+        CheckResult("mission_fuel_error", m.fuel_error_pct <= 100 * checks.fuel_rel_tol,
+                    m.fuel_error_pct, 100 * checks.fuel_rel_tol, "%"),
+        CheckResult("mission_time_error", m.time_error_pct <= 100 * checks.time_rel_tol,
+                    m.time_error_pct, 100 * checks.time_rel_tol, "%"),
+    ]
+    if m.supervised:
+        out.append(CheckResult("replan_count",
+                               expect.replans_min <= m.replans <= expect.replans_max,
+                               float(m.replans), float(expect.replans_max), "replans"))
+        out.append(CheckResult("safe_plan_held", not m.fallback_unsafe,
+                               float(not m.fallback_unsafe), 1.0, "bool"))
+    for fid, delay in m.detection_delays_s:
+        out.append(CheckResult(f"detection_delay[{fid}]",
+                               delay <= expect.detection_delay_max_s, delay,
+                               expect.detection_delay_max_s, "s"))
+    return out
+
+
+def plan_checks(found: bool, violations: int | None) -> list[CheckResult]:
+    """The checks of the initial plan: one was found, and the evaluator re-checked it."""
+    out = [CheckResult("plan_found", found, float(found), 1.0, "bool")]
+    if violations is not None:
+        out.append(CheckResult("plan_verified", violations == 0, float(violations), 0.0,
+                               "violations"))
+    return out

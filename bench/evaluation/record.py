@@ -1,0 +1,62 @@
+"""What a flight leaves behind: everything the evaluation needs, as plain data, so that planned
+against flown and the checks are functions of it (and can be re-run under other tolerances
+without flying again)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bench.onboard.active_plan import ActivePlan
+from bench.onboard.records import ReplanRecord
+from bench.sim.clock import MissionClock
+from bench.sim.world import FailureOnset
+from guidance.tracking import TrackSample
+
+
+@dataclass(frozen=True)
+class FlightRecord:
+    """One flight. `arrivals` are (plan index, flight-plan waypoint, simulation s); the
+    exposure trace is (mission s, Σλdt) at 1 Hz; alarm times are mission s."""
+
+    clock: MissionClock
+    samples: tuple[TrackSample, ...]
+    arrivals: tuple[tuple[int, int, float], ...]
+    plans: tuple[ActivePlan, ...]
+    finished: bool  # the last plan's last waypoint was reached
+    end_sim_s: float  # the loop's clock when the flight stopped
+    exposure: float  # true exposure flown (world)
+    exposure_trace: tuple[tuple[float, float], ...]
+    failures: tuple[FailureOnset, ...]
+    alarm_times_s: tuple[float, ...]
+    replans: tuple[ReplanRecord, ...]
+    fallback_unsafe: bool  # some replan found no admissible plan, or none guidance could fly
+
+    def exposure_at(self, t_s: float) -> float:
+        """Flown exposure by mission time t_s (from the trace; the total beyond its end)."""
+        trace = self.exposure_trace
+        if not trace or t_s >= trace[-1][0]:
+            return self.exposure
+        ts, es = zip(*trace, strict=True)
+        return float(np.interp(t_s, ts, es))
+
+    def landing_sim_s(self) -> float | None:
+        """When the last plan's last waypoint was reached (simulation s), if it was."""
+        last = self.plans[-1]
+        wp = len(last.fp.waypoints) - 1
+        times = [t for k, w, t in self.arrivals if k == last.index and w == wp]
+        return times[0] if times else None
+
+
+def detection_delays_s(failures: tuple[FailureOnset, ...], alarm_times_s: tuple[float, ...]
+                       ) -> list[tuple[FailureOnset, float, int | None]]:
+    """Per failure: the delay from its onset to the first alarm raised at or after it (s; inf
+    when none) and that alarm's index. The one rule for detection delay, used by the checks
+    and by the alarm events alike."""
+    out = []
+    for f in failures:
+        i = next((k for k, t in enumerate(alarm_times_s) if t >= f.onset_s), None)
+        out.append((f, math.inf if i is None else alarm_times_s[i] - f.onset_s, i))
+    return out

@@ -1,0 +1,84 @@
+"""One replan as a function of what the on-board system knows: the start node on the leg being
+flown, the search in the mode the supervisor chose, the fall-backs home, and the record of it."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from bench.onboard.active_plan import ActivePlan
+from bench.onboard.records import ReplanMode, ReplanRecord, ReplanRequest, StartPoint
+from bench.onboard.settings import ReplanSettings
+from bench.replanning import Measured, plan_to_nearest_landing, replan, start_state
+from planner.evaluate import Evaluation, evaluate
+from planner.mission import Mission, NodeType
+from planner.performance import PerformanceModel
+from planner.plan import Plan, PlanState
+
+
+@dataclass(frozen=True)
+class Replan:
+    """A replan computed and waiting for its take-over: the mission with its start node (the
+    one the search ran in), the start state, the plan (always one: the last resort is straight
+    to the nearest LW) and its evaluation, the performance model it was planned with."""
+
+    mission: Mission
+    state: PlanState
+    plan: Plan
+    ev: Evaluation
+    perf: PerformanceModel
+    record: ReplanRecord
+
+
+def compute_replan(request: ReplanRequest, mode: ReplanMode, *, mission: Mission,
+                   active: ActivePlan, leg: int, measured: Measured, perf: PerformanceModel,
+                   performance_note: dict, settings: ReplanSettings, latency_s: float,
+                   iw_id: str, tas_mps: float) -> tuple[Mission, Replan]:
+    """The mission with the new start node `iw_id` on plan leg `leg`, and the replan from it.
+    A replan that finds nothing falls back to a landing-only search; when not even that is
+    admissible, the plan is straight to the nearest LW at `tas_mps` (marked unsafe)."""
+    mission, state = start_state(mission, perf, active.state, active.plan, leg, measured,
+                                 iw_id=iw_id)
+    budget = settings.budget(mode)
+    wall0 = time.perf_counter()
+    searched = mission
+    if mode is ReplanMode.ABORT:
+        searched, result = plan_to_nearest_landing(mission, state, perf, settings.algorithm,
+                                                   budget)
+    else:
+        result = replan(mission, state, perf, settings.algorithm, budget)
+    fell_back = False
+    if result.plan is None and mode is not ReplanMode.ABORT:
+        searched, result = plan_to_nearest_landing(mission, state, perf, settings.algorithm,
+                                                   settings.budget_nodes)
+        fell_back = True
+    wall = time.perf_counter() - wall0
+    plan = result.plan
+    unsafe = plan is None
+    if plan is None:
+        plan = direct_to_nearest_landing(searched, state, max(tas_mps, 1.0))
+    ev = evaluate(searched, perf, state, plan)
+    record = ReplanRecord(
+        request=request, mode=mode,
+        start=StartPoint(iw_id, state.time_s, state.fuel_kg, state.mass_kg, state.p_alive,
+                         tuple(measured.position_m), active.plan.node_ids[leg]),
+        performance=performance_note, budget_nodes=budget, latency_s=latency_s,
+        wall_s=wall, status=result.status.value, status_text=result.reason,
+        fallback=fell_back or mode is ReplanMode.ABORT,
+        nodes_developed=result.stats.nodes_developed, fw_calls=result.stats.fw_calls,
+        first_admissible_g=result.stats.first_g, best_g=result.stats.best_g,
+        old_path=tuple(active.plan.labels[leg:]), new_path=tuple(plan.labels),
+        g=result.plan.g if result.plan else None, unsafe=unsafe, verified=not ev.violations)
+    return mission, Replan(searched, state, plan, ev, perf, record)
+
+
+def direct_to_nearest_landing(mission: Mission, state: PlanState, tas_mps: float) -> Plan:
+    """The last resort when nothing is admissible: straight to the closest LW at `tas_mps`."""
+    here = np.asarray(mission.node(state.node_id).pos_m[:2])
+    lws = [n for n in mission.nodes if n.type is NodeType.LW]
+    lw = min(lws, key=lambda n: float(np.hypot(*(np.asarray(n.pos_m[:2]) - here))))
+    dist = float(np.hypot(*(np.asarray(lw.pos_m[:2]) - here)))
+    return Plan((state.node_id, lw.id), (False,), (dist / tas_mps,), math.nan, 0.0)

@@ -1,0 +1,242 @@
+"""The on-board system in flight: awareness -> supervisor -> replanner. It knows the world only
+through the sensors (awareness), the operator's messages (events), guidance's waypoint arrivals
+and its own navigation state; it owns the plan in force and the replan waiting to take over.
+Physics never waits for the planner: a replan is computed at its request from the state
+predicted at the end of its latency, and takes over then."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from aircraft.sim import AircraftState
+from bench.awareness import Alarm, Awareness, Estimate, Truth
+from bench.events import Event
+from bench.mcaplog import LogLevel
+from bench.onboard.active_plan import ActivePlan
+from bench.onboard.records import ReplanMode, ReplanReason, ReplanRequest
+from bench.onboard.replanner import Replan, compute_replan
+from bench.onboard.requests import RequestQueue
+from bench.onboard.settings import ReplanSettings
+from bench.recorder import Recorder
+from bench.replanning import (
+    Measured,
+    apply_event,
+    distance_to_zone_edge_m,
+    exposure_rate_per_s,
+    flight_plan_of,
+    predicted_position,
+)
+from bench.sim.clock import MissionClock
+from bench.supervisor import Supervisor
+from guidance.flight_plan import FlightPlanError
+from guidance.frames import LocalFrame
+from guidance.guide import Guidance, GuidanceInput, Setpoints
+from planner.changes import DegradedPerformance
+from planner.mission import Mission
+from planner.performance import PerformanceModel
+
+_EVENT_REASON = {"threat": ReplanReason.THREAT_FAR, "objective": ReplanReason.OBJECTIVE,
+                 "wind": ReplanReason.WEATHER, "time_window": ReplanReason.TIME_WINDOW,
+                 "abort": ReplanReason.ABORT}
+
+
+@dataclass(frozen=True)
+class _Pending:
+    """A replan computed and waiting for its take-over (simulation clock)."""
+
+    ready_sim_s: float
+    replan: Replan
+
+
+class OnboardSystem:
+    """The autonomy of one flight; `plans` are the plans that took over, in order."""
+
+    def __init__(self, *, initial: ActivePlan, table: PerformanceModel, frame: LocalFrame,
+                 clock: MissionClock, awareness: Awareness, supervisor: Supervisor,
+                 recorder: Recorder, settings: ReplanSettings):
+        self.table, self.frame, self.clock = table, frame, clock
+        self.awareness, self.supervisor, self.recorder = awareness, supervisor, recorder
+        self.settings = settings
+        self.active = initial
+        self.plans: list[ActivePlan] = [initial]
+        self.mission: Mission = initial.mission  # the mission as known on board now
+        self.reached: dict[str, float] = {}  # waypoint -> last arrival (mission s)
+        self.alarms: list[Alarm] = []
+        self.estimate: Estimate | None = None
+        self.fallback_unsafe = False  # a replan found no admissible plan, not even home
+        self._queue = RequestQueue()
+        self._pending: _Pending | None = None
+        self._degraded: dict[str, float] = {}
+        self._iw_count = 0
+        self._net_follows = True  # the net's phase follows the active plan (not going home)
+        self.exposure = 0.0  # Σ λ·dt believed flown: known zones along the navigated track
+
+    # ----- what the on-board system hears -----------------------------------------------------
+    def start(self) -> None:
+        """The first leg of the initial plan begins."""
+        self._leg_started(self.active, 0, self.active.start_sim_s)
+
+    def arrivals(self, t_s: float, sim_s: float,
+                 arrivals: Iterable[tuple[int, int, float]]) -> None:
+        """Guidance's new arrivals (plan index, waypoint, sim s; detected a tick late): logged
+        at their time; the supervisor hears of them, and of the next leg's start, now."""
+        for plan_index, wp, when in arrivals:
+            node = self.active.node_of_waypoint(wp)
+            if plan_index != self.active.index or node is None:
+                continue
+            nid = self.active.plan.node_ids[node]
+            kind = self.active.mission.node(nid).type
+            arrived = self.clock.mission_s(when)
+            self.recorder.note(arrived, "waypoint_reached", f"reached {nid}", waypoint=nid)
+            self.reached[nid] = arrived
+            if not self._net_follows:
+                continue  # the net is already on its way home; the old plan only fills the gap
+            self.supervisor.waypoint_reached(t_s, kind.value)
+            if node < len(self.active.plan.node_ids) - 1:
+                self._leg_started(self.active, node, sim_s)
+
+    def navigate(self, dt_s: float, e_m: float, n_m: float, alt_m: float) -> None:
+        """The navigated position after `dt_s`: the exposure believed flown in known zones."""
+        self.exposure += exposure_rate_per_s(self.mission, e_m, n_m, alt_m) * dt_s
+
+    def sense(self, t_s: float, truth: AircraftState) -> None:
+        """One awareness step on the sensors' view of `truth`; alarms ask for replans."""
+        est, raised = self.awareness.update(Truth.from_state(truth))
+        self.estimate = est
+        self.recorder.awareness(t_s, est.as_log())
+        for alarm in raised:
+            self.alarms.append(alarm)
+            self.recorder.note(t_s, "alarm", f"alarm {alarm.kind}: {alarm.message}",
+                               LogLevel.WARNING, alarm=alarm.kind)
+            self._degraded = {"max_tas_factor": min(1.0, est.max_tas_factor),
+                              "fuel_flow_factor": max(1.0, est.fuel_flow_factor),
+                              "extra_flow_kg_s": max(0.0, est.leak_est_kg_s)}
+            if alarm.kind == "engine_stop":  # no powered plan exists: the net's fallback
+                self._degraded["max_tas_factor"] = 0.0  # the planner has no glide model
+                self._queue.push(ReplanRequest(t_s, ReplanReason.ABORT, alarm.kind))
+            elif not any(a.kind == "engine_stop" for a in self.alarms[:-1]):
+                self._queue.push(ReplanRequest(t_s, ReplanReason.FAILURE, alarm.kind))
+
+    def operator_event(self, t_s: float, event: Event, e_m: float, n_m: float) -> None:
+        """A message from the operator or the payload (threat, objective, window, wind,
+        abort), the aircraft at (e, n): the mission changes and a replan is asked for."""
+        self.mission = apply_event(self.mission, event, self.frame)
+        reason = _EVENT_REASON[event.type]
+        if event.type == "threat":  # the map shows every zone known so far
+            self.recorder.danger_zones(t_s, [
+                (z.id, *(float(x) for x in self.frame.to_geodetic(z.centre_m[0], z.centre_m[1],
+                                                                 0.0)[:2]), z.radius_m)
+                for z in self.mission.zones])
+            ze, zn, _ = self.frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
+            if (distance_to_zone_edge_m((ze, zn), event.radius_m, e_m, n_m)
+                    < self.settings.close_threat_m):
+                reason = ReplanReason.THREAT_CLOSE
+        self._queue.push(ReplanRequest(t_s, reason, event.id))
+
+    # ----- replanning -------------------------------------------------------------------------
+    def serve(self, t_s: float, s: GuidanceInput, sp: Setpoints) -> None:
+        """Start the most urgent waiting request if the aircraft stays on its leg until the
+        replan would take over (else it waits for the next leg)."""
+        request = self._queue.peek()
+        if request is None:
+            return
+        latency = self.settings.latency_s(ReplanMode(self.supervisor.mode_for(request.reason)))
+        gs = max(math.hypot(s.v_north_mps, s.v_east_mps), 1.0)
+        if sp.remaining_m / gs <= latency + self.settings.start_margin_s:
+            return
+        self._request(t_s, self._queue.take(), s, sp)
+
+    def take_over_due(self, sim_s: float) -> bool:
+        """A computed replan has reached its take-over time."""
+        return self._pending is not None and sim_s >= self._pending.ready_sim_s
+
+    def _perf(self) -> PerformanceModel:
+        return DegradedPerformance(self.table, **self._degraded) if self._degraded else self.table
+
+    def _measured(self, t_s: float, s: GuidanceInput, latency_s: float) -> Measured:
+        """The state predicted at the end of the latency, from the estimates (fuel burnt at the
+        present flow, straight flight at the present ground velocity)."""
+        first = self.plans[0].state
+        fuel_now = self.estimate.fuel_est_kg if self.estimate is not None else first.fuel_kg
+        burn = float(np.asarray(self._perf().fuel_flow_kg_s(
+            np.array([s.tas_mps]), s.alt_m, s.mass_kg))[0])
+        fuel = fuel_now - burn * latency_s
+        return Measured(
+            time_s=t_s + latency_s,
+            position_m=predicted_position(self.frame, s.lat_deg, s.lon_deg, s.alt_m,
+                                          s.v_east_mps, s.v_north_mps, latency_s),
+            fuel_kg=fuel, mass_kg=first.mass_kg - (first.fuel_kg - fuel),
+            p_alive=first.p_alive * math.exp(-self.exposure))
+
+    def _request(self, t_s: float, request: ReplanRequest, s: GuidanceInput,
+                 sp: Setpoints) -> None:
+        mode = ReplanMode(self.supervisor.replanning_request(t_s, request.reason.value))
+        if mode is ReplanMode.ABORT:
+            self._net_follows = False
+        latency = self.settings.latency_s(mode)
+        self._iw_count += 1
+        iw = f"IW{self._iw_count}"
+        self.mission, replan = compute_replan(
+            request, mode, mission=self.mission, active=self.active,
+            leg=self.active.leg_of[sp.leg], measured=self._measured(t_s, s, latency),
+            perf=self._perf(), performance_note=dict(self._degraded) or {"nominal": True},
+            settings=self.settings, latency_s=latency, iw_id=iw, tas_mps=s.tas_mps)
+        if self._pending is not None:  # the latest request wins
+            self._pending.replan.record.superseded = True
+            self.recorder.replan(self._pending.replan.record)
+        self._pending = _Pending(self.clock.sim_s(t_s + latency), replan)
+        rec = replan.record
+        self.recorder.note(t_s, "replan_request", f"replan ({request.reason.value}, "
+                           f"{mode.value}) from {iw}: {rec.status} {' '.join(rec.new_path)}")
+
+    def take_over(self, sim_s: float, s: GuidanceInput) -> Guidance:
+        """The waiting replan takes over from the aircraft's position `s` (or, when guidance
+        cannot fly it, the old plan goes on); the guidance to fly from now."""
+        pend, self._pending = self._pending, None
+        replan, rec = pend.replan, pend.replan.record
+        t = self.clock.mission_s(sim_s)
+        rec.take_over_time_s = t
+        try:
+            fp, leg_of = flight_plan_of(self.frame, replan.mission, replan.plan, replan.ev,
+                                        mission_start_sim_s=self.clock.t0_sim_s,
+                                        first=(s.lat_deg, s.lon_deg, s.alt_m))
+        except FlightPlanError as exc:  # the planner gave a plan guidance rejects
+            rec.status = f"unflyable: {exc}"
+            fp = None
+        self.recorder.replan(rec)
+        if rec.mode is not ReplanMode.ABORT:
+            self.supervisor.replan_done(t, fp is not None and not rec.fallback)
+        if rec.fallback or rec.unsafe:
+            self._net_follows = False
+        if rec.unsafe:
+            self.fallback_unsafe = True
+            self.recorder.note(t, "no_safe_plan", "no admissible plan, not even to a landing "
+                               f"waypoint: straight to {rec.new_path[-1]}", LogLevel.ERROR)
+        if fp is None:
+            self.fallback_unsafe = True
+            self.recorder.note(t, "no_safe_plan", f"no flyable plan ({rec.status}): flying on",
+                               LogLevel.ERROR)
+            return Guidance(self.active.fp, envelope=self.table)
+        act = ActivePlan(len(self.plans), rec.request.reason.value, replan.mission,
+                         replan.state, replan.plan, replan.ev, fp, sim_s, replan.perf, leg_of)
+        self.active = act
+        self.plans.append(act)
+        self.recorder.plan(t, act, status=rec.status, nodes_developed=rec.nodes_developed,
+                           first_admissible_g=rec.first_admissible_g, best_g=rec.best_g)
+        self._leg_started(act, 0, sim_s)
+        return Guidance(fp, envelope=self.table)
+
+    def landed(self, sim_s: float) -> None:
+        """The last plan's landing waypoint is reached."""
+        self.supervisor.landed(self.clock.mission_s(sim_s))
+
+    def _leg_started(self, active: ActivePlan, leg: int, sim_s: float) -> None:
+        self._net_follows = True
+        a, b = active.plan.node_ids[leg], active.plan.node_ids[leg + 1]
+        m = active.mission
+        self.supervisor.leg_started(self.clock.mission_s(sim_s), m.node(a).type.value,
+                                    m.node(b).type.value)

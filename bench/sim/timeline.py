@@ -1,0 +1,42 @@
+"""The scenario's timeline in flight: which events are due, by mission time, by a waypoint
+reached, or (threats) by the aircraft coming within detection range of the threat's centre."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+from bench.events import Event
+from guidance.frames import LocalFrame
+
+
+class Timeline:
+    """Events not yet fired, in scenario order."""
+
+    def __init__(self, events: Sequence[Event], frame: LocalFrame):
+        self._waiting = list(events)
+        self._frame = frame
+
+    @property
+    def waiting(self) -> tuple[Event, ...]:
+        """Events that have not fired (yet)."""
+        return tuple(self._waiting)
+
+    def due(self, t_s: float, reached: Mapping[str, float], e_m: float, n_m: float
+            ) -> list[Event]:
+        """Remove and return the events due at mission time `t_s`, with the waypoints reached so
+        far (id -> last arrival, mission s) and the aircraft at (e, n) in the mission frame."""
+        fired = [ev for ev in self._waiting if self._is_due(ev, t_s, reached, e_m, n_m)]
+        for ev in fired:
+            self._waiting.remove(ev)
+        return fired
+
+    def _is_due(self, event: Event, t_s: float, reached: Mapping[str, float], e_m: float,
+                n_m: float) -> bool:
+        tr = event.trigger
+        if tr.at_s is not None:
+            return t_s >= tr.at_s + tr.delay_s
+        if tr.after is not None:
+            return tr.after in reached and t_s >= reached[tr.after] + tr.delay_s
+        ze, zn, _ = self._frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
+        return math.hypot(e_m - ze, n_m - zn) <= tr.detect_m

@@ -1,0 +1,99 @@
+"""The simulated world, i.e. the truth: the JSBSim aircraft, the failures and the wind injected
+into it, the danger zones that exist and the exposure actually flown through them. The on-board
+system never reads this module's state; it sees the world through sensors and messages."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from aircraft.flight import start_trimmed
+from aircraft.sim import Aircraft, AircraftState
+from bench.events import Event
+from bench.mission_build import wind_from_to_en_mps
+from bench.replanning import exposure_rate_per_s
+from guidance.frames import LocalFrame
+from planner.mission import DangerZone
+
+
+@dataclass(frozen=True)
+class WorldSettings:
+    """Constants of the simulated world, with their units and reasons."""
+
+    floor_m: float = 100.0  # lowest altitude flown (MSL): there is no terrain model below it
+    turbulence_wind_20ft_mps: float = 15.0  # MIL-F-8785C wind at 20 ft that scales turbulence
+
+
+@dataclass(frozen=True)
+class FailureOnset:
+    """A failure injected into the aircraft, and when (mission s)."""
+
+    event: Event
+    onset_s: float
+
+
+@dataclass
+class World:
+    """The truth of one flight. `exposure` is Σ λ·dt flown inside the zones that exist."""
+
+    ac: Aircraft
+    frame: LocalFrame
+    zones: list[DangerZone]
+    settings: WorldSettings = field(default_factory=WorldSettings)
+    exposure: float = 0.0
+    exposure_trace: list[tuple[float, float]] = field(default_factory=list)  # (mission s, Σλdt)
+    failures: list[FailureOnset] = field(default_factory=list)
+    ended: str = ""  # why the flight ended before its plan did (below the floor)
+
+    @classmethod
+    def start(cls, *, frame: LocalFrame, zones: tuple[DangerZone, ...], lat_deg: float,
+              lon_deg: float, alt_m: float, tas_mps: float, heading_rad: float, fuel_kg: float,
+              payload_kg: float, wind_en_mps: tuple[float, float], turbulence: int, seed: int,
+              settings: WorldSettings | None = None) -> World:
+        """A trimmed aircraft over the take-off waypoint, wind and seeded turbulence set."""
+        settings = settings or WorldSettings()
+        ac = Aircraft()
+        start_trimmed(ac, lat_rad=math.radians(lat_deg), lon_rad=math.radians(lon_deg),
+                      alt_m=alt_m, tas_mps=tas_mps, heading_rad=heading_rad, fuel_kg=fuel_kg,
+                      payload_kg=payload_kg)
+        ac.set_wind_ned(wind_en_mps[1], wind_en_mps[0])
+        if turbulence:
+            ac.set_turbulence(severity=turbulence,
+                              wind_20ft_mps=settings.turbulence_wind_20ft_mps, seed=seed)
+        return cls(ac=ac, frame=frame, zones=list(zones), settings=settings)
+
+    def state(self) -> AircraftState:
+        """What JSBSim says now (SI): the sensors' input."""
+        return self.ac.state()
+
+    def advance(self, t_s: float, dt_s: float, e_m: float, n_m: float, alt_m: float) -> bool:
+        """Account for `dt_s` flown to (e, n, alt) at mission time `t_s`; False when the flight
+        cannot go on (below the floor)."""
+        if alt_m < self.settings.floor_m:
+            self.ended = f"below {self.settings.floor_m:.0f} m MSL at {t_s:.0f} s"
+            return False
+        self.exposure += exposure_rate_per_s(self, e_m, n_m, alt_m) * dt_s
+        return True
+
+    def sample_exposure(self, t_s: float) -> None:
+        """Keep the exposure flown by mission time `t_s` (the trace `exposure_at` reads)."""
+        self.exposure_trace.append((t_s, self.exposure))
+
+    def inject_failure(self, t_s: float, event: Event) -> None:
+        """A fuel leak, a partial power loss or an engine stop, from mission time `t_s`."""
+        self.failures.append(FailureOnset(event, t_s))
+        if event.type == "fuel_leak":
+            self.ac.set_fuel_leak(tank=event.tank, rate_kg_s=event.rate_kg_s)
+        elif event.type == "power_loss":
+            self.ac.set_power_fraction(event.power_fraction)
+        else:
+            self.ac.stop_engine()
+
+    def set_wind(self, wind_from_deg: float, wind_mps: float) -> None:
+        """A new steady wind (from `wind_from_deg` true, m/s)."""
+        we, wn = wind_from_to_en_mps(wind_from_deg, wind_mps)
+        self.ac.set_wind_ned(wn, we)
+
+    def add_zone(self, zone: DangerZone) -> None:
+        """A threat that now exists (mission ENU)."""
+        self.zones.append(zone)
