@@ -8,6 +8,7 @@ import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
+from aircraft.performance import PerformanceTable
 from bench.mcaplog import (
     LogLevel,
     RunLogWriter,
@@ -20,20 +21,41 @@ from bench.mcaplog import (
 )
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.records import ReplanRecord
+from guidance.frames import LocalFrame
 from guidance.guide import GuidanceInput, Setpoints
+from planner.mission import Mission
 
 
 def finite_or_none(x: float | None) -> float | None:
-    """The log's and the JSON's policy for numbers: non-finite values are written as null."""
+    """The one policy for numbers in records (the JSON output and the log's /plan, /mission,
+    /comparison, /checks): a non-finite value is written as null. The high-rate state topics
+    take no such value: a non-finite state is a diverged simulation and the writer refuses it."""
     return None if x is None or not math.isfinite(x) else float(x)
+
+
+def aircraft_card(table: PerformanceTable, mission: Mission, *, model: str, empty_kg: float,
+                  payload_kg: float, fuel_kg: float) -> dict[str, Any]:
+    """The /mission `aircraft` object: the take-off loading and the table's envelope (stall,
+    planner's TAS band) at that mass at each waypoint altitude."""
+    mass = empty_kg + payload_kg + fuel_kg
+    envelope = []
+    for alt in sorted({float(n.pos_m[2]) for n in mission.nodes}):
+        lo, hi = table.tas_limits_mps(alt, mass)
+        envelope.append({"alt_m": alt, "stall_mps": float(table.stall_speed_mps(alt, mass)),
+                         "tas_min_mps": float(lo), "tas_max_mps": float(hi)})
+    return {"model": model, "empty_kg": empty_kg, "payload_kg": payload_kg,
+            "fuel_kg": fuel_kg, "mass_kg": mass, "envelope": envelope}
 
 
 class Recorder:
     """Writes one run's log and keeps its records; times are mission seconds."""
 
-    def __init__(self, log: RunLogWriter, *, algorithm: str):
+    def __init__(self, log: RunLogWriter, *, algorithm: str, frame: LocalFrame,
+                 aircraft: Mapping[str, Any]):
         self.log = log
         self.algorithm = algorithm
+        self.frame = frame
+        self.aircraft = dict(aircraft)
         self.events: list[dict[str, Any]] = []
         self.replans: list[ReplanRecord] = []
 
@@ -79,7 +101,7 @@ class Recorder:
     def plan(self, t_s: float, act: ActivePlan, *, status: str, nodes_developed: int,
              first_admissible_g: float, best_g: float) -> None:
         """A plan taking over (the initial one at 0 s): /plan and its path on /map/plan."""
-        g = next((g for g in (act.plan.g, act.ev.g) if math.isfinite(g)), 0.0)
+        g = next((g for g in (act.plan.g, act.ev.g) if math.isfinite(g)), None)
         self.log.write(Topic.PLAN, t_s, {
             "time_s": t_s, "plan_index": act.index, "reason": act.reason,
             "algorithm": self.algorithm, "status": status, "path": list(act.plan.node_ids),
@@ -97,14 +119,51 @@ class Recorder:
         self.log.write(Topic.MAP_DANGER_ZONES, t_s, geojson_message(danger_zone_features(
             list(zones))))
 
+    def mission(self, t_s: float, reason: str, mission: Mission) -> None:
+        """The mission as known on board (at the start and after every change): what the
+        report reads for waypoints, windows and the reserve."""
+        frame = self.frame
+
+        def geodetic(pos: tuple[float, float, float]) -> tuple[float, float]:
+            lat, lon, _ = frame.to_geodetic(pos[0], pos[1], 0.0)
+            return float(lat), float(lon)
+
+        waypoints = []
+        for k, n in enumerate(mission.nodes):
+            lat, lon = geodetic(n.pos_m)
+            waypoints.append({"id": n.id, "type": n.type.value, "lat_deg": lat, "lon_deg": lon,
+                              "alt_m": float(n.pos_m[2]),
+                              "window_s": [finite_or_none(w) for w in mission.windows_s[k]],
+                              "in_station_range": bool(n.in_station_range)})
+        self.log.write(Topic.MISSION, t_s, {
+            "time_s": t_s, "reason": reason,
+            "origin": {"lat_deg": frame.lat0_deg, "lon_deg": frame.lon0_deg},
+            "waypoints": waypoints,
+            "subsets": [{"id": s.id, "nodes": list(s.node_ids), "disjunctive": s.disjunctive,
+                         "successors": list(s.successors)} for s in mission.subsets],
+            "objectives": [{"id": o.id, "profit": o.profit, "entry": o.entry_subset,
+                            "exit": o.exit_subset,
+                            "window_s": [finite_or_none(w) for w in o.window_s]}
+                           for o in mission.objectives],
+            "zones": [{"id": z.id, **dict(zip(("lat_deg", "lon_deg"), geodetic(z.centre_m),
+                                              strict=True)),
+                       "radius_m": z.radius_m, "kill_rate_per_s": z.kill_rate_per_s}
+                      for z in mission.zones],
+            "wind_en_mps": [float(v) for v in mission.wind_mps],
+            "reserve_kg": mission.reserve_fuel_kg,
+            "costs": {"price": mission.costs.price, "fuel_per_kg": mission.costs.fuel_per_kg,
+                      "time_per_s": mission.costs.time_per_s},
+            "aircraft": self.aircraft})
+
     # ----- the verdict -----------------------------------------------------------------------
     def comparison(self, t_s: float, leg_index: int, row: Mapping[str, Any]) -> None:
         """One leg's planned-against-flown row (schema bench.LegComparison)."""
         self.log.write(Topic.COMPARISON, t_s, {
             "time_s": t_s, "leg_index": leg_index,
-            **{key: (0.0 if v is None or (isinstance(v, float) and not math.isfinite(v))
-                     else v) for key, v in row.items() if key not in ("plan", "cut")}})
+            **{key: (finite_or_none(v) if isinstance(v, float) else v)
+               for key, v in row.items() if key not in ("plan", "cut")}})
 
     def check(self, t_s: float, check: Mapping[str, Any]) -> None:
         """One acceptance check (schema bench.Check)."""
-        self.log.write(Topic.CHECKS, t_s, {"time_s": t_s, **check})
+        self.log.write(Topic.CHECKS, t_s, {"time_s": t_s, **{
+            k: finite_or_none(v) if isinstance(v, float) else v for k, v in check.items()}})

@@ -8,6 +8,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from aircraft.calibrate import EMPTY_MASS_KG
 from aircraft.performance import PerformanceTable
 from bench.awareness import Awareness
 from bench.evaluation.checks import CheckResult, flight_checks, plan_checks
@@ -18,7 +19,7 @@ from bench.mission_build import build_mission, initial_state, origin_frame, wind
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.settings import ReplanSettings
 from bench.onboard.system import OnboardSystem
-from bench.recorder import Recorder, finite_or_none
+from bench.recorder import Recorder, aircraft_card, finite_or_none
 from bench.replanning import flight_plan_of
 from bench.scenario import Scenario
 from bench.sim.clock import MissionClock
@@ -116,8 +117,11 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
     metadata = {"scenario": {"path": sc.path, "toml": sc.text},
                 "versions": package_versions("jsbsim", "numpy", "scipy", "mcap", "male-bench")}
     with RunLogWriter(mcap_path, scenario=sc.name, seed=seed, metadata=metadata) as log:
-        recorder = Recorder(log, algorithm=sc.algorithm)
         frame = origin_frame(sc)
+        recorder = Recorder(log, algorithm=sc.algorithm, frame=frame, aircraft=aircraft_card(
+            table, mission, model="male", empty_kg=EMPTY_MASS_KG, payload_kg=sc.payload_kg,
+            fuel_kg=sc.fuel_kg))
+        recorder.mission(0.0, "initial", mission)
         tow, nxt = (mission.node(nid).pos_m for nid in plan.node_ids[:2])
         by_id = {w.id: w for w in sc.waypoints}
         w0 = by_id[plan.node_ids[0]]

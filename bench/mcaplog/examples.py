@@ -83,4 +83,23 @@ def example_messages(t_s: float = 12.5) -> dict[str, dict[str, Any]]:
             danger_zone_features([("DG1", 43.9, 2.0, 8000.0), ("DG2", 44.0, 2.4, 5000.0)])),
         Topic.EVENTS: log_message(t_s, LogLevel.WARNING, "alarm: fuel leak estimated 0.8 g/s",
                                   name="awareness"),
+        Topic.MISSION: {
+            "time_s": t_s, "reason": "initial", "origin": {"lat_deg": 43.5, "lon_deg": 1.4},
+            "waypoints": [
+                {"id": "TOW", "type": "TOW", "lat_deg": 43.5, "lon_deg": 1.4, "alt_m": 1500.0,
+                 "window_s": [None, None], "in_station_range": True},
+                {"id": "LW1", "type": "LW", "lat_deg": 43.6, "lon_deg": 1.5, "alt_m": 1500.0,
+                 "window_s": [0.0, 36000.0], "in_station_range": True}],
+            "subsets": [{"id": "W_TOW", "nodes": ["TOW"], "disjunctive": True,
+                         "successors": ["W_LW"]},
+                        {"id": "W_LW", "nodes": ["LW1"], "disjunctive": True, "successors": []}],
+            "objectives": [], "zones": [{"id": "DG1", "lat_deg": 43.9, "lon_deg": 2.0,
+                                         "radius_m": 8000.0, "kill_rate_per_s": 1.0e-4}],
+            "wind_en_mps": [0.0, -5.0], "reserve_kg": 30.0,
+            "costs": {"price": 1.0e6, "fuel_per_kg": 10.0, "time_per_s": 1.0},
+            "aircraft": {"model": "male", "empty_kg": 512.0, "payload_kg": 204.0,
+                         "fuel_kg": 250.0, "mass_kg": 966.0,
+                         "envelope": [{"alt_m": 1500.0, "stall_mps": 25.1, "tas_min_mps": 30.1,
+                                       "tas_max_mps": 58.2}]},
+        },
     }

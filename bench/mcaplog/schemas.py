@@ -34,6 +34,7 @@ class Topic(StrEnum):
     MAP_PLAN = "/map/plan"  # foxglove.GeoJSON, planned path and waypoints
     MAP_DANGER_ZONES = "/map/danger_zones"  # foxglove.GeoJSON, danger zones as polygons
     EVENTS = "/events"  # foxglove.Log, events and alarms
+    MISSION = "/mission"  # bench.Mission, at the start and after every mission change
 
 
 DEFAULT_TOPICS: Mapping[str, str] = {
@@ -48,6 +49,7 @@ DEFAULT_TOPICS: Mapping[str, str] = {
     Topic.MAP_PLAN: "foxglove.GeoJSON",
     Topic.MAP_DANGER_ZONES: "foxglove.GeoJSON",
     Topic.EVENTS: "foxglove.Log",
+    Topic.MISSION: "bench.Mission",
 }
 
 

@@ -124,7 +124,10 @@ class OnboardSystem:
     def operator_event(self, t_s: float, event: Event, e_m: float, n_m: float) -> None:
         """A message from the operator or the payload (threat, objective, window, wind,
         abort), the aircraft at (e, n): the mission changes and a replan is asked for."""
-        self.mission = apply_event(self.mission, event, self.frame)
+        changed = apply_event(self.mission, event, self.frame)
+        if changed is not self.mission:
+            self.recorder.mission(t_s, event.id, changed)
+        self.mission = changed
         reason = _EVENT_REASON[event.type]
         if event.type == "threat":  # the map shows every zone known so far
             self.recorder.danger_zones(t_s, [

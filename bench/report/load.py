@@ -1,6 +1,7 @@
 """Read one run log into plain arrays and frozen records: what every figure of `bench report`
 draws from. Nothing here reads the scenario file or touches JSBSim; waypoint altitudes and the
-fuel reserve come from the scenario TOML text the run stored in its `scenario` metadata record.
+fuel reserve come from the /mission topic (for logs written before it existed, from the scenario
+TOML text the run stored in its `scenario` metadata record).
 
 Times are seconds of simulated time since the start of the run (the log's time base).
 """
@@ -181,9 +182,15 @@ def _scenario_toml(meta: Mapping[str, Mapping[str, str]], notes: list[str]) -> d
         return {}
 
 
-def _waypoints(doc: Mapping[str, Any], map_msgs: list[Mapping[str, Any]]) -> dict[str, Waypoint]:
-    """Waypoints of the scenario text; else the Points of the logged map plans (no altitude)."""
+def _waypoints(doc: Mapping[str, Any], map_msgs: list[Mapping[str, Any]],
+               missions: list[Mapping[str, Any]]) -> dict[str, Waypoint]:
+    """Waypoints of /mission (every version: events add some); for a log written before
+    /mission existed, of the scenario text; then the Points of the map plans (no altitude)."""
     out: dict[str, Waypoint] = {}
+    for m in missions:
+        for w in m["waypoints"]:
+            out.setdefault(w["id"], Waypoint(w["id"], float(w["lat_deg"]), float(w["lon_deg"]),
+                                             float(w["alt_m"])))
     for w in doc.get("waypoints", []) if isinstance(doc.get("waypoints"), list) else []:
         try:
             out[str(w["id"])] = Waypoint(str(w["id"]), float(w["lat_deg"]), float(w["lon_deg"]),
@@ -220,8 +227,12 @@ def _zones(zone_msgs: list[Mapping[str, Any]]) -> tuple[Zone, ...]:
     return tuple(zones.values())
 
 
-def _reserve(doc: Mapping[str, Any], checks: tuple[Check, ...]) -> float | None:
-    """aircraft.reserve_kg of the scenario text; else the limit of the fuel_reserve check."""
+def _reserve(doc: Mapping[str, Any], checks: tuple[Check, ...],
+             missions: list[Mapping[str, Any]]) -> float | None:
+    """The reserve of /mission; for an older log, aircraft.reserve_kg of the scenario text;
+    else the limit of the fuel_reserve check."""
+    if missions:
+        return float(missions[-1]["reserve_kg"])
     aircraft = doc.get("aircraft")
     if isinstance(aircraft, Mapping) and isinstance(aircraft.get("reserve_kg"), int | float):
         return float(aircraft["reserve_kg"])
@@ -249,7 +260,8 @@ def _events(src: _Source) -> list[Event]:
 def from_source(src: _Source, path: Path, *, status: str, notes: list[str]) -> RunData:
     """Turn decoded messages (a RunLog or a Recovery) into a RunData."""
     meta = src.metadata
-    doc = _scenario_toml(meta, notes)
+    missions = src.topic(Topic.MISSION)
+    doc = {} if missions else _scenario_toml(meta, notes)
     st = _arrays(src.topic(Topic.STATE),
                  ("time_s", "lat_deg", "lon_deg", "alt_m", "tas_mps", "gs_mps", "fuel_kg"))
     sp = _arrays(src.topic(Topic.SETPOINTS), ("time_s", "tas_mps", "alt_m"))
@@ -266,7 +278,7 @@ def from_source(src: _Source, path: Path, *, status: str, notes: list[str]) -> R
     awareness = Awareness(**_arrays(aw, ("time_s", "fuel_est_kg", "fuel_std_kg"))) if aw else None
     map_plan = src.topic(Topic.MAP_PLAN)
     run = meta.get("run", {})
-    reserve = _reserve(doc, checks)
+    reserve = _reserve(doc, checks, missions)
     if reserve is None:
         notes.append("fuel reserve not found in the log: no reserve line")
     if not plans:
@@ -277,7 +289,7 @@ def from_source(src: _Source, path: Path, *, status: str, notes: list[str]) -> R
         path=path, scenario=run.get("scenario", path.stem), seed=(
             int(run["seed"]) if run.get("seed", "").lstrip("-").isdigit() else None),
         status=status, flown=Flown(**st), commanded=Commanded(**sp), plans=plans,
-        plan_paths_lonlat=_lines(map_plan), waypoints=_waypoints(doc, map_plan),
+        plan_paths_lonlat=_lines(map_plan), waypoints=_waypoints(doc, map_plan, missions),
         zones=_zones(src.topic(Topic.MAP_DANGER_ZONES)), events=tuple(_events(src)),
         checks=checks, legs=tuple(sorted(src.topic(Topic.COMPARISON),
                                          key=lambda leg: leg["leg_index"])),
@@ -287,7 +299,8 @@ def from_source(src: _Source, path: Path, *, status: str, notes: list[str]) -> R
 
 
 _TOPICS = (Topic.STATE, Topic.SETPOINTS, Topic.PLAN, Topic.AWARENESS, Topic.SUPERVISOR,
-           Topic.COMPARISON, Topic.CHECKS, Topic.MAP_PLAN, Topic.MAP_DANGER_ZONES, Topic.EVENTS)
+           Topic.COMPARISON, Topic.CHECKS, Topic.MAP_PLAN, Topic.MAP_DANGER_ZONES, Topic.EVENTS,
+           Topic.MISSION)
 
 
 @dataclass(frozen=True)
