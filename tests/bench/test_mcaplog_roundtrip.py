@@ -37,7 +37,8 @@ def write_sample_run(path, *, seed=42, n_state=600, rate_hz=10.0, **options):
     with RunLogWriter(path, scenario="smoke", seed=seed,
                       metadata={"scenario_text": {"toml": "[mission]\nname = 'smoke'\n"}},
                       **options) as log:
-        for topic in (Topic.PLAN, Topic.MAP_PLAN, Topic.MAP_DANGER_ZONES, Topic.SUPERVISOR):
+        for topic in (Topic.MISSION, Topic.PLAN, Topic.MAP_PLAN, Topic.MAP_DANGER_ZONES,
+                      Topic.SUPERVISOR):
             log.write(topic, 0.0, example_messages(0.0)[topic])
             written[topic].append((0.0, example_messages(0.0)[topic]))
         for i in range(n_state):

@@ -47,7 +47,7 @@ def foxglove_validator(name: str) -> Draft202012Validator:
 def test_every_topic_has_a_shipped_schema():
     assert set(DEFAULT_TOPICS.values()) <= set(schema_names())
     assert set(FOXGLOVE) <= set(schema_names())
-    assert len(OURS) == 7
+    assert set(OURS) == {n for n in DEFAULT_TOPICS.values() if n.startswith("bench.")}
 
 
 def test_foxglove_copies_match_the_digests_in_the_source_note():
