@@ -12,7 +12,7 @@ from bench.mission_build import threat_zone
 from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder
 from bench.sim.clock import MissionClock
-from bench.sim.loop import FlightLoop
+from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.timeline import Timeline
 from bench.sim.world import World
 from guidance.guide import Guidance, GuidanceInput, Setpoints
@@ -49,10 +49,10 @@ class Flight:
             outcome = self.loop.fly(guidance, until_time_s=until, monitor=self._tick)
             if self.world.ended:
                 return FlightEnd.ENDED
-            if outcome != "stopped":
-                if outcome == "finished":
+            if outcome is not LoopOutcome.STOPPED:
+                if outcome is LoopOutcome.FINISHED:
                     self.onboard.landed(self.loop.time_s)
-                return FlightEnd(outcome)
+                return FlightEnd(outcome.value)
             guidance = self.onboard.take_over(self.loop.time_s, self.loop.read())
             self.loop.plan_index = self.onboard.active.index
             self._seen_arrivals = len(self.loop.arrivals)

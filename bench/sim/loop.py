@@ -7,6 +7,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from enum import StrEnum
 
 from aircraft.sim import Aircraft
 from aircraft.units import KG_PER_LB, M_PER_FT
@@ -15,8 +16,9 @@ from guidance.tracking import TrackSample
 
 
 @dataclass(frozen=True)
-class FlightRecord:
-    """What a flight left behind: samples, waypoint arrivals, and how it ended."""
+class SingleFlight:
+    """What `fly_plan` (one plan, no replanning) left behind: samples, waypoint arrivals, and
+    how it ended."""
 
     samples: tuple[TrackSample, ...]
     arrivals: tuple[tuple[int, float], ...]
@@ -68,6 +70,14 @@ class _Io:
         self.tas_sp.set_double_value(sp.tas_mps)
 
 
+class LoopOutcome(StrEnum):
+    """Why `FlightLoop.fly` returned."""
+
+    FINISHED = "finished"  # the plan's last waypoint was passed
+    STOPPED = "stopped"  # the monitor asked to stop (an event to handle)
+    TIMEOUT = "timeout"  # the clock reached the time limit
+
+
 Observer = Callable[[GuidanceInput, Setpoints], None]
 Monitor = Callable[[GuidanceInput, Setpoints], bool]
 
@@ -107,7 +117,7 @@ class FlightLoop:
         return self.io.read()
 
     def fly(self, guidance: Guidance, *, until_time_s: float,
-            monitor: Monitor | None = None) -> str:
+            monitor: Monitor | None = None) -> LoopOutcome:
         """Fly `guidance` until its plan is finished ("finished"), `monitor` returns True at a
         guidance tick ("stopped") or the clock reaches `until_time_s` ("timeout")."""
         seen = len(guidance.arrivals)
@@ -117,11 +127,11 @@ class FlightLoop:
         io.write(sp)
         if self.observer and self._steps == 0:
             self.observer(io.read(), sp)
-        outcome = "timeout"
+        outcome = LoopOutcome.TIMEOUT
         try:
             while io.t.get_double_value() < until_time_s:
                 if sp.finished:
-                    outcome = "finished"
+                    outcome = LoopOutcome.FINISHED
                     break
                 ac.step(self.chunk)
                 self._steps += self.chunk
@@ -144,10 +154,10 @@ class FlightLoop:
                     self.arrivals.append((self.plan_index, wp, t))
                 seen = len(guidance.arrivals)
                 if monitor is not None and monitor(s, sp):
-                    outcome = "stopped"
+                    outcome = LoopOutcome.STOPPED
                     break
             else:
-                outcome = "finished" if sp.finished else "timeout"
+                outcome = LoopOutcome.FINISHED if sp.finished else LoopOutcome.TIMEOUT
         finally:
             for wp, t in guidance.arrivals[seen:]:
                 self.arrivals.append((self.plan_index, wp, t))
@@ -162,14 +172,14 @@ class FlightLoop:
 
 def fly_plan(ac: Aircraft, guidance: Guidance, *, guidance_hz: float = 4.0,
              record_hz: float = 1.0, max_time_s: float = 36 * 3600.0,
-             observer: Observer | None = None, observe_hz: float = 10.0) -> FlightRecord:
+             observer: Observer | None = None, observe_hz: float = 10.0) -> SingleFlight:
     """Fly `guidance`'s plan from the aircraft's current (airborne, autopilot-engaged) state
     until the last waypoint is passed or `max_time_s` of simulated time have gone.
     `observer` (e.g. the run log) sees the state and the latest set-points at `observe_hz`."""
     loop = FlightLoop(ac, guidance_hz=guidance_hz, record_hz=record_hz, observer=observer,
                       observe_hz=observe_hz)
     outcome = loop.fly(guidance, until_time_s=loop.start_time_s + max_time_s)
-    return FlightRecord(samples=tuple(loop.samples),
+    return SingleFlight(samples=tuple(loop.samples),
                         arrivals=tuple((wp, t) for _, wp, t in loop.arrivals),
-                        finished=outcome == "finished", start_time_s=loop.start_time_s,
+                        finished=outcome is LoopOutcome.FINISHED, start_time_s=loop.start_time_s,
                         end_time_s=loop.time_s, wall_s=loop.wall_s)
