@@ -1,4 +1,7 @@
-"""Exceptions of the aircraft layer; messages name the thing, the value and the limit."""
+"""Exceptions of the aircraft layer; messages name the thing, the value and the limit.
+
+The aircraft's own tree: no other layer's error inherits from it, and which exit code each
+class means is decided by the bench (`bench.errors.exit_code_of`), not here."""
 
 
 class AircraftError(Exception):

@@ -26,17 +26,16 @@ class BatchRow:
 
 def _run_one(path: str, seed: int, out_dir: str) -> BatchRow:
     """Worker: load and run one scenario; every known failure becomes an exit code."""
-    from aircraft.errors import AircraftError, InputError
+    from aircraft.errors import AircraftError
+    from bench.errors import BenchError, exit_code_of
     from bench.run import run_scenario
     from bench.scenario import load_scenario
 
     try:
         sc = load_scenario(path)
         result = run_scenario(sc, seed=seed, out_dir=Path(out_dir))
-    except InputError as exc:
-        return BatchRow(path, ExitCode.BAD_INPUT, error=str(exc))
-    except (AircraftError, NotImplementedError) as exc:
-        return BatchRow(path, ExitCode.RUN_FAILED, error=str(exc))
+    except (BenchError, AircraftError, NotImplementedError) as exc:
+        return BatchRow(path, exit_code_of(exc), error=str(exc))
     code = ExitCode.OK if result.verdict == "pass" else ExitCode.CHECK_FAILED
     return BatchRow(path, code, result=result.as_dict())
 

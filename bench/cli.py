@@ -6,10 +6,8 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from aircraft.errors import AircraftError, InputError
 from bench.commands import COMMANDS
-from bench.exit_codes import ExitCode
-from bench.mcaplog.errors import McapLogError
+from bench.errors import CLI_HANDLED, exit_code_of, message_of
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -32,18 +30,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     try:
         return int(args.handler(args))
-    except InputError as exc:
-        print(f"bench {args.command}: error: {exc}", file=sys.stderr)
-        return ExitCode.BAD_INPUT
-    except AircraftError as exc:
-        print(f"bench {args.command}: failed: {exc}", file=sys.stderr)
-        return ExitCode.RUN_FAILED
-    except KeyboardInterrupt:
-        print(f"bench {args.command}: interrupted", file=sys.stderr)
-        return ExitCode.RUN_FAILED
-    except McapLogError as exc:  # e.g. the log was finished by a signal the process ignores
-        print(f"bench {args.command}: failed: run log: {exc}", file=sys.stderr)
-        return ExitCode.RUN_FAILED
-    except NotImplementedError as exc:  # e.g. a plan with bypass arcs, not flown yet
-        print(f"bench {args.command}: failed: not supported: {exc}", file=sys.stderr)
-        return ExitCode.RUN_FAILED
+    except CLI_HANDLED as exc:  # the code and the words come from bench.errors alone
+        print(f"bench {args.command}: {message_of(exc)}", file=sys.stderr)
+        return exit_code_of(exc)

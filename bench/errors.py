@@ -1,6 +1,41 @@
-"""Errors of the bench layer; the CLI turns them into one-line messages and exit codes."""
+"""The bench's exceptions, and the one place where every layer's exceptions get an exit code.
 
-from aircraft.errors import InputError
+This module is at the top of the layering: it may import the lower layers' errors (aircraft,
+guidance, the MCAP log) to classify them, and they never import it. The bench's own tree:
+
+    BenchError
+    ├── InputError (exit 2: bad input or usage)
+    │   ├── ScenarioError   a scenario file malformed or inconsistent
+    │   ├── ReportError     a run log `bench report` cannot read, or a report it cannot write
+    │   └── UsageError      a bad option value
+    └── RunError (exit 3: the run could not complete)
+        └── SupervisorError the supervisor driven in a way its net forbids (a bench bug)
+
+`exit_code_of(exc)` classifies any exception (README "Commands": 0 pass, 1 a check failed,
+2 bad input or usage, 3 could not complete); `message_of(exc)` is its one-line reason.
+"""
+
+from __future__ import annotations
+
+from aircraft import errors as aircraft_errors
+from bench.exit_codes import ExitCode
+from bench.mcaplog.errors import LogReadError, McapLogError
+from guidance.flight_plan import FlightPlanError
+
+__all__ = ["CLI_HANDLED", "BenchError", "ExitCode", "InputError", "ReportError", "RunError",
+           "ScenarioError", "SupervisorError", "UsageError", "exit_code_of", "message_of"]
+
+
+class BenchError(Exception):
+    """Base of every error the bench layer raises (not an aircraft error)."""
+
+
+class InputError(BenchError):
+    """Bad input or usage: the user can fix it (exit 2)."""
+
+
+class RunError(BenchError):
+    """The run could not complete (exit 3)."""
 
 
 class ScenarioError(InputError):
@@ -9,3 +44,61 @@ class ScenarioError(InputError):
     def __init__(self, path: str, key: str, reason: str):
         super().__init__(f"{path}: {key}: {reason}")
         self.path, self.key, self.reason = path, key, reason
+
+
+class ReportError(InputError):
+    """A log that `bench report` cannot read: the message names the file and the reason."""
+
+
+class UsageError(InputError):
+    """A bad option value; the message is one line."""
+
+
+class SupervisorError(RunError):
+    """The supervisor was driven in a way its net does not allow: a bench bug (exit 3)."""
+
+
+#: What `bench.cli.main` turns into a one-line message and an exit code; anything else is a
+#: crash that still shows its traceback (widening this is the reliability issue's job).
+CLI_HANDLED: tuple[type[BaseException], ...] = (
+    BenchError, aircraft_errors.AircraftError, KeyboardInterrupt, McapLogError,
+    NotImplementedError)
+
+# Most specific first: the first class `exc` is an instance of gives its code.
+_CODES: tuple[tuple[type[BaseException], ExitCode], ...] = (
+    (InputError, ExitCode.BAD_INPUT),
+    (RunError, ExitCode.RUN_FAILED),
+    # aircraft: unknown model, missing file, bad initial condition or property, stale table
+    (aircraft_errors.InputError, ExitCode.BAD_INPUT),
+    # aircraft: no trim, diverged simulation
+    (aircraft_errors.AircraftError, ExitCode.RUN_FAILED),
+    # guidance rejects a plan the bench derived from the planner's: planner and guidance
+    # disagree, the flight cannot go on (no user input reaches guidance unvalidated)
+    (FlightPlanError, ExitCode.RUN_FAILED),
+    # a log file given that is missing, not MCAP or not ours
+    (LogReadError, ExitCode.BAD_INPUT),
+    # writer used out of order (e.g. finished by a signal), message not as its schema says
+    (McapLogError, ExitCode.RUN_FAILED),
+    (KeyboardInterrupt, ExitCode.RUN_FAILED),
+    (NotImplementedError, ExitCode.RUN_FAILED),  # e.g. a plan with bypass arcs, not flown yet
+)
+
+
+def exit_code_of(exc: BaseException) -> ExitCode:
+    """The exit code `exc` means; any exception not named here is an internal error (3)."""
+    for cls, code in _CODES:
+        if isinstance(exc, cls):
+            return code
+    return ExitCode.RUN_FAILED
+
+
+def message_of(exc: BaseException) -> str:
+    """One line saying what went wrong, prefixed as `bench` prints it after 'CMD: '."""
+    if isinstance(exc, KeyboardInterrupt):
+        return "interrupted"
+    kind = "error" if exit_code_of(exc) == ExitCode.BAD_INPUT else "failed"
+    if isinstance(exc, McapLogError):
+        return f"{kind}: run log: {exc}"
+    if isinstance(exc, NotImplementedError):
+        return f"{kind}: not supported: {exc}"
+    return f"{kind}: {exc}"

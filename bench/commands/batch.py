@@ -10,6 +10,7 @@ import os
 import sys
 from pathlib import Path
 
+from bench.errors import UsageError
 from bench.exit_codes import ExitCode
 
 NAME = "batch"
@@ -38,18 +39,14 @@ def _dask_executor(address: str):
     try:
         from distributed import Client
     except ImportError:
-        raise _UsageError("--dask needs Dask distributed: pip install 'male-bench[dask]'") \
+        raise UsageError("--dask needs Dask distributed: pip install 'male-bench[dask]'") \
             from None
     try:
         client = Client(address, timeout="10s")
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise _UsageError(f"--dask {address}: cannot connect to the scheduler: "
+        raise UsageError(f"--dask {address}: cannot connect to the scheduler: "
                           f"{type(exc).__name__}: {exc}".splitlines()[0]) from None
     return client, client.get_executor()
-
-
-class _UsageError(Exception):
-    """Bad option value: one line, exit 2."""
 
 
 def run(args: argparse.Namespace) -> int:
@@ -80,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
     if args.dask:
         try:
             client, executor = _dask_executor(args.dask)
-        except _UsageError as exc:
+        except UsageError as exc:
             print(f"bench batch: error: {exc}", file=sys.stderr)
             return ExitCode.BAD_INPUT
     try:

@@ -17,12 +17,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from aircraft.errors import InputError
+from bench.errors import ReportError
 from bench.mcaplog import LogReadError, Topic, read_run, recover_partial
-
-
-class ReportError(InputError):
-    """A log that `bench report` cannot read: the message names the file and the reason."""
 
 
 class _Source(Protocol):

@@ -15,15 +15,11 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 
-from aircraft.errors import AircraftError
+from bench.errors import SupervisorError
 
 Guard = Callable[[Mapping], bool]
 _NO_GUARDS: Mapping[str, Guard] = {}
 _NO_CONTEXT: Mapping = {}
-
-
-class SupervisorError(AircraftError):
-    """The supervisor was driven in a way its net does not allow: a bench bug (exit 3)."""
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ from math import comb
 
 import pytest
 
-from aircraft.errors import AircraftError
+from bench.errors import RunError
 from bench.supervisor.petri import (
     Marking,
     PetriNet,
@@ -147,7 +147,7 @@ def test_player_needs_every_guard():
 
 
 def test_supervisor_error_is_a_run_failure_for_the_cli():
-    assert issubclass(SupervisorError, AircraftError)
+    assert issubclass(SupervisorError, RunError)
 
 
 @pytest.mark.parametrize(("places", "transitions", "initial", "message"), [
