@@ -72,11 +72,6 @@ class FlightPlan:
                                           f"after the previous one ({last_time} s)")
                 last_time = leg.arrival_time_s
 
-    @classmethod
-    def from_lists(cls, waypoints: Sequence[Waypoint], legs: Sequence[LegTarget]) -> FlightPlan:
-        """Build from any sequences."""
-        return cls(tuple(waypoints), tuple(legs))
-
 
 def check_flyable(plan: FlightPlan, envelope: Envelope, *, mass_kg: float,
                   leg_lengths_m: Sequence[float],

@@ -53,7 +53,6 @@ class Setpoints:
     remaining_m: float
     in_turn: bool
     level: bool
-    reached: int | None  # waypoint whose closest approach was detected at this step
     finished: bool
 
 
@@ -190,7 +189,7 @@ class Guidance:
             descent_rate_max_mps=vert.descent_rate_max_mps, tas_mps=self._tas_cmd,
             leg=self.leg, course_rad=math.atan2(leg.end_en[0], leg.end_en[1]),
             xtrack_m=cmd.xtrack_m, along_m=cmd.along_m,
-            remaining_m=cmd.remaining_m, in_turn=in_turn, level=vert.captured, reached=reached,
+            remaining_m=cmd.remaining_m, in_turn=in_turn, level=vert.captured,
             finished=self.finished)
 
     def _track(self, s: GuidanceInput):

@@ -11,7 +11,7 @@ import numpy as np
 
 from aircraft.performance import PerformanceTable
 from bench.awareness.fuel_filter import FuelEstimate, FuelFilter
-from bench.awareness.leak_fit import LeakFit, fit_leak
+from bench.awareness.leak_fit import fit_leak
 from bench.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
 from bench.awareness.sensors import Measurement, Sensors
 from bench.awareness.settings import AwarenessSettings
@@ -87,10 +87,7 @@ class Awareness:
         self._mass0: float | None = None
         self._last_t: float | None = None
         self._alarms: list[str] = []
-        self.last_fuel: FuelEstimate | None = None
-        self.last_measurement: Measurement | None = None
-        self.last_power: PowerSample | None = None
-        self.leak_fit: LeakFit | None = None
+        self.last_power: PowerSample | None = None  # read by bench.benchmarks.awareness_mc
         # gauge residual r = gauge + ∫ flowmeter dt (kg) over the last hour, for the leak fit
         self._residual: deque[tuple[float, float]] = deque(maxlen=3600)
         self._burnt_kg = 0.0
@@ -142,7 +139,7 @@ class Awareness:
                        thrust_deficit_frac=deficit, max_tas_est_mps=max_tas,
                        max_tas_factor=min(max_tas / healthy_max, 1.0),
                        fuel_flow_factor=flow_ratio, alarms=tuple(self._alarms))
-        self.last_fuel, self.last_measurement, self.last_power = fe, m, ps
+        self.last_power = ps
         return est, [Alarm(kind=k, time_s=truth.time_s, message=_message(k, est, m),
                            estimate=est) for k in raised]
 
@@ -154,7 +151,6 @@ class Awareness:
         fit = fit_leak(t, r, noise_var_kg2=self.fuel.gauge_variance_kg2)
         if fit is None or fit.leak_kg_s <= fe.leak_kg_s:
             return fe
-        self.leak_fit = fit
         self.fuel.reset_leak(fit.leak_kg_s, fit.leak_std_kg_s)
         return self.fuel.estimate()
 
