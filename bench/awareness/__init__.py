@@ -1,5 +1,6 @@
-"""Situation awareness (DESIGN.md "Situation awareness"): simulated sensors, a Kalman filter
-on fuel and leak rate, a thrust-deficit estimate and latched alarms with persistence."""
+"""Situation awareness (README "In flight", and bench/awareness/README.md): simulated sensors,
+a Kalman filter on fuel and leak rate, a thrust-deficit estimate and latched alarms with
+persistence."""
 
 from bench.awareness.monitor import Awareness
 from bench.awareness.settings import (
