@@ -27,6 +27,30 @@ from planner.speed import SpeedSolution, optimise_speeds
 from planner.strategy import Strategy, parse_strategy
 
 
+@dataclass(frozen=True, kw_only=True)
+class SearchSettings:
+    """Constants of method F and of the final polish, with their units and reasons.
+
+    F compares a fixed-speed landing with BOUND before optimising its speeds: the fixed-speed g
+    overestimates the optimised one, so a landing is kept while its g is below
+    BOUND + `f_landing_slack_rel` * |BOUND| + `f_landing_slack_money` (the absolute part keeps
+    a slack at BOUND = 0). The `f_landings_optimised` best fixed-speed landings are tried in
+    turn at the end. A fallback estimate flies each leg at economy TAS, its ground speed
+    floored at `f_min_ground_speed_mps` (a headwind as strong as the TAS would give no speed).
+    The best plan is polished with `polish_iter_factor` times the search's Frank-Wolfe
+    iteration limit."""
+
+    f_landing_slack_rel: float = 0.05  # fraction of |BOUND|
+    f_landing_slack_money: float = 1.0  # money units, as g
+    f_landings_optimised: int = 3
+    f_min_ground_speed_mps: float = 1.0
+    polish_iter_factor: int = 20
+
+
+#: Frozen, so one shared default instance is safe.
+DEFAULT_SEARCH_SETTINGS = SearchSettings()
+
+
 @dataclass(frozen=True)
 class SearchStats:
     """Table 1 figures: first admissible and best (time s, g), end time (s), effort counters."""
@@ -82,6 +106,7 @@ class _Ctx:
     cache: dict = field(default_factory=dict)  # per-arc data and speed bands of this search
     sub_ids: dict = field(default_factory=dict)
     profit: dict = field(default_factory=dict)
+    settings: SearchSettings = DEFAULT_SEARCH_SETTINGS
 
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
@@ -170,7 +195,7 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
         if poly is None:
             return None
         gs = ctx.tables.econ_tas_mps + data.along_mps
-        target = data.ground_m / np.maximum(gs, 1.0)
+        target = data.ground_m / np.maximum(gs, ctx.settings.f_min_ground_speed_mps)
         t = feasible_near(poly, target)
         terms = breakdown(prob, t)
         if terms.fuel_kg > prob.fuel_budget_kg:
@@ -210,8 +235,9 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
             child = _Node(legs, None, est[0], 0.0, used, node.visited | {leg.node})
             child.warm_s, child.fixed = est[1], fx
             if m.nodes[leg.node].type is NodeType.LW:
-                if child.g < (landings[0].g if landings else ctx.bound + 0.05 * abs(
-                        ctx.bound) + 1.0):
+                cfg = ctx.settings
+                if child.g < (landings[0].g if landings else ctx.bound + cfg.f_landing_slack_rel
+                              * abs(ctx.bound) + cfg.f_landing_slack_money):
                     landings.insert(0, child)  # best fixed-speed landing first
                     if ctx.best is None:
                         offer(child)  # anytime: the first landing is optimised at once
@@ -225,7 +251,8 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
             rec(child)
 
     rec(root)
-    for child in landings[:3]:  # optimise the best fixed-speed landing (next ones if it fails)
+    # optimise the best fixed-speed landing (the next ones if it fails)
+    for child in landings[:ctx.settings.f_landings_optimised]:
         if child.sol is not None or offer(child):
             return
 
@@ -243,13 +270,14 @@ def search(
     final_gap_rel_tol: float = 1e-9,
     fw_max_iter: int = 500,
     fw_variant: str = "pairwise",
+    settings: SearchSettings = DEFAULT_SEARCH_SETTINGS,
 ) -> SearchResult:
     """Best plan from state to a landing waypoint under the strategy, anytime within the budgets."""
     strat = parse_strategy(strategy) if isinstance(strategy, str) else strategy
     t0 = time.perf_counter()
     tables = build_tables(mission, state, perf, bypass=strat.bypass)
     fw_opts = dict(gap_rel_tol=fw_gap_rel_tol, max_iter=fw_max_iter, variant=fw_variant)
-    ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0)
+    ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0, settings=settings)
     sub_ids = {s.id: i for i, s in enumerate(mission.subsets)}
     ctx.sub_ids, ctx.profit = sub_ids, {ob.id: ob.profit for ob in mission.objectives}
     start = mission.index[state.node_id]
@@ -315,7 +343,8 @@ def search(
     best = ctx.best
     polished = optimise_speeds(mission, state, perf, best.legs, warm_active=best.sol.active,
                                warm_s=best.sol.durations_s, cache=ctx.cache,
-                               gap_rel_tol=final_gap_rel_tol, max_iter=20 * fw_max_iter,
+                               gap_rel_tol=final_gap_rel_tol,
+                               max_iter=settings.polish_iter_factor * fw_max_iter,
                                variant=fw_variant)
     if polished.status is Status.OPTIMAL and polished.g <= best.sol.g:
         best = _Node(best.legs, polished, polished.g, 0.0, best.used, best.visited)
