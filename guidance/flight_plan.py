@@ -8,6 +8,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
+from guidance.settings import FlyabilitySettings
+
+#: Plausible waypoint altitudes (m MSL): about the lowest dry land (the Dead Sea shore is at
+#: -430 m) up to twice this MALE's ceiling (7,600 m); anything else is a unit or sign error.
+MIN_WAYPOINT_ALT_M = -400.0
+MAX_WAYPOINT_ALT_M = 15000.0
+
 
 class FlightPlanError(ValueError):
     """A flight plan that is malformed or that the aircraft cannot fly; names leg and reason."""
@@ -57,7 +64,8 @@ class FlightPlan:
                 f"got {len(self.legs)}")
         for wp in self.waypoints:
             if not (-90 <= wp.lat_deg <= 90 and -180 <= wp.lon_deg <= 360
-                    and math.isfinite(wp.alt_m) and -400 <= wp.alt_m <= 15000):
+                    and math.isfinite(wp.alt_m)
+                    and MIN_WAYPOINT_ALT_M <= wp.alt_m <= MAX_WAYPOINT_ALT_M):
                 raise FlightPlanError(f"waypoint {wp.name}: position {wp} out of range")
         last_time = -math.inf
         for i, leg in enumerate(self.legs):
@@ -75,12 +83,14 @@ class FlightPlan:
 
 def check_flyable(plan: FlightPlan, envelope: Envelope, *, mass_kg: float,
                   leg_lengths_m: Sequence[float],
-                  ground_speeds_mps: Sequence[float] | None = None) -> None:
+                  ground_speeds_mps: Sequence[float] | None = None,
+                  settings: FlyabilitySettings | None = None) -> None:
     """Reject before flight a plan the aircraft cannot fly: a speed outside the TAS band at
     either end of a leg, or an altitude change the climb (or descent) rate cannot achieve
     within the leg (its duration from the ground speed in the known wind, else the TAS).
     Raises FlightPlanError naming leg, value and limit."""
     speeds = ground_speeds_mps or [leg.tas_mps for leg in plan.legs]
+    fraction_max = (settings or FlyabilitySettings()).climb_leg_fraction_max
     for i, (leg, length) in enumerate(zip(plan.legs, leg_lengths_m, strict=True)):
         a, b = plan.waypoints[i], plan.waypoints[i + 1]
         where = f"leg {a.name}->{b.name}"
@@ -101,7 +111,7 @@ def check_flyable(plan: FlightPlan, envelope: Envelope, *, mass_kg: float,
         rate = leg.climb_rate_mps if dh > 0 else leg.descent_rate_mps
         needed_s = abs(dh) / rate
         leg_s = length / speeds[i]
-        if needed_s > 0.9 * leg_s:  # altitude reached before the next waypoint, with margin
+        if needed_s > fraction_max * leg_s:  # altitude reached before the next waypoint
             raise FlightPlanError(
                 f"{where}: too steep: {dh:+.0f} m at {rate:.2f} m/s takes {needed_s:.0f} s, "
                 f"the leg lasts {leg_s:.0f} s at {speeds[i]:.1f} m/s ground speed")

@@ -5,7 +5,8 @@ through the wrapper; guidance never touches JSBSim) and returns bank, altitude, 
 limits and TAS set-points, plus where the aircraft is on its leg. Its state is the active
 leg, whether a fly-by turn is under way, and the filtered TAS command. Fly-by turns start where
 the wind-drifted constant-bank arc (guidance.turns) ends on the next leg, are flown at that
-bank until the ground track is within 5 deg of the leg, and the L1 law then holds the leg.
+bank until the ground track is within a few degrees of the leg (`TurnSettings`), and the L1 law
+then holds the leg.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 from guidance.flight_plan import Envelope, FlightPlan
 from guidance.frames import LocalFrame
 from guidance.lateral import L1Settings, l1_command
+from guidance.settings import NoEnvelopeBand, TurnSettings
 from guidance.speed import RtaSettings, rta_tas_command
 from guidance.turns import fly_by_turn, plan_wind_en_mps
 from guidance.vertical import vertical_command
@@ -77,10 +79,13 @@ class Guidance:
     def __init__(self, plan: FlightPlan, *, l1: L1Settings | None = None,
                  rta: RtaSettings | None = None, envelope: Envelope | None = None,
                  turn_speed_mps: float | None = None,
-                 wind_en_mps: tuple[float, float] | None = None):
+                 wind_en_mps: tuple[float, float] | None = None,
+                 turns: TurnSettings | None = None, no_envelope: NoEnvelopeBand | None = None):
         self.plan = plan
         self.l1 = l1 or L1Settings()
         self.rta = rta or RtaSettings()
+        self.turns = turns or TurnSettings()
+        self.no_envelope = no_envelope or NoEnvelopeBand()
         self.envelope = envelope
         wps = plan.waypoints
         frames = [LocalFrame(w.lat_deg, w.lon_deg, 0.0) for w in wps[:-1]]
@@ -94,7 +99,7 @@ class Guidance:
             courses_in.append(math.atan2(-start_i[0], -start_i[1]))
         self.wind_en_mps = (wind_en_mps if wind_en_mps is not None
                             else _implied_wind(plan, ends, courses_out, courses_in))
-        self.turn_bank_rad = self.l1.bank_limit_rad * 0.8  # the fly-by turns' bank
+        self.turn_bank_rad = self.l1.bank_limit_rad * self.turns.bank_fraction  # fly-by bank
         legs, turn_in, turn_in_s = [], 0.0, 0.0
         for i, (frame, end) in enumerate(zip(frames, ends, strict=True)):
             lead = half_arc = turn_s = 0.0
@@ -141,7 +146,9 @@ class Guidance:
             self._passing, self._passing_d = self.leg, math.inf
             cmd, leg, track = self._track(s)
             if leg.turn_in:
-                self._turn_until_s = s.time_s + 1.5 * leg.turn_in_s + 10.0
+                ts = self.turns
+                self._turn_until_s = s.time_s + ts.timeout_factor * leg.turn_in_s \
+                    + ts.timeout_margin_s
             self._last_remaining = cmd.remaining_m
         elif not self.finished and self.leg + 1 == len(self._legs) and cmd.remaining_m <= 0.0:
             # last waypoint: interpolate the instant the along-track distance reached zero
@@ -159,7 +166,8 @@ class Guidance:
             # leg overshoots by about the bank-limit radius less the L1 distance)
             course = math.atan2(leg.end_en[0], leg.end_en[1])
             to_turn = leg.turn_in * math.atan2(math.sin(course - track), math.cos(course - track))
-            if to_turn < math.radians(5.0) or s.time_s > self._turn_until_s:
+            if to_turn < math.radians(self.turns.end_within_deg) \
+                    or s.time_s > self._turn_until_s:
                 self._turn_until_s = None
             else:
                 bank = leg.turn_in * self.turn_bank_rad
@@ -172,7 +180,8 @@ class Guidance:
         dt = 0.0 if self._last_time is None else s.time_s - self._last_time
         self._last_time = s.time_s
         limits = (self.envelope.tas_limits_mps(s.alt_m, s.mass_kg) if self.envelope
-                  else (0.8 * target.tas_mps, 1.2 * target.tas_mps))
+                  else (self.no_envelope.low_frac * target.tas_mps,
+                        self.no_envelope.high_frac * target.tas_mps))
         gs = math.hypot(s.v_north_mps, s.v_east_mps)
         # a fly-by waypoint is passed at the middle of its turn: the distance to go is along
         # the leg to the turn start, then half the arc
@@ -182,7 +191,8 @@ class Guidance:
             now_s=s.time_s, remaining_m=to_go, tas_mps=s.tas_mps,
             ground_speed_mps=gs, previous_cmd_mps=self._tas_cmd, dt_s=dt, limits_mps=limits,
             settings=self.rta)
-        in_turn = cmd.remaining_m < leg.lead_m or cmd.along_m < 2.0 * leg.lead_in_m
+        in_turn = (cmd.remaining_m < leg.lead_m
+                   or cmd.along_m < self.turns.in_turn_lead_factor * leg.lead_in_m)
         return Setpoints(
             bank_rad=bank, altitude_m=vert.altitude_m,
             climb_rate_max_mps=vert.climb_rate_max_mps,

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from guidance.settings import MAX_FILLET_RAD, MIN_LEG_M
+
 G0_MPS2 = 9.80665
 
 
@@ -26,6 +28,8 @@ class L1Settings:
     period_s: float = 20.0
     damping: float = 0.75
     bank_limit_rad: float = math.radians(25.0)
+    #: below this ground speed the track is undefined: wings level
+    min_ground_speed_mps: float = 1.0
 
     def __post_init__(self) -> None:
         if not (self.period_s > 0 and 0 < self.damping <= 1.5):
@@ -48,8 +52,8 @@ def leg_geometry(start_en: np.ndarray, end_en: np.ndarray) -> tuple[np.ndarray, 
     """Unit direction and length (m) of the horizontal leg from start to end."""
     d = np.asarray(end_en[:2], float) - np.asarray(start_en[:2], float)
     length = float(math.hypot(d[0], d[1]))
-    if length < 1.0:
-        raise ValueError(f"leg shorter than 1 m ({length:.3f} m)")
+    if length < MIN_LEG_M:
+        raise ValueError(f"leg shorter than {MIN_LEG_M:g} m ({length:.3f} m)")
     return d / length, length
 
 
@@ -66,15 +70,15 @@ def l1_command(
     sx, sy = float(start_en[0]), float(start_en[1])
     dx, dy = float(end_en[0]) - sx, float(end_en[1]) - sy
     length = math.hypot(dx, dy)
-    if length < 1.0:
-        raise ValueError(f"leg shorter than 1 m ({length:.3f} m)")
+    if length < MIN_LEG_M:
+        raise ValueError(f"leg shorter than {MIN_LEG_M:g} m ({length:.3f} m)")
     ux, uy = dx / length, dy / length
     rx, ry = float(pos_en[0]) - sx, float(pos_en[1]) - sy
     along = rx * ux + ry * uy
     xtrack = -(ux * ry - uy * rx)  # positive: right of the path
     vx, vy = float(vel_en[0]), float(vel_en[1])
     speed = math.hypot(vx, vy)
-    if speed < 1.0:
+    if speed < settings.min_ground_speed_mps:
         return LateralCommand(0.0, xtrack, along, length - along)
     l1 = settings.damping * settings.period_s * speed / math.pi
     # Reference point: where the circle of radius L1 round the aircraft crosses the path
@@ -102,4 +106,4 @@ def turn_lead_m(ground_speed_mps: float, course_change_rad: float, bank_rad: flo
     """Along-track distance before a waypoint at which to start turning onto the next leg so
     that the turn arc is tangent to both legs: R tan(dpsi / 2) (fly-by waypoint)."""
     dpsi = abs(math.atan2(math.sin(course_change_rad), math.cos(course_change_rad)))
-    return turn_radius_m(ground_speed_mps, bank_rad) * math.tan(min(dpsi, math.radians(150)) / 2)
+    return turn_radius_m(ground_speed_mps, bank_rad) * math.tan(min(dpsi, MAX_FILLET_RAD) / 2)

@@ -19,8 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from guidance.lateral import G0_MPS2, turn_lead_m
-
-MAX_FILLET_RAD = math.radians(150.0)  # sharper turns: the fillet formula at 150 deg
+from guidance.settings import MAX_FILLET_RAD, MAX_IMPLIED_WIND_TAS_FRAC, STRAIGHT_THROUGH_RAD
 
 
 @dataclass(frozen=True)
@@ -61,7 +60,7 @@ def fly_by_turn(tas_mps: float, course_in_rad: float, course_out_rad: float,
     dchi = math.atan2(math.sin(course_out_rad - course_in_rad),
                       math.cos(course_out_rad - course_in_rad))
     w = np.asarray(wind_en_mps, float)
-    if abs(dchi) < 1e-6:
+    if abs(dchi) < STRAIGHT_THROUGH_RAD:
         return FlyByTurn(0.0, 0.0, 0.0, 0.0)
     if abs(dchi) > MAX_FILLET_RAD:  # near reversal the tangent construction degenerates
         gs_max = tas_mps + float(np.hypot(*w))
@@ -110,6 +109,7 @@ def plan_wind_en_mps(courses_rad: Sequence[float], ground_speeds_mps: Sequence[f
     sol = np.linalg.lstsq(a, b, rcond=None)[0]
     w = sol[:2]
     residual = np.abs(np.hypot(*(g - w).T) - v)
-    if float(residual.max()) > tol_mps or float(np.hypot(*w)) >= 0.8 * float(v.min()):
+    too_strong = float(np.hypot(*w)) >= MAX_IMPLIED_WIND_TAS_FRAC * float(v.min())
+    if float(residual.max()) > tol_mps or too_strong:
         return (0.0, 0.0)
     return (float(w[0]), float(w[1]))
