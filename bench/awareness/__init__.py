@@ -6,6 +6,7 @@ from bench.awareness.monitor import Awareness
 from bench.awareness.settings import (
     AwarenessSettings,
     FuelFilterSettings,
+    LeakFitSettings,
     PowerSettings,
     SensorSpecs,
     Thresholds,
@@ -13,4 +14,5 @@ from bench.awareness.settings import (
 from bench.awareness.types import ALARM_KINDS, Alarm, Estimate, Truth
 
 __all__ = ["ALARM_KINDS", "Alarm", "Awareness", "AwarenessSettings", "Estimate",
-           "FuelFilterSettings", "PowerSettings", "SensorSpecs", "Thresholds", "Truth"]
+           "FuelFilterSettings", "LeakFitSettings", "PowerSettings", "SensorSpecs", "Thresholds",
+           "Truth"]

@@ -89,13 +89,15 @@ class Awareness:
         self._alarms: list[str] = []
         self.last_power: PowerSample | None = None  # read by bench.benchmarks.awareness_mc
         # gauge residual r = gauge + ∫ flowmeter dt (kg) over the last hour, for the leak fit
-        self._residual: deque[tuple[float, float]] = deque(maxlen=3600)
+        self._residual: deque[tuple[float, float]] = deque(
+            maxlen=settings.leak_fit.window_samples)
         self._burnt_kg = 0.0
 
     def update(self, truth: Truth) -> tuple[Estimate, list[Alarm]]:
         """Current estimate and the alarms newly raised at this call (each kind once)."""
         m = self.sensors.measure(truth)
-        dt = 1.0 if self._last_t is None else max(truth.time_s - self._last_t, 1e-3)
+        lf = self.settings.leak_fit
+        dt = lf.dt_s if self._last_t is None else max(truth.time_s - self._last_t, lf.min_dt_s)
         self._last_t = truth.time_s
         if self._mass0 is None:
             self._mass0 = truth.mass_kg
@@ -148,7 +150,9 @@ class Awareness:
         """At the leak alarm, size the leak by the change-point fit (the slow filter lags a
         sudden leak) and carry on filtering from it."""
         t, r = (np.array(v) for v in zip(*self._residual, strict=True))
-        fit = fit_leak(t, r, noise_var_kg2=self.fuel.gauge_variance_kg2)
+        lf = self.settings.leak_fit
+        fit = fit_leak(t, r, noise_var_kg2=self.fuel.gauge_variance_kg2,
+                       min_after_s=lf.min_after_s, step_s=lf.step_s)
         if fit is None or fit.leak_kg_s <= fe.leak_kg_s:
             return fe
         self.fuel.reset_leak(fit.leak_kg_s, fit.leak_std_kg_s)

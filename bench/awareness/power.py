@@ -18,6 +18,11 @@ import numpy as np
 from aircraft.performance import PerformanceTable
 
 G_MPS2 = 9.80665
+#: Floor of the healthy fuel flow, kg/s: the flow ratio divides by it (a healthy idle flow is
+#: 1.35 kg/h = 3.8e-4 kg/s, see `Thresholds`).
+MIN_HEALTHY_FLOW_KG_S = 1e-6
+#: Cells of the level power curves `MaxSpeed` keeps before starting afresh (memory bound).
+MAX_SPEED_CACHE_CELLS = 4096
 
 
 def _interp_linear(x: float, xs: np.ndarray, ys: np.ndarray) -> float:
@@ -49,7 +54,7 @@ def power_sample(table: PerformanceTable, *, tas_mps: float, alt_m: float, mass_
     power loss is then seen when the engine is loaded again."""
     vs, thr, pw, ff = table.climb_curves(tas_mps, alt_m, mass_kg)
     needed = _interp_linear(energy_rate_mps, vs, pw)
-    flow = max(_interp_linear(energy_rate_mps, vs, ff), 1e-6)
+    flow = max(_interp_linear(energy_rate_mps, vs, ff), MIN_HEALTHY_FLOW_KG_S)
     order = np.argsort(thr)
     healthy = _interp_linear(throttle, thr[order], pw[order])
     valid = bool(vs[0] <= energy_rate_mps <= vs[-1] and throttle >= thr[order[0]]
@@ -59,24 +64,27 @@ def power_sample(table: PerformanceTable, *, tas_mps: float, alt_m: float, mass_
 
 
 class MaxSpeed:
-    """Maximum level TAS at a power fraction; level power curves cached per (alt, mass) cell
-    of 50 m and 10 kg, since they change slowly in flight."""
+    """Maximum level TAS at a power fraction; level power curves sampled every `step_mps` and
+    cached per (alt, mass) cell of `alt_cell_m` and `mass_cell_kg`, since they change slowly
+    in flight."""
 
-    def __init__(self, table: PerformanceTable, *, step_mps: float = 0.25):
+    def __init__(self, table: PerformanceTable, *, step_mps: float = 0.25,
+                 alt_cell_m: float = 50.0, mass_cell_kg: float = 10.0):
         self.table = table
         self.step_mps = step_mps
+        self.alt_cell_m, self.mass_cell_kg = alt_cell_m, mass_cell_kg
         self._cache: dict[tuple[int, int], tuple[np.ndarray, np.ndarray, float]] = {}
 
     def _curve(self, alt_m: float, mass_kg: float) -> tuple[np.ndarray, np.ndarray, float]:
-        key = (round(alt_m / 50.0), round(mass_kg / 10.0))
+        key = (round(alt_m / self.alt_cell_m), round(mass_kg / self.mass_cell_kg))
         hit = self._cache.get(key)
         if hit is None:
-            alt, mass = key[0] * 50.0, key[1] * 10.0
+            alt, mass = key[0] * self.alt_cell_m, key[1] * self.mass_cell_kg
             v_min, v_max = self.table.tas_limits_mps(alt, mass)
             tas = np.arange(v_min, v_max + 1e-9, self.step_mps)
             power = self.table.shaft_power_w(tas, alt, mass, 0.0)
             hit = (tas, power, float(self.table.shaft_power_w(v_max, alt, mass, 0.0)))
-            if len(self._cache) > 4096:
+            if len(self._cache) > MAX_SPEED_CACHE_CELLS:
                 self._cache.clear()
             self._cache[key] = hit
         return hit

@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class SensorSpecs:
     """Noise (white, per 1 Hz sample) and per-flight bias (drawn once, Gaussian sigma).
 
@@ -36,7 +36,7 @@ class SensorSpecs:
     rpm_white_frac: float = 0.005
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class FuelFilterSettings:
     """Kalman filter on [fuel_kg, leak_kg_s]. The gauge variance given to the filter is the
     white part plus the slosh part inflated by (1 + rho) / (1 - rho), the variance factor of a
@@ -51,7 +51,7 @@ loaded is known to `fuel0_sigma_kg`; the gauge is tared against it over `tare_s`
     tare_s: float = 300.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PowerSettings:
     """Thrust-deficit estimate: the measured throttle against what a healthy engine needs for
     the measured airspeed and climb (energy rate: vs + V dV/dt / g), smoothed over `tau_s`.
@@ -64,7 +64,7 @@ class PowerSettings:
     min_power_frac: float = 0.3
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Thresholds:
     """Alarm logic. Fuel leak: estimated leak above both `leak_floor_kg_s` and `leak_k_sigma`
     sigmas for `leak_steps` consecutive 1 Hz steps. Power loss: smoothed deficit above
@@ -83,7 +83,23 @@ class Thresholds:
     stop_steps: int = 3
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
+class LeakFitSettings:
+    """Sizing the leak at its alarm (`leak_fit.fit_leak`, README "Sizing the leak at its
+    alarm"): the gauge residual is kept over the last `window_samples` steps (one hour at
+    1 Hz, as the README's figures were measured), candidate onsets on a `step_s` grid with at
+    least `min_after_s` of data on each side of the onset. `dt_s` is the update period assumed
+    at the first step (the monitor runs at 1 Hz), `min_dt_s` the floor of a step (two updates
+    at one sim time must not divide by zero)."""
+
+    window_samples: int = 3600
+    min_after_s: float = 60.0
+    step_s: float = 10.0
+    dt_s: float = 1.0
+    min_dt_s: float = 1e-3
+
+
+@dataclass(frozen=True, kw_only=True)
 class AwarenessSettings:
     """Everything `Awareness` is tuned by."""
 
@@ -91,3 +107,4 @@ class AwarenessSettings:
     fuel_filter: FuelFilterSettings = field(default_factory=FuelFilterSettings)
     power: PowerSettings = field(default_factory=PowerSettings)
     thresholds: Thresholds = field(default_factory=Thresholds)
+    leak_fit: LeakFitSettings = field(default_factory=LeakFitSettings)
