@@ -11,7 +11,7 @@ import numpy as np
 
 from aircraft.performance import PerformanceTable
 from bench.awareness.fuel_filter import FuelEstimate, FuelFilter
-from bench.awareness.leak_fit import LeakFit, fit_leak
+from bench.awareness.leak_fit import fit_leak
 from bench.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
 from bench.awareness.sensors import Measurement, Sensors
 from bench.awareness.settings import AwarenessSettings
@@ -87,18 +87,17 @@ class Awareness:
         self._mass0: float | None = None
         self._last_t: float | None = None
         self._alarms: list[str] = []
-        self.last_fuel: FuelEstimate | None = None
-        self.last_measurement: Measurement | None = None
-        self.last_power: PowerSample | None = None
-        self.leak_fit: LeakFit | None = None
+        self.last_power: PowerSample | None = None  # read by bench.benchmarks.awareness_mc
         # gauge residual r = gauge + ∫ flowmeter dt (kg) over the last hour, for the leak fit
-        self._residual: deque[tuple[float, float]] = deque(maxlen=3600)
+        self._residual: deque[tuple[float, float]] = deque(
+            maxlen=settings.leak_fit.window_samples)
         self._burnt_kg = 0.0
 
     def update(self, truth: Truth) -> tuple[Estimate, list[Alarm]]:
         """Current estimate and the alarms newly raised at this call (each kind once)."""
         m = self.sensors.measure(truth)
-        dt = 1.0 if self._last_t is None else max(truth.time_s - self._last_t, 1e-3)
+        lf = self.settings.leak_fit
+        dt = lf.dt_s if self._last_t is None else max(truth.time_s - self._last_t, lf.min_dt_s)
         self._last_t = truth.time_s
         if self._mass0 is None:
             self._mass0 = truth.mass_kg
@@ -142,7 +141,7 @@ class Awareness:
                        thrust_deficit_frac=deficit, max_tas_est_mps=max_tas,
                        max_tas_factor=min(max_tas / healthy_max, 1.0),
                        fuel_flow_factor=flow_ratio, alarms=tuple(self._alarms))
-        self.last_fuel, self.last_measurement, self.last_power = fe, m, ps
+        self.last_power = ps
         return est, [Alarm(kind=k, time_s=truth.time_s, message=_message(k, est, m),
                            estimate=est) for k in raised]
 
@@ -151,10 +150,11 @@ class Awareness:
         """At the leak alarm, size the leak by the change-point fit (the slow filter lags a
         sudden leak) and carry on filtering from it."""
         t, r = (np.array(v) for v in zip(*self._residual, strict=True))
-        fit = fit_leak(t, r, noise_var_kg2=self.fuel.gauge_variance_kg2)
+        lf = self.settings.leak_fit
+        fit = fit_leak(t, r, noise_var_kg2=self.fuel.gauge_variance_kg2,
+                       min_after_s=lf.min_after_s, step_s=lf.step_s)
         if fit is None or fit.leak_kg_s <= fe.leak_kg_s:
             return fe
-        self.leak_fit = fit
         self.fuel.reset_leak(fit.leak_kg_s, fit.leak_std_kg_s)
         return self.fuel.estimate()
 
