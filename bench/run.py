@@ -10,14 +10,15 @@ from pathlib import Path
 
 from aircraft.calibrate import EMPTY_MASS_KG
 from aircraft.performance import PerformanceTable
-from bench.awareness import Awareness
 from bench.evaluation.checks import CheckResult, flight_checks, plan_checks
 from bench.evaluation.flown import judge_flight
 from bench.evaluation.record import FlightRecord, detection_delays_s
 from bench.mcaplog import RunLogWriter, package_versions
 from bench.mission_build import build_mission, initial_state, origin_frame, wind_east_north_mps
 from bench.onboard.active_plan import ActivePlan
+from bench.onboard.awareness import Awareness
 from bench.onboard.settings import ReplanSettings
+from bench.onboard.supervisor import Supervisor
 from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder, aircraft_card, finite_or_none
 from bench.replanning import flight_plan_of
@@ -27,7 +28,6 @@ from bench.sim.flight import Flight, FlightEnd
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline
 from bench.sim.world import World
-from bench.supervisor import Supervisor
 from planner.evaluate import evaluate
 from planner.search import search
 

@@ -21,10 +21,10 @@ import numpy as np
 from aircraft.flight import start_trimmed
 from aircraft.performance import PerformanceTable
 from aircraft.sim import Aircraft
-from bench.awareness import Awareness, Truth
-from bench.awareness.fuel_filter import FuelFilter
-from bench.awareness.monitor import DEFAULT_SETTINGS, first_persistent
-from bench.awareness.sensors import Sensors
+from bench.onboard.awareness import Awareness, Truth
+from bench.onboard.awareness.fuel_filter import FuelFilter
+from bench.onboard.awareness.monitor import DEFAULT_SETTINGS, first_persistent
+from bench.onboard.awareness.sensors import Sensors
 
 #: (case name, fault kind, size): leak in kg/h, power as the volumetric-efficiency fraction.
 CASES = (("nominal", None, 0.0), ("leak_2kgh", "leak", 2.0), ("leak_10kgh", "leak", 10.0),

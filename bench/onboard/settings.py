@@ -1,5 +1,5 @@
 """Settings of the on-board system's replanning, each with its unit and reason (the awareness
-thresholds are in `bench/awareness/settings.py`)."""
+thresholds are in `bench/onboard/awareness/settings.py`)."""
 
 from __future__ import annotations
 

@@ -13,14 +13,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from aircraft.sim import AircraftState
-from bench.awareness import Alarm, Awareness, Estimate, Truth
 from bench.events import Event
 from bench.mcaplog import LogLevel
 from bench.onboard.active_plan import ActivePlan
+from bench.onboard.awareness import Alarm, Awareness, Estimate, Truth
 from bench.onboard.records import ReplanMode, ReplanReason, ReplanRequest
 from bench.onboard.replanner import Replan, compute_replan
 from bench.onboard.requests import RequestQueue
 from bench.onboard.settings import ReplanSettings
+from bench.onboard.supervisor import Supervisor
 from bench.recorder import Recorder
 from bench.replanning import (
     Measured,
@@ -31,7 +32,6 @@ from bench.replanning import (
     predicted_position,
 )
 from bench.sim.clock import MissionClock
-from bench.supervisor import Supervisor
 from guidance.flight_plan import FlightPlanError
 from guidance.frames import LocalFrame
 from guidance.guide import Guidance, GuidanceInput, Setpoints

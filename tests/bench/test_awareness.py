@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from aircraft.performance import PerformanceTable
-from bench.awareness import ALARM_KINDS, Awareness, AwarenessSettings, Truth
-from bench.awareness.fuel_filter import FuelFilter
-from bench.awareness.monitor import first_persistent
-from bench.awareness.power import MaxSpeed, power_sample
-from bench.awareness.sensors import Sensors
 from bench.mcaplog import validate
+from bench.onboard.awareness import ALARM_KINDS, Awareness, AwarenessSettings, Truth
+from bench.onboard.awareness.fuel_filter import FuelFilter
+from bench.onboard.awareness.monitor import first_persistent
+from bench.onboard.awareness.power import MaxSpeed, power_sample
+from bench.onboard.awareness.sensors import Sensors
 
 FUEL0_KG, DRY_KG = 250.0, 716.0
 

@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from bench.awareness.fuel_filter import gauge_variance_kg2
-from bench.awareness.leak_fit import fit_leak
-from bench.awareness.settings import SensorSpecs
+from bench.onboard.awareness.fuel_filter import gauge_variance_kg2
+from bench.onboard.awareness.leak_fit import fit_leak
+from bench.onboard.awareness.settings import SensorSpecs
 
 
 def _residual(rng, *, n_s, onset_s, leak_kg_s, specs):

@@ -10,8 +10,8 @@ import pytest
 from bench.onboard.records import ReplanMode, ReplanReason, ReplanRequest
 from bench.onboard.requests import RequestQueue
 from bench.onboard.settings import ReplanSettings
-from bench.supervisor import Supervisor
-from bench.supervisor.mission_net import REASONS
+from bench.onboard.supervisor import Supervisor
+from bench.onboard.supervisor.mission_net import REASONS
 
 
 def _req(t: float, reason: ReplanReason, source: str = "x") -> ReplanRequest:

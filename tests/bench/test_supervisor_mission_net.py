@@ -13,8 +13,7 @@ import pytest
 from aircraft.performance import PerformanceTable
 from bench.mcaplog.schemas import Topic, validate
 from bench.mission_build import build_mission, initial_state
-from bench.scenario import load_scenario
-from bench.supervisor.mission_net import (
+from bench.onboard.supervisor.mission_net import (
     DESTINATION,
     FLYING,
     MISSION_NET,
@@ -25,7 +24,7 @@ from bench.supervisor.mission_net import (
     Supervisor,
     mission_guards,
 )
-from bench.supervisor.petri import (
+from bench.onboard.supervisor.petri import (
     SupervisorError,
     dead_transitions,
     enabled,
@@ -33,6 +32,7 @@ from bench.supervisor.petri import (
     reachable,
     token_sum,
 )
+from bench.scenario import load_scenario
 from planner.search import search
 
 NOMINAL = Path(__file__).resolve().parents[2] / "scenarios" / "nominal.toml"

@@ -9,7 +9,7 @@ from math import comb
 import pytest
 
 from bench.errors import RunError
-from bench.supervisor.petri import (
+from bench.onboard.supervisor.petri import (
     Marking,
     PetriNet,
     PetriPlayer,

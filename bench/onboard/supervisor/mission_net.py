@@ -42,7 +42,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Collection, Mapping
 
-from bench.supervisor.petri import (
+from bench.onboard.supervisor.petri import (
     PetriNet,
     PetriPlayer,
     SupervisorError,

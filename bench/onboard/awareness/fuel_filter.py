@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from filterpy.kalman import KalmanFilter
 
-from bench.awareness.settings import FuelFilterSettings, SensorSpecs
+from bench.onboard.awareness.settings import FuelFilterSettings, SensorSpecs
 
 
 @dataclass(frozen=True)

@@ -1,9 +1,9 @@
-"""Situation awareness (README "In flight", and bench/awareness/README.md): simulated sensors,
+"""Situation awareness (README "In flight", and this folder's README.md): simulated sensors,
 a Kalman filter on fuel and leak rate, a thrust-deficit estimate and latched alarms with
 persistence."""
 
-from bench.awareness.monitor import Awareness
-from bench.awareness.settings import (
+from bench.onboard.awareness.monitor import Awareness
+from bench.onboard.awareness.settings import (
     AwarenessSettings,
     FuelFilterSettings,
     LeakFitSettings,
@@ -11,7 +11,7 @@ from bench.awareness.settings import (
     SensorSpecs,
     Thresholds,
 )
-from bench.awareness.types import ALARM_KINDS, Alarm, Estimate, Truth
+from bench.onboard.awareness.types import ALARM_KINDS, Alarm, Estimate, Truth
 
 __all__ = ["ALARM_KINDS", "Alarm", "Awareness", "AwarenessSettings", "Estimate",
            "FuelFilterSettings", "LeakFitSettings", "PowerSettings", "SensorSpecs", "Thresholds",

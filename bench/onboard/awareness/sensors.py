@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bench.awareness.settings import SensorSpecs
-from bench.awareness.types import Truth
+from bench.onboard.awareness.settings import SensorSpecs
+from bench.onboard.awareness.types import Truth
 
 
 @dataclass(frozen=True)

@@ -10,12 +10,12 @@ from collections import deque
 import numpy as np
 
 from aircraft.performance import PerformanceTable
-from bench.awareness.fuel_filter import FuelEstimate, FuelFilter
-from bench.awareness.leak_fit import fit_leak
-from bench.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
-from bench.awareness.sensors import Measurement, Sensors
-from bench.awareness.settings import AwarenessSettings
-from bench.awareness.types import Alarm, Estimate, Truth
+from bench.onboard.awareness.fuel_filter import FuelEstimate, FuelFilter
+from bench.onboard.awareness.leak_fit import fit_leak
+from bench.onboard.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
+from bench.onboard.awareness.sensors import Measurement, Sensors
+from bench.onboard.awareness.settings import AwarenessSettings
+from bench.onboard.awareness.types import Alarm, Estimate, Truth
 
 
 class _Ema:
