@@ -13,7 +13,6 @@ import numpy as np
 
 from aircraft.sim import Aircraft
 from bench.awareness import Alarm, Awareness, Estimate, Truth
-from bench.events import Event
 from bench.flight_loop import FlightLoop
 from bench.mcaplog import (
     LogLevel,
@@ -37,6 +36,7 @@ from bench.replanning import (
     start_state,
 )
 from bench.scenario import Scenario
+from bench.scenario.events import Event
 from bench.supervisor import Supervisor
 from guidance.flight_plan import FlightPlan, FlightPlanError
 from guidance.frames import LocalFrame

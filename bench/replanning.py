@@ -11,8 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from bench.detour import detour_vertices, polyline_lengths_m
-from bench.events import Event
 from bench.mission_build import wind_from_to_en_mps
+from bench.scenario.events import Event
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.frames import LocalFrame
 from planner import changes

@@ -1,0 +1,52 @@
+"""Scenario files: typed TOML access (`toml_table`), the frozen specs (`spec`), the timeline of
+events (`events`), `extends` chains (`extends`) and the loader (`loader.load_scenario`)."""
+
+from bench.scenario.events import (
+    AbortEvent,
+    EngineStopEvent,
+    Event,
+    EventKind,
+    FuelLeakEvent,
+    NewWaypoint,
+    ObjectiveEvent,
+    PowerLossEvent,
+    ThreatEvent,
+    TimeWindowEvent,
+    Trigger,
+    WindEvent,
+)
+from bench.scenario.loader import load_scenario
+from bench.scenario.spec import (
+    NODE_TYPES,
+    Checks,
+    DangerZoneSpec,
+    Expectations,
+    ObjectiveSpec,
+    Scenario,
+    SubsetSpec,
+    WaypointSpec,
+)
+
+__all__ = [
+    "NODE_TYPES",
+    "AbortEvent",
+    "Checks",
+    "DangerZoneSpec",
+    "EngineStopEvent",
+    "Event",
+    "EventKind",
+    "Expectations",
+    "FuelLeakEvent",
+    "NewWaypoint",
+    "ObjectiveEvent",
+    "ObjectiveSpec",
+    "PowerLossEvent",
+    "Scenario",
+    "SubsetSpec",
+    "ThreatEvent",
+    "TimeWindowEvent",
+    "Trigger",
+    "WaypointSpec",
+    "WindEvent",
+    "load_scenario",
+]

@@ -1,0 +1,112 @@
+"""The validated scenario as plain frozen data (SI units), built by `bench.scenario.loader`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from bench.scenario.events import Event
+
+NODE_TYPES = ("TOW", "ENU", "EXU", "ENO", "EXO", "TW", "LW")
+
+
+@dataclass(frozen=True)
+class WaypointSpec:
+    """A waypoint: position (deg, m MSL), arrival window (s from the start), station range."""
+
+    id: str
+    type: str
+    lat_deg: float
+    lon_deg: float
+    alt_m: float
+    window_s: tuple[float, float]
+    in_station_range: bool
+
+
+@dataclass(frozen=True)
+class SubsetSpec:
+    """A subset of the partition W: its waypoints and the subsets that may follow it."""
+
+    id: str
+    nodes: tuple[str, ...]
+    disjunctive: bool
+    successors: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class ObjectiveSpec:
+    """An observation from an entry subset to an exit subset, its profit (money), window (s)."""
+
+    id: str
+    profit: float
+    entry: str
+    exit: str
+    window_s: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class DangerZoneSpec:
+    """A half-ball danger zone: centre (deg), radius (m), kill rate (1/s)."""
+
+    id: str
+    lat_deg: float
+    lon_deg: float
+    radius_m: float
+    kill_rate_per_s: float
+
+
+@dataclass(frozen=True)
+class Checks:
+    """Tolerances of the run's checks (defaults documented in scenarios/README.md)."""
+
+    fuel_rel_tol: float = 0.03
+    time_rel_tol: float = 0.02
+    window_tol_s: float = 30.0
+    exposure_rel_tol: float = 0.10
+    exposure_abs_tol: float = 1e-4
+
+
+@dataclass(frozen=True)
+class Expectations:
+    """What must happen in flight (supervision scenarios): replan count bounds and the longest
+    allowed delay from a failure's onset to its alarm."""
+
+    replans_min: int = 0
+    replans_max: int = 1000
+    detection_delay_max_s: float = 600.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A mission, its aircraft loading and environment, the planner settings and the checks.
+
+    `text` is the loaded file's own text; `sources` is (path, text) of every file of its
+    `extends` chain, base first, the loaded file last."""
+
+    path: str
+    name: str
+    description: str
+    origin_lat_deg: float
+    origin_lon_deg: float
+    fuel_kg: float
+    payload_kg: float
+    reserve_kg: float
+    wind_from_deg: float
+    wind_mps: float
+    turbulence: int
+    price: float
+    fuel_cost_per_kg: float
+    time_cost_per_s: float
+    algorithm: str
+    budget_nodes: int
+    close_budget_nodes: int
+    replan_latency_s: float
+    close_latency_s: float
+    waypoints: tuple[WaypointSpec, ...]
+    subsets: tuple[SubsetSpec, ...]
+    objectives: tuple[ObjectiveSpec, ...]
+    zones: tuple[DangerZoneSpec, ...]
+    checks: Checks
+    expect: Expectations
+    events: tuple[Event, ...]
+    text: str
+    sources: tuple[tuple[str, str], ...]
