@@ -9,6 +9,7 @@ at, so that a defect found later names that file (`Resolved.locate`).
 
 from __future__ import annotations
 
+import os
 import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -95,7 +96,7 @@ def resolve(path: str | Path) -> Resolved:
         if not isinstance(base, str) or not base:
             raise ScenarioError(current, "extends",
                                 "expected a path (a non-empty string) relative to this file")
-        referrer, current = current, str(Path(current).parent / base)
+        referrer, current = current, os.path.normpath(Path(current).parent / base)
     chain.reverse()
     doc, origins = merge([(p, d) for p, _, d in chain])
     return Resolved(doc, tuple((p, t) for p, t, _ in chain), origins)
