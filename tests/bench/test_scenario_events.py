@@ -1,12 +1,26 @@
 """The `[[events]]` timeline: every event type parses into plain data with SI units, and every
 defect (trigger, reference, value) names the key path and the reason."""
 
+import dataclasses
 from pathlib import Path
 
 import pytest
 
+from aircraft.units import MPS_PER_KT
 from bench.errors import ScenarioError
-from bench.scenario import load_scenario
+from bench.scenario import (
+    AbortEvent,
+    EngineStopEvent,
+    EventKind,
+    FuelLeakEvent,
+    ObjectiveEvent,
+    PowerLossEvent,
+    ThreatEvent,
+    TimeWindowEvent,
+    Trigger,
+    WindEvent,
+    load_scenario,
+)
 
 SMOKE = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.toml"
 
@@ -155,3 +169,73 @@ def test_expectations_are_checked(tmp_path):
     with pytest.raises(ScenarioError) as info:
         load_scenario(path)
     assert info.value.key == "checks.replans_max"
+
+
+def test_one_class_per_type_and_log_dicts_unchanged(tmp_path):
+    # the dicts written into run logs under `events`: literal, as before the per-type classes
+    sc = load_scenario(_with(tmp_path, EVENTS))
+    by_id = {e.id: e for e in sc.events}
+    expected_classes = {"T1": ThreatEvent, "O3": ObjectiveEvent, "LATE": TimeWindowEvent,
+                        "WX": WindEvent, "LEAK": FuelLeakEvent, "PWR": PowerLossEvent,
+                        "STOP": EngineStopEvent, "ABORT": AbortEvent}
+    assert {k: type(v) for k, v in by_id.items()} == expected_classes
+    assert [e.as_dict() for e in sc.events] == [
+        {"id": "T1", "type": "threat", "trigger": "within 20.0 km", "lat_deg": 43.7,
+         "lon_deg": 2.0, "radius_m": 5000.0, "kill_rate_per_s": 3.6 / 3600.0},
+        {"id": "O3", "type": "objective", "trigger": "after EXO11", "profit": 1000.0,
+         "entry": ["ENO31"], "exit": ["EXO32"], "window_s": [0.0, 7200.0]},
+        {"id": "LATE", "type": "time_window", "trigger": "after ENO31",
+         "window_s": [0.0, 5000.0], "waypoint": "LW1"},
+        {"id": "WX", "type": "wind", "trigger": "at 600 s", "wind_from_deg": 270.0,
+         "wind_mps": 20.0 * MPS_PER_KT},
+        {"id": "LEAK", "type": "fuel_leak", "trigger": "at 900 s + 30 s",
+         "rate_kg_s": 36.0 / 3600.0, "tank": 1},
+        {"id": "PWR", "type": "power_loss", "trigger": "after ENU1", "power_fraction": 0.5},
+        {"id": "STOP", "type": "engine_stop", "trigger": "at 2000 s"},
+        {"id": "ABORT", "type": "abort", "trigger": "at 2100 s"},
+    ]
+    # key order is part of the dict as logged
+    assert list(by_id["LATE"].as_dict()) == ["id", "type", "trigger", "window_s", "waypoint"]
+
+
+def test_objective_without_window_logs_no_window(tmp_path):
+    sc = load_scenario(_with(tmp_path, EVENTS.replace("window_s = [0.0, 7200.0]\n", "")))
+    assert sc.events[1].as_dict() == {"id": "O3", "type": "objective", "trigger": "after EXO11",
+                                      "profit": 1000.0, "entry": ["ENO31"], "exit": ["EXO32"]}
+
+
+def test_kind_type_and_failure_flags():
+    trigger = Trigger(at_s=1.0)
+    assert [k.value for k in EventKind] == ["threat", "objective", "time_window", "wind",
+                                            "abort", "fuel_leak", "power_loss", "engine_stop"]
+    stop, abort = EngineStopEvent("S", trigger), AbortEvent("A", trigger)
+    assert stop.type == "engine_stop" and stop.kind is EventKind.ENGINE_STOP and stop.is_failure
+    assert abort.type == "abort" and not abort.is_failure
+    assert FuelLeakEvent("L", trigger, 0.01, 0).is_failure
+    assert PowerLossEvent("P", trigger, 0.5).is_failure
+    assert not WindEvent("W", trigger, 270.0, 10.0).is_failure
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        stop.id = "X"  # type: ignore[misc]
+    with pytest.raises(AttributeError):
+        stop.type = "abort"  # type: ignore[misc]
+    assert not hasattr(stop, "lat_deg") and not hasattr(abort, "tank")
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key"),
+    [  # a field of another type is an unknown key of this one
+        ("power_fraction = 0.5", "power_fraction = 0.5\ntank = 1", "events[5].tank"),
+        ("tank = 1", "tank = 1\nradius_km = 3.0", "events[4].radius_km"),
+        ('type = "engine_stop"', 'type = "engine_stop"\nrate_kg_h = 2.0', "events[6].rate_kg_h"),
+        ('type = "abort"', 'type = "abort"\nwind_kt = 5.0', "events[7].wind_kt"),
+        ("wind_kt = 20.0", "wind_kt = 20.0\nprofit = 5.0", "events[3].profit"),
+        ('waypoint = "LW1"', 'waypoint = "LW1"\nlat_deg = 43.0', "events[2].lat_deg"),
+        ("kill_rate_per_h = 3.6", "kill_rate_per_h = 3.6\nwindow_s = [0.0, 10.0]",
+         "events[0].window_s"),
+    ],
+)
+def test_a_field_of_another_type_is_rejected(tmp_path, old, new, key):
+    assert old in EVENTS
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(_with(tmp_path, EVENTS.replace(old, new, 1)))
+    assert (info.value.key, info.value.reason) == (key, "unknown key")
