@@ -6,8 +6,8 @@ from __future__ import annotations
 import math
 
 from aircraft.calibrate import EMPTY_MASS_KG
-from bench.events import Event
 from bench.scenario import Scenario
+from bench.scenario.events import ThreatEvent
 from guidance.frames import LocalFrame
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Objective, Subset
 from planner.plan import PlanState
@@ -57,7 +57,7 @@ def initial_state(sc: Scenario) -> PlanState:
                      mass_kg=EMPTY_MASS_KG + sc.payload_kg + sc.fuel_kg)
 
 
-def threat_zone(event: Event, frame: LocalFrame) -> DangerZone:
+def threat_zone(event: ThreatEvent, frame: LocalFrame) -> DangerZone:
     """The danger zone of a threat event, in the mission frame (a half-ball on the ground)."""
     e, n, _ = frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
     return DangerZone(event.id, (float(e), float(n), 0.0), event.radius_m, event.kill_rate_per_s)

@@ -115,6 +115,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
     out_dir.mkdir(parents=True, exist_ok=True)
     mcap_path = out_dir / f"{sc.name}-seed{seed}.mcap"
     metadata = {"scenario": {"path": sc.path, "toml": sc.text},
+                "scenario_sources": dict(sc.sources),
                 "versions": package_versions("jsbsim", "numpy", "scipy", "mcap", "male-bench")}
     with RunLogWriter(mcap_path, scenario=sc.name, seed=seed, metadata=metadata) as log:
         frame = origin_frame(sc)

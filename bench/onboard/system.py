@@ -13,7 +13,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from aircraft.sim import AircraftState
-from bench.events import Event
 from bench.mcaplog import LogLevel
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.awareness import Alarm, Awareness, Estimate, Truth
@@ -31,6 +30,7 @@ from bench.replanning import (
     flight_plan_of,
     predicted_position,
 )
+from bench.scenario.events import Event, EventKind, ThreatEvent
 from bench.sim.clock import MissionClock
 from guidance.flight_plan import FlightPlanError
 from guidance.frames import LocalFrame
@@ -39,9 +39,11 @@ from planner.changes import DegradedPerformance
 from planner.mission import Mission
 from planner.performance import PerformanceModel
 
-_EVENT_REASON = {"threat": ReplanReason.THREAT_FAR, "objective": ReplanReason.OBJECTIVE,
-                 "wind": ReplanReason.WEATHER, "time_window": ReplanReason.TIME_WINDOW,
-                 "abort": ReplanReason.ABORT}
+_EVENT_REASON = {EventKind.THREAT: ReplanReason.THREAT_FAR,
+                 EventKind.OBJECTIVE: ReplanReason.OBJECTIVE, EventKind.WIND: ReplanReason.WEATHER,
+                 EventKind.TIME_WINDOW: ReplanReason.TIME_WINDOW,
+                 EventKind.ABORT: ReplanReason.ABORT}
+"""The replan an operator event asks for (a threat may turn out close: see `operator_event`)."""
 
 
 @dataclass(frozen=True)
@@ -128,8 +130,8 @@ class OnboardSystem:
         if changed is not self.mission:
             self.recorder.mission(t_s, event.id, changed)
         self.mission = changed
-        reason = _EVENT_REASON[event.type]
-        if event.type == "threat":  # the map shows every zone known so far
+        reason = _EVENT_REASON[event.kind]
+        if isinstance(event, ThreatEvent):  # the map shows every zone known so far
             self.recorder.danger_zones(t_s, [
                 (z.id, *(float(x) for x in self.frame.to_geodetic(z.centre_m[0], z.centre_m[1],
                                                                  0.0)[:2]), z.radius_m)

@@ -11,6 +11,7 @@ from bench.mcaplog import LogLevel
 from bench.mission_build import threat_zone
 from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder
+from bench.scenario.events import ThreatEvent, WindEvent
 from bench.sim.clock import MissionClock
 from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.timeline import Timeline
@@ -82,9 +83,9 @@ class Flight:
             if event.is_failure:
                 self.world.inject_failure(t, event)
                 continue
-            if event.type == "wind":
+            if isinstance(event, WindEvent):
                 self.world.set_wind(event.wind_from_deg, event.wind_mps)
-            elif event.type == "threat":
+            elif isinstance(event, ThreatEvent):
                 self.world.add_zone(threat_zone(event, self.world.frame))
             self.onboard.operator_event(t, event, e, n)
         self.onboard.serve(t, s, sp)

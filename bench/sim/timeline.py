@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-from bench.events import Event
+from bench.scenario.events import Event
 from guidance.frames import LocalFrame
 
 

@@ -9,9 +9,9 @@ from dataclasses import dataclass, field
 
 from aircraft.flight import start_trimmed
 from aircraft.sim import Aircraft, AircraftState
-from bench.events import Event
 from bench.mission_build import wind_from_to_en_mps
 from bench.replanning import exposure_rate_per_s
+from bench.scenario.events import Event, FuelLeakEvent, PowerLossEvent
 from guidance.frames import LocalFrame
 from planner.mission import DangerZone
 
@@ -82,9 +82,9 @@ class World:
     def inject_failure(self, t_s: float, event: Event) -> None:
         """A fuel leak, a partial power loss or an engine stop, from mission time `t_s`."""
         self.failures.append(FailureOnset(event, t_s))
-        if event.type == "fuel_leak":
+        if isinstance(event, FuelLeakEvent):
             self.ac.set_fuel_leak(tank=event.tank, rate_kg_s=event.rate_kg_s)
-        elif event.type == "power_loss":
+        elif isinstance(event, PowerLossEvent):
             self.ac.set_power_fraction(event.power_fraction)
         else:
             self.ac.stop_engine()
