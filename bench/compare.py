@@ -12,6 +12,7 @@ import numpy as np
 from bench.inflight import ActivePlan
 from guidance.tracking import TrackSample, tracking_report
 from planner.evaluate import evaluate
+from planner.observations import Ledger, advance, observation
 from planner.plan import Plan
 
 
@@ -160,8 +161,8 @@ def outcome(plans: Sequence[ActivePlan], arrivals: Sequence[tuple[int, int, floa
         if node is not None:
             visits.append((t - t0_sim, plans[k], node))
     visits.sort(key=lambda v: v[0])
-    pending: dict[str, float] = {}
-    done: set[str] = set()
+    profit_of = {o.id: o.profit for pl in plans for o in pl.mission.objectives}
+    ledger = Ledger()
     achieved = expected = 0.0
     prev = None  # (plan, node id, arrival time)
     for t, p, node in visits:
@@ -169,30 +170,24 @@ def outcome(plans: Sequence[ActivePlan], arrivals: Sequence[tuple[int, int, floa
         nid = p.plan.node_ids[node]
         j = m.index[nid]
         lo, hi = m.windows_s[j]
-        in_window = lo - window_tol_s <= t <= hi + window_tol_s
-        for ob in m.objectives:
-            if ob.id in done or ob.id in pending:
-                continue
-            exit_ok = m.subsets[m.subset_of[j]].id == ob.exit_subset and in_window
-            if not exit_ok or prev is None:
-                continue
+        ob = None
+        if prev is not None and lo - window_tol_s <= t <= hi + window_tol_s:
             pp, pid, pt = prev
             pm = pp.mission
             i = pm.index[pid]
-            from_entry = (pm.subsets[pm.subset_of[i]].id == ob.entry_subset
-                          and pm.windows_s[i][0] - window_tol_s <= pt
-                          <= pm.windows_s[i][1] + window_tol_s)
-            split = pid.startswith("IW") and pp.state.observing == ob.id
-            if from_entry or split:
-                pending[ob.id] = ob.profit
+            entry_in_window = (pm.windows_s[i][0] - window_tol_s <= pt
+                               <= pm.windows_s[i][1] + window_tol_s)
+            ob = observation(m.objectives,
+                             pm.subsets[pm.subset_of[i]].id if entry_in_window else None,
+                             m.subsets[m.subset_of[j]].id,
+                             pp.state.observing if pid.startswith("IW") else None)
+        ledger, sent = advance(ledger, ob, m.transmits(j))
         prev = (p, nid, t)
-        if m.transmits(j):
+        if sent:
             survival = math.exp(-exposure_at(t))
-            for oid, profit in pending.items():
-                achieved += profit
-                expected += profit * survival
-                done.add(oid)
-            pending.clear()
+            for oid in sent:
+                achieved += profit_of[oid]
+                expected += profit_of[oid] * survival
     last = plans[-1]
     return Outcome(last.state.banked_profit + last.ev.profit, achieved, expected,
                    survival_planned, math.exp(-exposure_at(math.inf)))

@@ -26,15 +26,12 @@ from bench.mcaplog import (
 )
 from bench.mission_build import wind_from_to_en_mps
 from bench.replanning import (
-    Measured,
     apply_event,
-    distance_to_zone_edge_m,
     exposure_rate_per_s,
     flight_plan_of,
     plan_to_nearest_landing,
     predicted_position,
     replan,
-    start_state,
 )
 from bench.scenario import Scenario
 from bench.supervisor import Supervisor
@@ -43,9 +40,11 @@ from guidance.frames import LocalFrame
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from planner.changes import DegradedPerformance
 from planner.evaluate import Evaluation, evaluate
+from planner.geometry import distance_to_zone_edge_m
 from planner.mission import Mission, NodeType
 from planner.performance import PerformanceModel
 from planner.plan import Plan, PlanState
+from planner.replan import Measured, state_mid_leg
 
 CLOSE_THREAT_M = 4000.0  # the paper's "close threat" distance (§2.3)
 
@@ -313,7 +312,7 @@ class InFlight:
         iw = f"IW{self._iw_count}"
         act = self.active
         leg = act.leg_of[sp.leg]
-        mission, state = start_state(self._mission, self._perf(), act.state, act.plan, leg,
+        mission, state = state_mid_leg(self._mission, self._perf(), act.state, act.plan, leg,
                                      measured, iw_id=iw)
         self._mission = mission
         budget = self.sc.close_budget_nodes if mode == "fast" else self.sc.budget_nodes

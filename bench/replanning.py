@@ -1,12 +1,12 @@
-"""Replanning in flight, as functions of data: an event's change to the mission, the planning
-state at the predicted start point (a new IW), the search call, and the flight plan of a plan
-in any mission (including waypoints that events added and the IW itself)."""
+"""Replanning in flight, as functions of data: an event's change to the mission, the search
+calls, and the flight plan of a plan in any mission (including waypoints that events added and
+the IW itself). The planning logic is the planner's: the start state mid-leg is
+`planner.replan.state_mid_leg` (with `Measured`), the fallback's mission
+`planner.changes.landing_only`, zone geometry `planner.geometry`."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -15,12 +15,11 @@ from bench.events import Event
 from bench.mission_build import wind_from_to_en_mps
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.frames import LocalFrame
-from planner import changes
+from planner import changes, geometry
 from planner.evaluate import Evaluation
 from planner.mission import DangerZone, Mission, Node, NodeType, Objective
 from planner.performance import PerformanceModel
 from planner.plan import Plan, PlanState
-from planner.replan import insert_start, state_after
 from planner.search import SearchResult, search
 
 
@@ -49,52 +48,11 @@ def apply_event(mission: Mission, event: Event, frame: LocalFrame) -> Mission:
     return mission
 
 
-@dataclass(frozen=True)
-class Measured:
-    """What the bench believes of the aircraft when a replan starts (estimates, SI)."""
-
-    time_s: float  # mission clock at the predicted start point
-    position_m: tuple[float, float, float]  # predicted start point, mission ENU
-    fuel_kg: float
-    mass_kg: float
-    p_alive: float
-
-
-def start_state(mission: Mission, perf: PerformanceModel, plan_state: PlanState, plan: Plan,
-                leg: int, measured: Measured, *, iw_id: str) -> tuple[Mission, PlanState]:
-    """Mission with a new start node `iw_id` on leg `leg` of `plan`, and the planning state
-    there: combinatorial state (subsets used, observations pending or done, profit banked) from
-    the plan's legs already flown, physical state from the measurements."""
-    at = state_after(mission, perf, plan_state, plan, leg) if leg > 0 else plan_state
-    last, nxt = plan.node_ids[leg], plan.node_ids[leg + 1]
-    new_m = insert_start(mission, measured.position_m, after_node_id=last, iw_id=iw_id)
-    used = set(at.used_subsets)
-    last_sub = mission.subsets[mission.subset_of[mission.index[last]]]
-    if last_sub.disjunctive:
-        used.add(last_sub.id)
-    observing = None
-    ob = mission.objective_of_leg(mission.index[last], mission.index[nxt])
-    if ob >= 0 and mission.objectives[ob].id not in at.pending | at.done:
-        observing = mission.objectives[ob].id
-    elif leg == 0 and at.observing is not None:
-        observing = at.observing  # still on the observation leg that an earlier IW split
-    state = dataclasses.replace(
-        at, node_id=iw_id, time_s=measured.time_s, fuel_kg=max(measured.fuel_kg, 0.0),
-        mass_kg=measured.mass_kg, p_alive=min(max(measured.p_alive, 0.0), 1.0),
-        used_subsets=frozenset(used), observing=observing)
-    return new_m, state
-
-
 def plan_to_nearest_landing(mission: Mission, state: PlanState, perf: PerformanceModel,
                             algorithm: str, budget_nodes: int) -> tuple[Mission, SearchResult]:
     """Fallback: from the start node straight to a landing waypoint (any LW), best such plan;
     with the mission in which the start node leads to the landing waypoints only."""
-    iw = mission.subsets[mission.subset_of[mission.index[state.node_id]]]
-    lw_subsets = tuple(s.id for s in mission.subsets
-                       if any(mission.node(n).type is NodeType.LW for n in s.node_ids))
-    subsets = tuple(dataclasses.replace(s, successors=lw_subsets) if s.id == iw.id else s
-                    for s in mission.subsets)
-    direct = dataclasses.replace(mission, subsets=subsets)
+    direct = changes.landing_only(mission, state.node_id)
     return direct, search(direct, state, perf, algorithm, budget_nodes=budget_nodes,
                           bound0=math.inf)
 
@@ -155,16 +113,5 @@ def predicted_position(frame: LocalFrame, lat_deg: float, lon_deg: float, alt_m:
 
 
 def exposure_rate_per_s(mission: Mission, e_m: float, n_m: float, alt_m: float) -> float:
-    """Sum of the kill rates (1/s) of the zones whose half-ball contains the point."""
-    total = 0.0
-    for z in mission.zones:
-        d = math.sqrt((e_m - z.centre_m[0]) ** 2 + (n_m - z.centre_m[1]) ** 2 + alt_m ** 2)
-        if d < z.radius_m:
-            total += z.kill_rate_per_s
-    return total
-
-
-def distance_to_zone_edge_m(zone_centre_en: tuple[float, float], radius_m: float,
-                            e_m: float, n_m: float) -> float:
-    """Horizontal distance from the point to the zone's ground circle (<0 inside)."""
-    return float(np.hypot(e_m - zone_centre_en[0], n_m - zone_centre_en[1])) - radius_m
+    """Sum of the kill rates (1/s) of the mission's zones containing the flown point (ENU m)."""
+    return geometry.exposure_rate_per_s(mission.zones, (e_m, n_m, alt_m))

@@ -1,4 +1,5 @@
-"""Mission changes that trigger a replan: threat, objective, window, wind, degraded aircraft."""
+"""Mission changes that trigger a replan: threat, objective, window, wind, degraded aircraft,
+and the fallback's mission (straight to a landing)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from planner.mission import DangerZone, Mission, Node, Objective, Subset
+from planner.mission import DangerZone, Mission, Node, NodeType, Objective, Subset
 from planner.performance import PerformanceModel
 
 
@@ -47,6 +48,17 @@ def add_objective(
     return dataclasses.replace(mission, nodes=(*mission.nodes, *entry, *exit),
                                subsets=(*subsets, w_in, w_out),
                                objectives=(*mission.objectives, objective))
+
+
+def landing_only(mission: Mission, start_node_id: str) -> Mission:
+    """The mission in which the start node's subset leads to the subsets holding a landing
+    waypoint (LW) and nowhere else: the fallback straight to a landing."""
+    start = mission.subsets[mission.subset_of[mission.index[start_node_id]]]
+    lw_subsets = tuple(s.id for s in mission.subsets
+                       if any(mission.node(n).type is NodeType.LW for n in s.node_ids))
+    subsets = tuple(dataclasses.replace(s, successors=lw_subsets) if s.id == start.id else s
+                    for s in mission.subsets)
+    return dataclasses.replace(mission, subsets=subsets)
 
 
 @dataclass(frozen=True)

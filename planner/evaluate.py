@@ -2,6 +2,8 @@
 
 It shares no code with the optimiser's fast path: zone exposure by sampling the leg, airspeed by
 vector wind triangle, fuel by sub-stepped integration with mass decreasing, windows re-derived.
+The observation and transmission rule is the criterion's definition, `planner.observations`, the
+one the optimiser uses too.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from planner.mission import Mission, NodeType
+from planner.observations import Ledger, visit
 from planner.performance import PerformanceModel
 from planner.plan import Plan, PlanState
 
@@ -120,7 +123,7 @@ def evaluate(
     sub_of = {nid: s for s in mission.subsets for nid in s.node_ids}
     wind = np.asarray(mission.wind_mps, dtype=float)
     t, mass, fuel_used, expo_total = state.time_s, state.mass_kg, 0.0, 0.0
-    pending, seen = set(state.pending), set(state.pending) | set(state.done)
+    ledger = Ledger.start(state.pending, state.done)
     profit_of = {o.id: o.profit for o in mission.objectives}
     collected, expected = 0.0, 0.0
     sent: set[str] = set()
@@ -175,24 +178,13 @@ def evaluate(
         lo, hi = wins[j]
         if t < lo - 1e-6 or t > hi + 1e-6:
             viol.append(f"arrival at {b_id} at {t:.3f} s outside window [{lo}, {hi}] s")
-        nd_a, nd_b = mission.nodes[i], mission.nodes[j]
-        obs = None
-        for ob in mission.objectives:
-            if (nd_a.type is NodeType.ENO and nd_b.type is NodeType.EXO
-                    and s_i.id == ob.entry_subset and sub_of[b_id].id == ob.exit_subset):
-                obs = ob.id
-            if k == 0 and state.observing == ob.id and sub_of[b_id].id == ob.exit_subset:
-                obs = ob.id
-        if obs is not None and obs not in seen:
-            seen.add(obs)
-            pending.add(obs)
-        if nd_b.type is NodeType.TW or (nd_b.type is NodeType.EXO and nd_b.in_station_range):
+        ledger, tx = visit(ledger, mission, i, j, observing=state.observing if k == 0 else None)
+        if tx:
             p_tx = state.p_alive * math.exp(-expo_total)
-            for o in pending:
+            for o in tx:
                 collected += profit_of[o]
                 expected += profit_of[o] * p_tx
                 sent.add(o)
-            pending.clear()
     # disjunctive subsets: entered at most once over the whole mission (state's used ones count)
     for s in mission.subsets:
         if not s.disjunctive:
@@ -213,5 +205,5 @@ def evaluate(
     duration = t - state.time_s
     g = -expected + loss + c.fuel_per_kg * fuel_used + c.time_per_s * duration
     return Evaluation(g, collected, expected, loss, fuel_used, duration, p_end, tuple(arrivals),
-                      tuple(viol), mass, frozenset(pending), frozenset(sent), tuple(leg_fuel),
-                      tuple(leg_tas), tuple(leg_vs))
+                      tuple(viol), mass, frozenset(ledger.pending), frozenset(sent),
+                      tuple(leg_fuel), tuple(leg_tas), tuple(leg_vs))

@@ -14,6 +14,7 @@ import numpy as np
 
 from planner.leg_fuel import leg_fuel_kg, tas_from_duration
 from planner.mission import Mission
+from planner.observations import Ledger, advance, observation
 from planner.path_problem import _arc_entry, leg_band
 from planner.performance import PerformanceModel
 from planner.plan import PlanState
@@ -29,14 +30,14 @@ class FixedSpeed:
     fuel_kg: float
     exposure: float
     g: float
-    pending: frozenset[str]
+    pending: tuple[str, ...]  # observed, not transmitted (in the order observed)
     observed: frozenset[str]
 
 
 def root(state: PlanState) -> FixedSpeed:
     """The empty prefix at the planning state."""
-    return FixedSpeed((), 0.0, state.mass_kg, 0.0, 0.0, 0.0, state.pending,
-                      state.pending | state.done)
+    book = Ledger.start(state.pending, state.done)
+    return FixedSpeed((), 0.0, state.mass_kg, 0.0, 0.0, 0.0, book.pending, book.observed)
 
 
 def extend(
@@ -48,7 +49,7 @@ def extend(
     e = cache.get(key)
     if e is None:
         e = cache[key] = _arc_entry(mission, state, i, j, bypass)
-    ground, along, cross, expo_rate, win_lo, win_hi, ob_id, transmits, exit_sub, is_exo = e
+    ground, along, cross, expo_rate, win_lo, win_hi, ob_id, transmits, from_sub, to_sub = e
     a0, a1 = mission.nodes[i].pos_m[2], mission.nodes[j].pos_m[2]
     bkey = ("band", i, j, bypass)
     band = cache.get(bkey)
@@ -86,23 +87,16 @@ def extend(
     fuel = float(f[0])
     if prev.fuel_kg + fuel > state.fuel_kg - mission.reserve_fuel_kg:
         return None
-    pending, observed = set(prev.pending), set(prev.observed)
-    ob_now = state.observing if not prev.durations_s and is_exo else None
-    if ob_now is not None and ob_now not in observed and any(
-            o.id == ob_now and o.exit_subset == exit_sub for o in mission.objectives):
-        pending.add(ob_now)
-        observed.add(ob_now)
-    if ob_id is not None and ob_id not in observed:
-        pending.add(ob_id)
-        observed.add(ob_id)
+    if not prev.durations_s and state.observing is not None:  # the rest of a split observation
+        ob_id = observation(mission.objectives, from_sub, to_sub, state.observing)
+    ledger, sent = advance(Ledger(prev.pending, prev.observed), ob_id, transmits)
     expo = prev.exposure + expo_rate * t
     p_prev = state.p_alive * math.exp(-prev.exposure)
     p = state.p_alive * math.exp(-expo)
     c = mission.costs
     g = prev.g + c.price * (p_prev - p) + c.fuel_per_kg * fuel + c.time_per_s * t
-    if transmits and pending:
+    if sent:
         profit = {o.id: o.profit for o in mission.objectives}
-        g -= sum(profit[o] for o in pending) * p
-        pending.clear()
+        g -= sum(profit[o] for o in sent) * p
     return FixedSpeed((*prev.durations_s, t), arrive, prev.mass_kg - fuel, prev.fuel_kg + fuel,
-                      expo, g, frozenset(pending), frozenset(observed))
+                      expo, g, ledger.pending, ledger.observed)

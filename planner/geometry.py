@@ -1,8 +1,17 @@
-"""Straight-leg geometry: segment/sphere intersection and the bypass arc of method B."""
+"""Danger-zone geometry, planner's and bench's: zones are half-balls on the ground (centre m,
+radius m); straight legs against them (segment/sphere intersection, the bypass arc of method B)
+and points against them (inside, exposure rate, distance to the edge)."""
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from planner.mission import DangerZone
 
 
 def sphere_chord_params(
@@ -36,3 +45,53 @@ def course_unit(p_m: np.ndarray, q_m: np.ndarray) -> np.ndarray:
     h = np.asarray(q_m[:2] - p_m[:2], dtype=float)
     n = float(np.hypot(h[0], h[1]))
     return h / n if n > 0 else np.zeros(2)
+
+
+def inside_zone(zone: DangerZone, pos_m: tuple[float, float, float]) -> bool:
+    """Whether the point (ENU, m) is strictly inside the zone's half-ball (centre on the ground)."""
+    c = zone.centre_m
+    d = math.sqrt((pos_m[0] - c[0]) ** 2 + (pos_m[1] - c[1]) ** 2 + (pos_m[2] - c[2]) ** 2)
+    return d < zone.radius_m
+
+
+def exposure_rate_per_s(zones: Sequence[DangerZone], pos_m: tuple[float, float, float]) -> float:
+    """Σ λ (1/s) of the zones whose half-ball contains the point (ENU, m)."""
+    total = 0.0
+    for z in zones:
+        if inside_zone(z, pos_m):
+            total += z.kill_rate_per_s
+    return total
+
+
+def distance_to_zone_edge_m(zone_centre_en: tuple[float, float], radius_m: float,
+                            e_m: float, n_m: float) -> float:
+    """Horizontal distance (m) from the point to the zone's ground circle (< 0 inside)."""
+    return float(np.hypot(e_m - zone_centre_en[0], n_m - zone_centre_en[1])) - radius_m
+
+
+def leg_zone_fractions(
+    p_m: np.ndarray, q_m: np.ndarray, ground_m: float, zones: Sequence[DangerZone]
+) -> tuple[np.ndarray, float, np.ndarray]:
+    """Straight leg p→q (3-D, m; `ground_m` its horizontal length) against the zones: fraction
+    of the leg inside each zone, the ground length (m) with every fully crossed zone (both ends
+    outside) bypassed by its arc (nan when none is), and the danger fractions left on it."""
+    k = len(zones)
+    frac, by_frac = np.zeros(k), np.zeros(k)
+    ground = float(ground_m)
+    length3 = float(np.linalg.norm(q_m - p_m))
+    extra, crossed = 0.0, False
+    for z, zone in enumerate(zones):
+        tt = sphere_chord_params(p_m, q_m, np.asarray(zone.centre_m), zone.radius_m)
+        if tt is None:
+            continue
+        frac[z] = tt[1] - tt[0]
+        if tt[0] > 0.0 and tt[1] < 1.0:  # both ends outside: bypass possible (paper §3.2)
+            chord = frac[z] * length3
+            extra += bypass_arc_m(chord, zone.radius_m) - frac[z] * ground
+            crossed = True
+        else:
+            by_frac[z] = frac[z]
+    if not crossed:
+        return frac, math.nan, by_frac
+    by_ground = ground + extra
+    return frac, by_ground, by_frac * (ground / by_ground)

@@ -8,7 +8,7 @@ from enum import Enum
 
 import numpy as np
 
-from planner.geometry import bypass_arc_m, course_unit, sphere_chord_params
+from planner.geometry import course_unit, leg_zone_fractions
 
 
 class NodeType(Enum):
@@ -131,22 +131,8 @@ def _arc_table(nodes, zones, succ_nodes) -> ArcTable:
     by_frac = np.zeros((n, n, k))
     for i, j in zip(*np.nonzero(exists), strict=True):
         course[i, j] = course_unit(pos[i], pos[j])
-        length3 = float(np.linalg.norm(pos[j] - pos[i]))
-        extra, crossed = 0.0, False
-        for z, zone in enumerate(zones):
-            tt = sphere_chord_params(pos[i], pos[j], np.asarray(zone.centre_m), zone.radius_m)
-            if tt is None:
-                continue
-            frac[i, j, z] = tt[1] - tt[0]
-            if tt[0] > 0.0 and tt[1] < 1.0:  # both ends outside: bypass possible (paper §3.2)
-                chord = frac[i, j, z] * length3
-                extra += bypass_arc_m(chord, zone.radius_m) - frac[i, j, z] * ground[i, j]
-                crossed = True
-            else:
-                by_frac[i, j, z] = frac[i, j, z]
-        if crossed:
-            by_ground[i, j] = ground[i, j] + extra
-            by_frac[i, j] *= ground[i, j] / by_ground[i, j]
+        frac[i, j], by_ground[i, j], by_frac[i, j] = leg_zone_fractions(
+            pos[i], pos[j], ground[i, j], zones)
     return ArcTable(exists, ground, dz, course, frac, by_ground, by_frac)
 
 

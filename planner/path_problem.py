@@ -9,6 +9,7 @@ import numpy as np
 
 from planner.leg_fuel import leg_fuel_kg, tas_from_duration
 from planner.mission import Mission
+from planner.observations import Ledger, advance, observation
 from planner.performance import PerformanceModel
 from planner.plan import Leg, PlanState, Status
 
@@ -34,7 +35,8 @@ class PathData:
 
 
 def _arc_entry(mission: Mission, state: PlanState, i: int, j: int, bypass: bool) -> tuple:
-    """Duration-independent scalars of arc i→j: ground, along/cross wind, exposure, window."""
+    """Duration-independent scalars of arc i→j: ground (m), along/cross wind (m/s), exposure
+    (1/s), window (s from the state), objective observed, transmits, both subsets' ids."""
     arcs = mission.arcs
     if not arcs.exists[i, j]:
         raise ValueError(f"no arc {mission.nodes[i].id} -> {mission.nodes[j].id}")
@@ -47,11 +49,10 @@ def _arc_entry(mission: Mission, state: PlanState, i: int, j: int, bypass: bool)
     we, wn = mission.wind_mps
     along, cross = float(we * u[0] + wn * u[1]), float(we * u[1] - wn * u[0])
     lo, hi = (float(x) for x in mission.windows_s[j] - state.time_s)
-    ob = mission.objective_of_leg(i, j)
-    ob_id = mission.objectives[ob].id if ob >= 0 else None
-    exit_sub = mission.subsets[mission.subset_of[j]].id
-    is_exo = mission.nodes[j].type.value == "EXO"
-    return ground, along, cross, expo, lo, hi, ob_id, mission.transmits(j), exit_sub, is_exo
+    subsets = mission.subsets
+    from_sub, to_sub = subsets[mission.subset_of[i]].id, subsets[mission.subset_of[j]].id
+    ob_id = observation(mission.objectives, from_sub, to_sub)
+    return ground, along, cross, expo, lo, hi, ob_id, mission.transmits(j), from_sub, to_sub
 
 
 def path_data(
@@ -64,8 +65,7 @@ def path_data(
     start = mission.index[state.node_id]
     nodes = (start, *tuple(lg.node for lg in legs))
     n = len(legs)
-    pending = set(state.pending)
-    observed = set(state.pending) | set(state.done)
+    ledger = Ledger.start(state.pending, state.done)
     profit = {ob.id: ob.profit for ob in mission.objectives}
     rows = []
     tx = [0.0] * n
@@ -78,23 +78,17 @@ def path_data(
             if cache is not None:
                 cache[key] = e
         rows.append(e[:6])
-        if k == 0 and state.observing is not None and e[9]:
-            ob_id = state.observing
-            exit_ok = any(o.id == ob_id and o.exit_subset == e[8] for o in mission.objectives)
-            if exit_ok and ob_id not in observed:
-                pending.add(ob_id)
-                observed.add(ob_id)
-        if e[6] is not None and e[6] not in observed:
-            pending.add(e[6])
-            observed.add(e[6])
-        if e[7] and pending:
-            tx[k] = sum(profit[o] for o in pending)
-            pending.clear()
+        ob = e[6]
+        if k == 0 and state.observing is not None:  # the rest of an observation leg split by IW
+            ob = observation(mission.objectives, e[8], e[9], state.observing)
+        ledger, sent = advance(ledger, ob, e[7])
+        if sent:
+            tx[k] = sum(profit[o] for o in sent)
     cols = np.array(rows, dtype=float).reshape(n, 6).T
     z = np.array([mission.nodes[x].pos_m[2] for x in nodes])
     return PathData(nodes, tuple(lg.bypass for lg in legs), cols[0], cols[1], cols[2], z[:-1],
-                    z[1:], cols[3], cols[4], cols[5], np.array(tx), frozenset(pending),
-                    frozenset(observed), mission.nodes[nodes[-1]].type.value == "LW")
+                    z[1:], cols[3], cols[4], cols[5], np.array(tx), frozenset(ledger.pending),
+                    ledger.observed, mission.nodes[nodes[-1]].type.value == "LW")
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,10 @@
-"""Replanning from any state: the state after part of a plan, at a node or mid-leg (new IW)."""
+"""Replanning from any state: the state after part of a plan, at a node or mid-leg (new IW),
+the leg's physical state measured by the caller or predicted from the plan."""
 
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -64,45 +66,76 @@ def state_after(
         observing=None)
 
 
+@dataclass(frozen=True)
+class Measured:
+    """The physical state at a replan's start point, as the caller knows it (estimates, SI)."""
+
+    time_s: float  # mission clock at the start point
+    position_m: tuple[float, float, float]  # start point, mission ENU
+    fuel_kg: float
+    mass_kg: float
+    p_alive: float
+
+
 def state_mid_leg(
     mission: Mission, perf: PerformanceModel, state: PlanState, plan: Plan, leg_index: int,
-    fraction: float, *, iw_id: str = "IW",
+    at: float | Measured, *, iw_id: str = "IW",
 ) -> tuple[Mission, PlanState]:
-    """Mission with IW inserted and the state a fraction (of its duration) into a leg.
+    """Mission with a start node `iw_id` on leg `leg_index` of `plan`, and the planning state
+    there: combinatorial state (subsets used, observations pending, done or in progress, profit
+    banked) from the legs already flown; physical state measured (`at` a `Measured`: fuel
+    clipped at 0, survival to [0, 1]) or predicted a fraction `at` (of its duration) into the
+    leg (`predicted_mid_leg`)."""
+    if not isinstance(at, Measured) and not 0.0 < at < 1.0:
+        raise ValueError(f"fraction must be in (0, 1), got {at}")
+    before = state_after(mission, perf, state, plan, leg_index) if leg_index > 0 else state
+    if isinstance(at, Measured):
+        now = dataclasses.replace(at, fuel_kg=max(at.fuel_kg, 0.0),
+                                  p_alive=min(max(at.p_alive, 0.0), 1.0))
+    else:
+        now = predicted_mid_leg(mission, perf, before, plan, leg_index, at)
+    last, nxt = plan.node_ids[leg_index], plan.node_ids[leg_index + 1]
+    new_m = insert_start(mission, now.position_m, after_node_id=last, iw_id=iw_id)
+    used = set(before.used_subsets)
+    last_sub = mission.subsets[mission.subset_of[mission.index[last]]]
+    if last_sub.disjunctive:
+        used.add(last_sub.id)
+    observing = None
+    ob = mission.objective_of_leg(mission.index[last], mission.index[nxt])
+    if ob >= 0 and mission.objectives[ob].id not in before.pending | before.done:
+        observing = mission.objectives[ob].id
+    elif leg_index == 0 and before.observing is not None:
+        observing = before.observing  # still on the observation leg that an earlier IW split
+    new_state = dataclasses.replace(
+        before, node_id=iw_id, time_s=now.time_s, fuel_kg=now.fuel_kg, mass_kg=now.mass_kg,
+        p_alive=now.p_alive, used_subsets=frozenset(used), observing=observing)
+    return new_m, new_state
 
-    Fuel and exposure of the partial leg are the fraction of the whole leg's (exact for level
-    legs at constant mass); position follows the climb-first vertical profile.
-    """
-    if not 0.0 < fraction < 1.0:
-        raise ValueError(f"fraction must be in (0, 1), got {fraction}")
-    at = state_after(mission, perf, state, plan, leg_index) if leg_index > 0 else state
+
+def predicted_mid_leg(
+    mission: Mission, perf: PerformanceModel, state: PlanState, plan: Plan, leg_index: int,
+    fraction: float,
+) -> Measured:
+    """The physical state a fraction (of its duration) into leg `leg_index` of `plan`, `state`
+    being the state at the leg's start. Fuel and exposure of the partial leg are the fraction
+    of the whole leg's (exact for level legs at constant mass); position follows the
+    climb-first vertical profile."""
     leg = Plan(plan.node_ids[leg_index: leg_index + 2], plan.bypass[leg_index: leg_index + 1],
                plan.durations_s[leg_index: leg_index + 1], plan.g, 0.0)
-    ev = evaluate(mission, perf, at, leg, require_landing=False)
+    ev = evaluate(mission, perf, state, leg, require_landing=False)
     p = np.asarray(mission.node(leg.node_ids[0]).pos_m, dtype=float)
     q = np.asarray(mission.node(leg.node_ids[1]).pos_m, dtype=float)
     dur = leg.durations_s[0]
     dz = q[2] - p[2]
     pos = p + fraction * (q - p)
     if dz != 0.0:  # climb or descend at the start of the leg, then level
-        climb_s = _climb_s(mission, perf, at, leg)
+        climb_s = _climb_s(mission, perf, state, leg)
         pos[2] = p[2] + np.sign(dz) * abs(dz) * min(1.0, fraction * dur / climb_s)
-    last = leg.node_ids[0]
-    new_m = insert_start(mission, tuple(pos), after_node_id=last, iw_id=iw_id)
-    sub_of = {nid: s for s in mission.subsets for nid in s.node_ids}
-    used = set(at.used_subsets)
-    if sub_of[last].disjunctive:
-        used.add(sub_of[last].id)
-    observing = None
-    ob = mission.objective_of_leg(mission.index[last], mission.index[leg.node_ids[1]])
-    if ob >= 0 and mission.objectives[ob].id not in at.pending | at.done:
-        observing = mission.objectives[ob].id
-    new_state = dataclasses.replace(
-        at, node_id=iw_id, time_s=at.time_s + fraction * dur,
-        fuel_kg=at.fuel_kg - fraction * ev.fuel_kg, mass_kg=at.mass_kg - fraction * ev.fuel_kg,
-        p_alive=at.p_alive * (ev.p_alive_end / at.p_alive) ** fraction,
-        used_subsets=frozenset(used), observing=observing)
-    return new_m, new_state
+    return Measured(
+        time_s=state.time_s + fraction * dur, position_m=tuple(float(x) for x in pos),
+        fuel_kg=state.fuel_kg - fraction * ev.fuel_kg,
+        mass_kg=state.mass_kg - fraction * ev.fuel_kg,
+        p_alive=state.p_alive * (ev.p_alive_end / state.p_alive) ** fraction)
 
 
 def _climb_s(mission: Mission, perf: PerformanceModel, state: PlanState, leg: Plan) -> float:
