@@ -30,14 +30,23 @@ class FixedSpeed:
     fuel_kg: float
     exposure: float
     g: float
-    pending: tuple[str, ...]  # observed, not transmitted (in the order observed)
-    observed: frozenset[str]
+    ledger: Ledger  # observations pending and made
+
+    @property
+    def pending(self) -> frozenset[str]:
+        """Objectives observed, not yet transmitted."""
+        return frozenset(self.ledger.pending)
+
+    @property
+    def observed(self) -> frozenset[str]:
+        """Objectives observed (transmitted or not) or done before the planning state."""
+        return self.ledger.observed
 
 
 def root(state: PlanState) -> FixedSpeed:
     """The empty prefix at the planning state."""
-    book = Ledger.start(state.pending, state.done)
-    return FixedSpeed((), 0.0, state.mass_kg, 0.0, 0.0, 0.0, book.pending, book.observed)
+    return FixedSpeed((), 0.0, state.mass_kg, 0.0, 0.0, 0.0,
+                      Ledger.start(state.pending, state.done))
 
 
 def extend(
@@ -89,7 +98,7 @@ def extend(
         return None
     if not prev.durations_s and state.observing is not None:  # the rest of a split observation
         ob_id = observation(mission.objectives, from_sub, to_sub, state.observing)
-    ledger, sent = advance(Ledger(prev.pending, prev.observed), ob_id, transmits)
+    ledger, sent = advance(prev.ledger, ob_id, transmits)
     expo = prev.exposure + expo_rate * t
     p_prev = state.p_alive * math.exp(-prev.exposure)
     p = state.p_alive * math.exp(-expo)
@@ -99,4 +108,4 @@ def extend(
         profit = {o.id: o.profit for o in mission.objectives}
         g -= sum(profit[o] for o in sent) * p
     return FixedSpeed((*prev.durations_s, t), arrive, prev.mass_kg - fuel, prev.fuel_kg + fuel,
-                      expo, g, ledger.pending, ledger.observed)
+                      expo, g, ledger)
