@@ -8,7 +8,14 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planner.geometry import bypass_arc_m, sphere_chord_params
+from planner.geometry import (
+    bypass_arc_m,
+    distance_to_zone_edge_m,
+    exposure_rate_per_s,
+    inside_zone,
+    leg_zone_fractions,
+    sphere_chord_params,
+)
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Subset
 from planner.path_problem import path_data
 from planner.plan import Leg, PlanState
@@ -82,3 +89,44 @@ def test_no_bypass_from_inside_the_zone():
     m = one_leg_mission((-1000.0, 0.0), (20_000.0, 0.0))
     assert m.arcs.zone_frac[0, 1, 0] > 0
     assert math.isnan(m.arcs.bypass_ground_m[0, 1])
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.tuples(coords, coords, st.floats(0, 5000)), st.tuples(coords, coords, st.floats(0, 5000)))
+def test_point_exposure_integrates_to_the_legs_zone_fractions(p, q):
+    """Σλ·(time inside) of a leg from the point test, by dense sampling, against the chord."""
+    p, q = np.array(p), np.array(q)
+    if np.linalg.norm(q - p) < 1.0:
+        return
+    zones = (DangerZone("A", (0.0, 0.0, 0.0), 9000.0, 2e-4),
+             DangerZone("B", (6000.0, -3000.0, 0.0), 5000.0, 5e-4))
+    t = (np.arange(4000) + 0.5) / 4000
+    sampled = np.mean([exposure_rate_per_s(zones, tuple(p + x * (q - p))) for x in t])
+    frac, _, _ = leg_zone_fractions(p, q, float(np.hypot(*(q - p)[:2])), zones)
+    assert abs(sampled - sum(z.kill_rate_per_s * f for z, f in zip(zones, frac, strict=True))) \
+        <= 7e-4 * 2 / 4000 + 1e-12
+
+
+def test_half_ball_membership_and_edge_distance_closed_forms():
+    z = DangerZone("Z", (1000.0, 2000.0, 0.0), 5000.0, 1e-3)
+    assert inside_zone(z, (1000.0, 2000.0, 4999.0))
+    assert not inside_zone(z, (1000.0 + 3000.0, 2000.0 + 4000.0, 0.0))  # on the sphere: outside
+    assert inside_zone(z, (4000.0, 5999.0, 0.0)) and not inside_zone(z, (4000.0, 2000.0, 4000.0))
+    assert exposure_rate_per_s((z, z), (1000.0, 2000.0, 100.0)) == 2e-3
+    assert exposure_rate_per_s((z,), (1000.0, 2000.0, 6000.0)) == 0.0
+    assert distance_to_zone_edge_m((1000.0, 2000.0), 5000.0, 4000.0, 6000.0) == 0.0
+    assert distance_to_zone_edge_m((1000.0, 2000.0), 5000.0, 1000.0, 2000.0) == -5000.0
+    assert math.isclose(distance_to_zone_edge_m((0.0, 0.0), 5000.0, 6000.0, 8000.0), 5000.0)
+
+
+def test_leg_fractions_are_the_arc_tables():
+    m = one_leg_mission((-20_000.0, 1000.0), (20_000.0, 1000.0))
+    p, q = (np.asarray(nd.pos_m) for nd in m.nodes)
+    frac, by_ground, by_frac = leg_zone_fractions(p, q, 40_000.0, m.zones)
+    tt = sphere_chord_params(p, q, np.zeros(3), 8000.0)
+    assert frac[0] == tt[1] - tt[0] == m.arcs.zone_frac[0, 1, 0]
+    assert by_ground == m.arcs.bypass_ground_m[0, 1] and by_frac[0] == 0.0
+    inside = one_leg_mission((-1000.0, 0.0), (20_000.0, 0.0))
+    p, q = (np.asarray(nd.pos_m) for nd in inside.nodes)
+    frac, by_ground, by_frac = leg_zone_fractions(p, q, 21_000.0, inside.zones)
+    assert math.isnan(by_ground) and by_frac[0] == frac[0] > 0  # no bypass from inside

@@ -3,17 +3,24 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
 from planner_fixtures import two_area_mission
 
 from planner.analytic_performance import AnalyticPerformance
-from planner.changes import DegradedPerformance, add_objective, add_threat, set_wind
+from planner.changes import (
+    DegradedPerformance,
+    add_objective,
+    add_threat,
+    landing_only,
+    set_wind,
+)
 from planner.evaluate import evaluate
 from planner.mission import DangerZone, Node, NodeType, Objective
 from planner.plan import Plan, PlanState, Status
-from planner.replan import state_after, state_mid_leg
+from planner.replan import Measured, predicted_mid_leg, state_after, state_mid_leg
 from planner.search import search
 
 PERF = AnalyticPerformance()
@@ -105,7 +112,12 @@ def test_state_validation_messages():
         dataclasses.replace(STATE, p_alive=1.5)
     with pytest.raises(ValueError, match="fuel_kg"):
         dataclasses.replace(STATE, fuel_kg=-1.0)
-    assert np.isfinite(STATE.time_s)
+    with pytest.raises(ValueError, match="fuel_kg"):
+        dataclasses.replace(STATE, mass_kg=STATE.fuel_kg)  # no dry mass
+    with pytest.raises(ValueError, match="time_s"):
+        dataclasses.replace(STATE, time_s=math.inf)
+    ok = dataclasses.replace(STATE, p_alive=0.0, fuel_kg=0.0, time_s=-5.0)  # the limits hold
+    assert (ok.p_alive, ok.fuel_kg, ok.time_s) == (0.0, 0.0, -5.0)
 
 
 def test_a_leak_adds_to_the_fuel_flow_whichever_call_is_used():
@@ -116,3 +128,75 @@ def test_a_leak_adds_to_the_fuel_flow_whichever_call_is_used():
     flow, slope = leaky.fuel_flow_and_slope(v, 3000.0, 900.0)
     np.testing.assert_allclose(flow, 1.1 * base + 0.01)
     np.testing.assert_allclose(slope, 1.1 * np.asarray(PERF.fuel_flow_slope(v, 3000.0, 900.0)))
+
+
+def objective_of(m, eno_id: str) -> str:
+    """The objective whose entry subset holds node eno_id (read off the mission's data)."""
+    sub = next(s.id for s in m.subsets if eno_id in s.node_ids)
+    return next(o.id for o in m.objectives if o.entry_subset == sub)
+
+
+def observation_leg(plan: Plan) -> int:
+    return next(i for i, nid in enumerate(plan.node_ids) if nid.startswith("ENO"))
+
+
+def test_measured_start_is_the_predicted_one_when_they_agree(nominal):
+    m, plan = nominal
+    k = observation_leg(plan)
+    at = state_after(m, PERF, STATE, plan, k)
+    pred = predicted_mid_leg(m, PERF, at, plan, k, 0.3)
+    m_f, s_f = state_mid_leg(m, PERF, STATE, plan, k, 0.3)
+    m_m, s_m = state_mid_leg(m, PERF, STATE, plan, k, pred)
+    assert s_f == s_m and m_f.node("IW") == m_m.node("IW")
+    # independent: a level leg, so time, position and fuel are the fraction of the leg's own
+    leg = Plan(plan.node_ids[k:k + 2], plan.bypass[k:k + 1], plan.durations_s[k:k + 1], 0, 0)
+    ev = evaluate(m, PERF, at, leg, require_landing=False)
+    p, q = (np.array(m.node(n).pos_m) for n in plan.node_ids[k:k + 2])
+    assert p[2] == q[2]
+    np.testing.assert_allclose(m_f.node("IW").pos_m, p + 0.3 * (q - p), rtol=0, atol=1e-6)
+    assert math.isclose(s_f.time_s, at.time_s + 0.3 * plan.durations_s[k], rel_tol=1e-12)
+    assert math.isclose(s_f.fuel_kg, at.fuel_kg - 0.3 * ev.fuel_kg, rel_tol=1e-12)
+    assert s_f.observing == objective_of(m, plan.node_ids[k])
+
+
+def test_measured_estimates_are_clipped_to_a_valid_state(nominal):
+    m, plan = nominal
+    k = observation_leg(plan)
+    meas = Measured(1234.0, (1.0, 2.0, 3000.0), fuel_kg=-0.5, mass_kg=700.0, p_alive=1.0000001)
+    m2, s = state_mid_leg(m, PERF, STATE, plan, k, meas, iw_id="IW7")
+    assert (s.node_id, s.time_s, s.fuel_kg, s.mass_kg, s.p_alive) == ("IW7", 1234.0, 0.0,
+                                                                        700.0, 1.0)
+    assert m2.node("IW7").pos_m == (1.0, 2.0, 3000.0)
+    assert m2.subsets[m2.subset_of[m2.index["IW7"]]].successors == \
+        m.subsets[m.subset_of[m.index[plan.node_ids[k]]]].successors
+
+
+@pytest.mark.parametrize("second", ["fraction", "measured"])
+def test_a_second_split_of_an_observation_leg_keeps_the_observation(nominal, second):
+    m, plan = nominal
+    k = observation_leg(plan)
+    want = objective_of(m, plan.node_ids[k])
+    m1, s1 = state_mid_leg(m, PERF, STATE, plan, k, 0.4, iw_id="IW1")
+    r1 = search(m1, s1, PERF, "FH2E1R4", **FAST).plan  # IW1 → the area's exit → …
+    at = (0.5 if second == "fraction"
+          else predicted_mid_leg(m1, PERF, s1, r1, 0, 0.5))
+    m2, s2 = state_mid_leg(m1, PERF, s1, r1, 0, at, iw_id="IW2")
+    assert s1.observing == s2.observing == want
+    r2 = search(m2, s2, PERF, "FH2E1R4", **FAST).plan
+    ev = evaluate(m2, PERF, s2, r2)
+    assert ev.feasible, ev.violations
+    assert want in ev.transmitted and ev.profit >= m.objectives[
+        [o.id for o in m.objectives].index(want)].profit
+
+
+def test_landing_only_leads_the_start_to_the_landing_subsets_only(nominal):
+    m, plan = nominal
+    m1, s1 = state_mid_leg(m, PERF, STATE, plan, 2, 0.5, iw_id="IW1")
+    direct = landing_only(m1, "IW1")
+    lw_subsets = {s.id for s in m1.subsets if any(n.startswith("LW") for n in s.node_ids)}
+    assert lw_subsets == {"W_LW"}
+    for a, b in zip(m1.subsets, direct.subsets, strict=True):
+        assert b.successors == (("W_LW",) if a.id == "W_IW1" else a.successors)
+    r = search(direct, s1, PERF, "FH2E1R4", bound0=math.inf, **FAST)  # g > 0: no profit
+    assert len(r.plan.node_ids) == 2 and r.plan.node_ids[1] in ("LW1", "LW2")
+    assert evaluate(direct, PERF, s1, r.plan).feasible
