@@ -32,8 +32,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run every variant and print the table; exit 1 when a variant found no plan."""
-    from bench.mission_build import build_mission, initial_state
     from bench.scenario import load_scenario
+    from bench.scenario.mission import build_mission, initial_state
     from planner.report import compare_variants, table1_text
     from planner.strategy import PAPER_VARIANTS, parse_strategy
 

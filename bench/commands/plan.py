@@ -39,8 +39,8 @@ def run(args: argparse.Namespace) -> int:
     if args.optw is not None:
         return _run_optw(args)
     from aircraft.performance import PerformanceTable
-    from bench.mission_build import build_mission, initial_state
     from bench.scenario import load_scenario
+    from bench.scenario.mission import build_mission, initial_state
     from planner.report import result_to_dict, table1_text
     from planner.search import search
     from planner.strategy import parse_strategy

@@ -9,8 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bench.compare import Outcome, leg_rows, mission_planned, outcome, segments
 from bench.evaluation.checks import FlightMeasures
+from bench.evaluation.legs import leg_rows, mission_planned, segments
+from bench.evaluation.outcome import Outcome, outcome
 from bench.evaluation.record import FlightRecord, detection_delays_s
 
 

@@ -12,11 +12,13 @@ import numpy as np
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.records import ReplanMode, ReplanRecord, ReplanRequest, StartPoint
 from bench.onboard.settings import ReplanSettings
-from bench.replanning import Measured, plan_to_nearest_landing, replan, start_state
+from planner import changes
 from planner.evaluate import Evaluation, evaluate
 from planner.mission import Mission, NodeType
 from planner.performance import PerformanceModel
 from planner.plan import Plan, PlanState
+from planner.replan import Measured, state_mid_leg
+from planner.search import SearchResult, search
 
 
 @dataclass(frozen=True)
@@ -40,8 +42,8 @@ def compute_replan(request: ReplanRequest, mode: ReplanMode, *, mission: Mission
     """The mission with the new start node `iw_id` on plan leg `leg`, and the replan from it.
     A replan that finds nothing falls back to a landing-only search; when not even that is
     admissible, the plan is straight to the nearest LW at `tas_mps` (marked unsafe)."""
-    mission, state = start_state(mission, perf, active.state, active.plan, leg, measured,
-                                 iw_id=iw_id)
+    mission, state = state_mid_leg(mission, perf, active.state, active.plan, leg, measured,
+                                   iw_id=iw_id)
     budget = settings.budget(mode)
     wall0 = time.perf_counter()
     searched = mission
@@ -73,6 +75,21 @@ def compute_replan(request: ReplanRequest, mode: ReplanMode, *, mission: Mission
         old_path=tuple(active.plan.labels[leg:]), new_path=tuple(plan.labels),
         g=result.plan.g if result.plan else None, unsafe=unsafe, verified=not ev.violations)
     return mission, Replan(searched, state, plan, ev, perf, record)
+
+
+def replan(mission: Mission, state: PlanState, perf: PerformanceModel, algorithm: str,
+           budget_nodes: int) -> SearchResult:
+    """A replan: any admissible plan is better than none in flight (BOUND starts at +inf)."""
+    return search(mission, state, perf, algorithm, budget_nodes=budget_nodes, bound0=math.inf)
+
+
+def plan_to_nearest_landing(mission: Mission, state: PlanState, perf: PerformanceModel,
+                            algorithm: str, budget_nodes: int) -> tuple[Mission, SearchResult]:
+    """Fallback: from the start node straight to a landing waypoint (any LW), best such plan;
+    with the mission in which the start node leads to the landing waypoints only."""
+    direct = changes.landing_only(mission, state.node_id)
+    return direct, search(direct, state, perf, algorithm, budget_nodes=budget_nodes,
+                          bound0=math.inf)
 
 
 def direct_to_nearest_landing(mission: Mission, state: PlanState, tas_mps: float) -> Plan:

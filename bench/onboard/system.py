@@ -16,28 +16,24 @@ from aircraft.sim import AircraftState
 from bench.mcaplog import LogLevel
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.awareness import Alarm, Awareness, Estimate, Truth
+from bench.onboard.flight_plans import flight_plan_of
+from bench.onboard.operator import mission_after
 from bench.onboard.records import ReplanMode, ReplanReason, ReplanRequest
 from bench.onboard.replanner import Replan, compute_replan
 from bench.onboard.requests import RequestQueue
 from bench.onboard.settings import ReplanSettings
 from bench.onboard.supervisor import Supervisor
 from bench.recorder import Recorder
-from bench.replanning import (
-    Measured,
-    apply_event,
-    distance_to_zone_edge_m,
-    exposure_rate_per_s,
-    flight_plan_of,
-    predicted_position,
-)
 from bench.scenario.events import Event, EventKind, ThreatEvent
 from bench.sim.clock import MissionClock
 from guidance.flight_plan import FlightPlanError
 from guidance.frames import LocalFrame
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from planner.changes import DegradedPerformance
+from planner.geometry import distance_to_zone_edge_m, exposure_rate_per_s
 from planner.mission import Mission
 from planner.performance import PerformanceModel
+from planner.replan import Measured
 
 _EVENT_REASON = {EventKind.THREAT: ReplanReason.THREAT_FAR,
                  EventKind.OBJECTIVE: ReplanReason.OBJECTIVE, EventKind.WIND: ReplanReason.WEATHER,
@@ -103,7 +99,7 @@ class OnboardSystem:
 
     def navigate(self, dt_s: float, e_m: float, n_m: float, alt_m: float) -> None:
         """The navigated position after `dt_s`: the exposure believed flown in known zones."""
-        self.exposure += exposure_rate_per_s(self.mission, e_m, n_m, alt_m) * dt_s
+        self.exposure += exposure_rate_per_s(self.mission.zones, (e_m, n_m, alt_m)) * dt_s
 
     def sense(self, t_s: float, truth: AircraftState) -> None:
         """One awareness step on the sensors' view of `truth`; alarms ask for replans."""
@@ -126,7 +122,7 @@ class OnboardSystem:
     def operator_event(self, t_s: float, event: Event, e_m: float, n_m: float) -> None:
         """A message from the operator or the payload (threat, objective, window, wind,
         abort), the aircraft at (e, n): the mission changes and a replan is asked for."""
-        changed = apply_event(self.mission, event, self.frame)
+        changed = mission_after(self.mission, event, self.frame)
         if changed is not self.mission:
             self.recorder.mission(t_s, event.id, changed)
         self.mission = changed
@@ -172,10 +168,15 @@ class OnboardSystem:
         fuel = fuel_now - burn * latency_s
         return Measured(
             time_s=t_s + latency_s,
-            position_m=predicted_position(self.frame, s.lat_deg, s.lon_deg, s.alt_m,
-                                          s.v_east_mps, s.v_north_mps, latency_s),
+            position_m=self._dead_reckoned_m(s, latency_s),
             fuel_kg=fuel, mass_kg=first.mass_kg - (first.fuel_kg - fuel),
             p_alive=first.p_alive * math.exp(-self.exposure))
+
+    def _dead_reckoned_m(self, s: GuidanceInput, ahead_s: float) -> tuple[float, float, float]:
+        """Mission ENU position `ahead_s` from now at the present ground velocity."""
+        e, n, _ = self.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
+        return (float(e + s.v_east_mps * ahead_s), float(n + s.v_north_mps * ahead_s),
+                float(s.alt_m))
 
     def _request(self, t_s: float, request: ReplanRequest, s: GuidanceInput,
                  sp: Setpoints) -> None:

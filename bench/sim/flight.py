@@ -8,10 +8,10 @@ import math
 from enum import StrEnum
 
 from bench.mcaplog import LogLevel
-from bench.mission_build import threat_zone
 from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder
 from bench.scenario.events import ThreatEvent, WindEvent
+from bench.scenario.mission import threat_zone
 from bench.sim.clock import MissionClock
 from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.timeline import Timeline

@@ -9,10 +9,10 @@ from dataclasses import dataclass, field
 
 from aircraft.flight import start_trimmed
 from aircraft.sim import Aircraft, AircraftState
-from bench.mission_build import wind_from_to_en_mps
-from bench.replanning import exposure_rate_per_s
 from bench.scenario.events import Event, FuelLeakEvent, PowerLossEvent
+from bench.scenario.mission import wind_from_to_en_mps
 from guidance.frames import LocalFrame
+from planner.geometry import exposure_rate_per_s
 from planner.mission import DangerZone
 
 
@@ -72,7 +72,7 @@ class World:
         if alt_m < self.settings.floor_m:
             self.ended = f"below {self.settings.floor_m:.0f} m MSL at {t_s:.0f} s"
             return False
-        self.exposure += exposure_rate_per_s(self, e_m, n_m, alt_m) * dt_s
+        self.exposure += exposure_rate_per_s(self.zones, (e_m, n_m, alt_m)) * dt_s
         return True
 
     def sample_exposure(self, t_s: float) -> None:

@@ -16,8 +16,8 @@ def bench_algorithms(*argv):
 
 def test_json_rows_for_the_requested_variants_and_verified_plans():
     from aircraft.performance import PerformanceTable
-    from bench.mission_build import build_mission, initial_state
     from bench.scenario import load_scenario
+    from bench.scenario.mission import build_mission, initial_state
     from planner.evaluate import evaluate
     from planner.plan import Plan
 

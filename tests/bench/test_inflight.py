@@ -10,9 +10,9 @@ import pytest
 
 from bench.mcaplog import read_run, validate
 from bench.mcaplog.schemas import DEFAULT_TOPICS
-from bench.mission_build import origin_frame
 from bench.run import run_scenario
 from bench.scenario import load_scenario
+from bench.scenario.mission import origin_frame
 
 SMOKE = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.toml"
 

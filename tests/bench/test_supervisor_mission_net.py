@@ -12,7 +12,6 @@ import pytest
 
 from aircraft.performance import PerformanceTable
 from bench.mcaplog.schemas import Topic, validate
-from bench.mission_build import build_mission, initial_state
 from bench.onboard.supervisor.mission_net import (
     DESTINATION,
     FLYING,
@@ -33,6 +32,7 @@ from bench.onboard.supervisor.petri import (
     token_sum,
 )
 from bench.scenario import load_scenario
+from bench.scenario.mission import build_mission, initial_state
 from planner.search import search
 
 NOMINAL = Path(__file__).resolve().parents[2] / "scenarios" / "nominal.toml"

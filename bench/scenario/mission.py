@@ -1,13 +1,13 @@
 """From a validated scenario to the planner's mission (local ENU at the scenario's origin), its
-frame, wind and start state. (The flight plan of a plan is `bench.replanning.flight_plan_of`.)"""
+frame, wind, start state, and the zone of a threat event."""
 
 from __future__ import annotations
 
 import math
 
 from aircraft.calibrate import EMPTY_MASS_KG
-from bench.scenario import Scenario
 from bench.scenario.events import ThreatEvent
+from bench.scenario.spec import Scenario
 from guidance.frames import LocalFrame
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Objective, Subset
 from planner.plan import PlanState
