@@ -8,7 +8,7 @@ import math
 from types import SimpleNamespace
 
 import pytest
-from bench.inflight import ActivePlan
+from bench.onboard.active_plan import ActivePlan
 
 from bench.evaluation.outcome import outcome
 from planner.mission import Mission, Node, NodeType, Objective, Subset
