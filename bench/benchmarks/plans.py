@@ -32,14 +32,6 @@ def leg_lengths_m(waypoints: tuple[Waypoint, ...]) -> list[float]:
     return out
 
 
-def turn_angles_deg(points_km=TEN_WAYPOINTS_KM) -> list[float]:
-    """Course changes at the inner waypoints (planar, for the record)."""
-    p = np.array(points_km)[:, :2]
-    courses = [math.atan2(*(p[i + 1] - p[i])) for i in range(len(p) - 1)]
-    return [math.degrees(math.atan2(math.sin(b - a), math.cos(b - a)))
-            for a, b in itertools.pairwise(courses)]
-
-
 def ground_speed_on_course_mps(tas_mps: float, course_rad: float, wind_from_rad: float,
                                wind_mps: float) -> float:
     """Ground speed along `course_rad` flying `tas_mps` in a wind blowing from `wind_from_rad`

@@ -15,7 +15,7 @@ import numpy as np
 from aircraft.sim import AircraftState
 from bench.mcaplog import LogLevel
 from bench.onboard.active_plan import ActivePlan
-from bench.onboard.awareness import Alarm, Awareness, Estimate, Truth
+from bench.onboard.awareness import Alarm, AlarmKind, Awareness, Estimate, Truth
 from bench.onboard.flight_plans import flight_plan_of
 from bench.onboard.operator import mission_after
 from bench.onboard.records import ReplanMode, ReplanReason, ReplanRequest
@@ -109,15 +109,15 @@ class OnboardSystem:
         for alarm in raised:
             self.alarms.append(alarm)
             self.recorder.note(t_s, "alarm", f"alarm {alarm.kind}: {alarm.message}",
-                               LogLevel.WARNING, alarm=alarm.kind)
+                               LogLevel.WARNING, alarm=alarm.kind.value)
             self._degraded = {"max_tas_factor": min(1.0, est.max_tas_factor),
                               "fuel_flow_factor": max(1.0, est.fuel_flow_factor),
                               "extra_flow_kg_s": max(0.0, est.leak_est_kg_s)}
-            if alarm.kind == "engine_stop":  # no powered plan exists: the net's fallback
+            if alarm.kind is AlarmKind.ENGINE_STOP:  # no powered plan exists: the net's fallback
                 self._degraded["max_tas_factor"] = 0.0  # the planner has no glide model
-                self._queue.push(ReplanRequest(t_s, ReplanReason.ABORT, alarm.kind))
-            elif not any(a.kind == "engine_stop" for a in self.alarms[:-1]):
-                self._queue.push(ReplanRequest(t_s, ReplanReason.FAILURE, alarm.kind))
+                self._queue.push(ReplanRequest(t_s, ReplanReason.ABORT, alarm.kind.value))
+            elif not any(a.kind is AlarmKind.ENGINE_STOP for a in self.alarms[:-1]):
+                self._queue.push(ReplanRequest(t_s, ReplanReason.FAILURE, alarm.kind.value))
 
     def operator_event(self, t_s: float, event: Event, e_m: float, n_m: float) -> None:
         """A message from the operator or the payload (threat, objective, window, wind,

@@ -8,9 +8,9 @@ import math
 from types import SimpleNamespace
 
 import pytest
-from bench.onboard.active_plan import ActivePlan
 
 from bench.evaluation.outcome import outcome
+from bench.onboard.active_plan import ActivePlan
 from planner.mission import Mission, Node, NodeType, Objective, Subset
 from planner.plan import Plan, PlanState
 from planner.replan import insert_start

@@ -11,8 +11,8 @@ from bench.onboard.awareness.settings import (
     SensorSpecs,
     Thresholds,
 )
-from bench.onboard.awareness.types import ALARM_KINDS, Alarm, Estimate, Truth
+from bench.onboard.awareness.types import ALARM_KINDS, Alarm, AlarmKind, Estimate, Truth
 
-__all__ = ["ALARM_KINDS", "Alarm", "Awareness", "AwarenessSettings", "Estimate",
+__all__ = ["ALARM_KINDS", "Alarm", "AlarmKind", "Awareness", "AwarenessSettings", "Estimate",
            "FuelFilterSettings", "LeakFitSettings", "PowerSettings", "SensorSpecs", "Thresholds",
            "Truth"]

@@ -15,7 +15,7 @@ from bench.onboard.awareness.leak_fit import fit_leak
 from bench.onboard.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
 from bench.onboard.awareness.sensors import Measurement, Sensors
 from bench.onboard.awareness.settings import AwarenessSettings
-from bench.onboard.awareness.types import Alarm, Estimate, Truth
+from bench.onboard.awareness.types import Alarm, AlarmKind, Estimate, Truth
 
 
 class _Ema:
@@ -142,7 +142,7 @@ class Awareness:
                        max_tas_factor=min(max_tas / healthy_max, 1.0),
                        fuel_flow_factor=flow_ratio, alarms=tuple(self._alarms))
         self.last_power = ps
-        return est, [Alarm(kind=k, time_s=truth.time_s, message=_message(k, est, m),
+        return est, [Alarm(kind=AlarmKind(k), time_s=truth.time_s, message=_message(k, est, m),
                            estimate=est) for k in raised]
 
 

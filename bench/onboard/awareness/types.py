@@ -4,12 +4,21 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from aircraft.sim import AircraftState
 
-ALARM_KINDS = ("fuel_leak", "power_loss", "engine_stop")
+class AlarmKind(StrEnum):
+    """What an alarm says has failed."""
+
+    FUEL_LEAK = "fuel_leak"
+    POWER_LOSS = "power_loss"
+    ENGINE_STOP = "engine_stop"
+
+
+ALARM_KINDS = tuple(k.value for k in AlarmKind)
 
 
 @dataclass(frozen=True)
@@ -72,7 +81,7 @@ class Alarm:
     """An alarm raised once (latched): kind in `ALARM_KINDS`, sim time of the Truth that
     raised it, one line with the estimate and its sigma."""
 
-    kind: str
+    kind: AlarmKind
     time_s: float
     message: str
     estimate: Estimate
