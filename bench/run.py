@@ -10,6 +10,7 @@ from pathlib import Path
 
 from aircraft.calibrate import EMPTY_MASS_KG
 from aircraft.performance import PerformanceTable
+from bench.clock import MissionClock
 from bench.evaluation.checks import CheckResult, flight_checks, plan_checks
 from bench.evaluation.flown import judge_flight
 from bench.evaluation.record import FlightRecord, detection_delays_s
@@ -23,7 +24,6 @@ from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder, aircraft_card, finite_or_none
 from bench.scenario import Scenario
 from bench.scenario.mission import build_mission, initial_state, origin_frame, wind_east_north_mps
-from bench.sim.clock import MissionClock
 from bench.sim.flight import Flight, FlightEnd
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline

@@ -9,9 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bench.clock import MissionClock
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.records import ReplanRecord
-from bench.sim.clock import MissionClock
 from bench.sim.world import FailureOnset
 from guidance.tracking import TrackSample
 

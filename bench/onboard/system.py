@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aircraft.sim import AircraftState
+from bench.clock import MissionClock
 from bench.mcaplog import LogLevel
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.awareness import Alarm, AlarmKind, Awareness, Estimate, Truth
@@ -25,7 +26,6 @@ from bench.onboard.settings import ReplanSettings
 from bench.onboard.supervisor import Supervisor
 from bench.recorder import Recorder
 from bench.scenario.events import Event, EventKind, ThreatEvent
-from bench.sim.clock import MissionClock
 from guidance.flight_plan import FlightPlanError
 from guidance.frames import LocalFrame
 from guidance.guide import Guidance, GuidanceInput, Setpoints

@@ -7,12 +7,12 @@ from __future__ import annotations
 import math
 from enum import StrEnum
 
+from bench.clock import MissionClock
 from bench.mcaplog import LogLevel
 from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder
 from bench.scenario.events import ThreatEvent, WindEvent
 from bench.scenario.mission import threat_zone
-from bench.sim.clock import MissionClock
 from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.timeline import Timeline
 from bench.sim.world import World

@@ -6,10 +6,10 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from bench.clock import MissionClock
 from bench.evaluation.checks import FlightMeasures, flight_checks
 from bench.evaluation.record import detection_delays_s
 from bench.scenario import Checks, Expectations
-from bench.sim.clock import MissionClock
 from bench.sim.world import FailureOnset
 
 MEASURED = FlightMeasures(

@@ -1,0 +1,71 @@
+"""The layering the design agrees on, read from the source: lower layers never import higher
+ones, the on-board system never reads the simulated world, and only the recorder writes the log."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _imports(path: Path) -> set[str]:
+    """Every module a file imports (absolute names; relative imports are not used here)."""
+    out: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            out.add(node.module)
+            out |= {f"{node.module}.{a.name}" for a in node.names}
+    return out
+
+
+def _files(folder: str) -> list[Path]:
+    return sorted((ROOT / folder).rglob("*.py"))
+
+
+def _offenders(folder: str, forbidden: tuple[str, ...]) -> list[str]:
+    return [f"{p.relative_to(ROOT)} imports {m}" for p in _files(folder) for m in _imports(p)
+            if any(m == f or m.startswith(f + ".") for f in forbidden)]
+
+
+@pytest.mark.parametrize(("folder", "forbidden"), [
+    ("planner", ("bench", "guidance", "aircraft", "jsbsim", "tomllib", "cvxpy")),
+    ("guidance", ("bench", "aircraft", "jsbsim", "planner.search", "planner.frank_wolfe")),
+    ("aircraft", ("bench", "planner", "guidance")),
+    ("bench/onboard", ("bench.sim", "bench.evaluation", "bench.run", "jsbsim",
+                       "aircraft.sim.Aircraft", "bench.mcaplog.RunLogWriter")),
+    ("bench/sim", ("bench.evaluation", "bench.run", "bench.onboard.replanner",
+                   "bench.onboard.awareness", "bench.onboard.supervisor")),
+    ("bench/evaluation", ("bench.run", "bench.onboard.system", "bench.sim.flight", "jsbsim")),
+    ("bench/scenario", ("bench.sim", "bench.onboard", "bench.evaluation", "bench.run",
+                        "jsbsim")),
+])
+def test_lower_layers_do_not_import_higher_ones(folder, forbidden):
+    assert _offenders(folder, forbidden) == []
+
+
+def test_only_the_recorder_writes_the_run_log():
+    writers = []
+    for p in _files("bench"):
+        if p.is_relative_to(ROOT / "bench" / "mcaplog") or p.name == "recorder.py":
+            continue
+        if p.is_relative_to(ROOT / "bench" / "benchmarks"):
+            continue  # the log's own throughput benchmark writes on purpose
+        text = p.read_text(encoding="utf-8")
+        if ".write(Topic." in text or "log.write(" in text:
+            writers.append(str(p.relative_to(ROOT)))
+    assert writers == []
+
+
+def test_the_checker_sees_a_forbidden_import(tmp_path, monkeypatch):
+    """The scan itself can fail: a planner file importing the bench is caught."""
+    fake = tmp_path / "planner"
+    fake.mkdir()
+    (fake / "bad.py").write_text("from bench.run import run_scenario\n", encoding="utf-8")
+    monkeypatch.setattr(__import__(__name__), "ROOT", tmp_path)
+    assert sorted(_offenders("planner", ("bench",))) == [
+        "planner/bad.py imports bench.run", "planner/bad.py imports bench.run.run_scenario"]
