@@ -28,7 +28,11 @@ from bench.sim.flight import Flight, FlightEnd
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline
 from bench.sim.world import World
+from guidance.frames import LocalFrame
+from guidance.guide import GuidanceInput, Setpoints
 from planner.evaluate import evaluate
+from planner.mission import Mission
+from planner.plan import Plan
 from planner.search import search
 
 
@@ -123,15 +127,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
             table, mission, model="male", empty_kg=EMPTY_MASS_KG, payload_kg=sc.payload_kg,
             fuel_kg=sc.fuel_kg))
         recorder.mission(0.0, "initial", mission)
-        tow, nxt = (mission.node(nid).pos_m for nid in plan.node_ids[:2])
-        by_id = {w.id: w for w in sc.waypoints}
-        w0 = by_id[plan.node_ids[0]]
-        world = World.start(
-            frame=frame, zones=mission.zones, lat_deg=w0.lat_deg, lon_deg=w0.lon_deg,
-            alt_m=w0.alt_m, tas_mps=ev.leg_tas_mps[0],
-            heading_rad=math.atan2(nxt[0] - tow[0], nxt[1] - tow[1]), fuel_kg=sc.fuel_kg,
-            payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc),
-            turbulence=sc.turbulence, seed=seed)
+        world = _start_world(sc, seed, mission, plan, ev.leg_tas_mps[0], frame)
         clock = MissionClock(world.ac.time_s)
         fp, leg_of = flight_plan_of(frame, mission, plan, ev, mission_start_sim_s=clock.t0_sim_s)
         initial = ActivePlan(0, "initial", mission, state, plan, ev, fp, clock.t0_sim_s, table,
@@ -143,45 +139,73 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
         if sc.zones:
             recorder.danger_zones(0.0, [(z.id, z.lat_deg, z.lon_deg, z.radius_m)
                                         for z in sc.zones])
-        supervisor = Supervisor(on_change=recorder.supervisor)
-        supervisor.start(0.0)
-        supervisor.plan_ready(0.0)
-        onboard = OnboardSystem(
-            initial=initial, table=table, frame=frame, clock=clock,
-            awareness=Awareness(table, seed=seed, fuel_kg0=sc.fuel_kg), supervisor=supervisor,
-            recorder=recorder, settings=ReplanSettings(
-                algorithm=sc.algorithm, budget_nodes=sc.budget_nodes,
-                close_budget_nodes=sc.close_budget_nodes, replan_latency_s=sc.replan_latency_s,
-                close_latency_s=sc.close_latency_s))
-
-        def observe(s, sp) -> None:
-            st = world.state()
-            wps = onboard.active.fp.waypoints
-            recorder.state(clock.mission_s(s.time_s), s, st.heading_rad, st.roll_rad,
-                           st.pitch_rad, st.vs_mps, st.fuel_kg, st.fuel_flow_kg_s, st.throttle,
-                           st.engine_rpm, sp, (wps[sp.leg].name, wps[sp.leg + 1].name))
-
-        loop = FlightLoop(world.ac, guidance_hz=settings.guidance_hz, observer=observe,
-                          observe_hz=settings.state_hz)
-        flight = Flight(world=world, onboard=onboard, timeline=Timeline(sc.events, frame),
-                        recorder=recorder, loop=loop, clock=clock, envelope=table)
-        end = flight.fly(max_time_s=settings.time_limit_factor * ev.duration_s
-                         + settings.time_limit_margin_s)
-        record = FlightRecord(
-            clock=clock, samples=tuple(loop.samples), arrivals=tuple(loop.arrivals),
-            plans=tuple(onboard.plans), finished=end is FlightEnd.FINISHED,
-            end_sim_s=loop.time_s, exposure=world.exposure,
-            exposure_trace=tuple(world.exposure_trace), failures=tuple(world.failures),
-            alarm_times_s=tuple(e["time_s"] for e in recorder.events if e["type"] == "alarm"),
-            replans=tuple(recorder.replans), fallback_unsafe=onboard.fallback_unsafe)
+        onboard = _onboard_system(sc, seed, table, frame, clock, initial, recorder)
+        record, realtime_factor = _fly(sc, settings, world, onboard, recorder, clock,
+                                       max_time_s=settings.time_limit_factor * ev.duration_s
+                                       + settings.time_limit_margin_s)
         _alarm_delays(recorder.events, record)
-        result.realtime_factor = loop.realtime_factor
+        result.realtime_factor = realtime_factor
         result.events = recorder.events
         result.replans = [r.as_dict() for r in recorder.replans]
         result.path = list(onboard.active.plan.labels)
         _judge(sc, record, recorder, result)
     result.mcap = str(mcap_path)
     return result
+
+
+def _start_world(sc: Scenario, seed: int, mission: Mission, plan: Plan, tas_mps: float,
+                 frame: LocalFrame) -> World:
+    """The aircraft trimmed over the take-off waypoint, heading for the plan's first leg."""
+    tow, nxt = (mission.node(nid).pos_m for nid in plan.node_ids[:2])
+    w0 = next(w for w in sc.waypoints if w.id == plan.node_ids[0])
+    return World.start(
+        frame=frame, zones=mission.zones, lat_deg=w0.lat_deg, lon_deg=w0.lon_deg,
+        alt_m=w0.alt_m, tas_mps=tas_mps,
+        heading_rad=math.atan2(nxt[0] - tow[0], nxt[1] - tow[1]), fuel_kg=sc.fuel_kg,
+        payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc), turbulence=sc.turbulence,
+        seed=seed)
+
+
+def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, frame: LocalFrame,
+                    clock: MissionClock, initial: ActivePlan,
+                    recorder: Recorder) -> OnboardSystem:
+    """The on-board system with the initial plan accepted by the supervisor."""
+    supervisor = Supervisor(on_change=recorder.supervisor)
+    supervisor.start(0.0)
+    supervisor.plan_ready(0.0)
+    return OnboardSystem(
+        initial=initial, table=table, frame=frame, clock=clock,
+        awareness=Awareness(table, seed=seed, fuel_kg0=sc.fuel_kg), supervisor=supervisor,
+        recorder=recorder, settings=ReplanSettings(
+            algorithm=sc.algorithm, budget_nodes=sc.budget_nodes,
+            close_budget_nodes=sc.close_budget_nodes, replan_latency_s=sc.replan_latency_s,
+            close_latency_s=sc.close_latency_s))
+
+
+def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSystem,
+         recorder: Recorder, clock: MissionClock, *,
+         max_time_s: float) -> tuple[FlightRecord, float]:
+    """Fly to the end; the flight record and the loop's realtime factor."""
+    def observe(s: GuidanceInput, sp: Setpoints) -> None:
+        st = world.state()
+        wps = onboard.active.fp.waypoints
+        recorder.state(clock.mission_s(s.time_s), s, st.heading_rad, st.roll_rad,
+                       st.pitch_rad, st.vs_mps, st.fuel_kg, st.fuel_flow_kg_s, st.throttle,
+                       st.engine_rpm, sp, (wps[sp.leg].name, wps[sp.leg + 1].name))
+
+    loop = FlightLoop(world.ac, guidance_hz=settings.guidance_hz, observer=observe,
+                      observe_hz=settings.state_hz)
+    flight = Flight(world=world, onboard=onboard, timeline=Timeline(sc.events, world.frame),
+                    recorder=recorder, loop=loop, clock=clock, envelope=onboard.table)
+    end = flight.fly(max_time_s=max_time_s)
+    record = FlightRecord(
+        clock=clock, samples=tuple(loop.samples), arrivals=tuple(loop.arrivals),
+        plans=tuple(onboard.plans), finished=end is FlightEnd.FINISHED,
+        end_sim_s=loop.time_s, exposure=world.exposure,
+        exposure_trace=tuple(world.exposure_trace), failures=tuple(world.failures),
+        alarm_times_s=tuple(e["time_s"] for e in recorder.events if e["type"] == "alarm"),
+        replans=tuple(recorder.replans), fallback_unsafe=onboard.fallback_unsafe)
+    return record, loop.realtime_factor
 
 
 def _alarm_delays(events: list[dict], record: FlightRecord) -> None:
