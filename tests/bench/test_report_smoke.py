@@ -1,33 +1,20 @@
-"""`bench report` on a real log: the smoke scenario flown once by `bench run` (what run.py
-writes today), its report checked against the run's own `--json` result."""
+"""`bench report` on a real log: the session's smoke flight (tests/bench/conftest.py, flown
+once by `bench run --json`), its report checked against the run's own `--json` result."""
 
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from shared_flights import SMOKE
 
 from bench.cli import main
 from bench.report import FIGURES, load_run
-
-ROOT = Path(__file__).resolve().parents[2]
-SMOKE = ROOT / "scenarios" / "smoke.toml"
-
-
-@pytest.fixture(scope="module")
-def smoke(tmp_path_factory):
-    out = tmp_path_factory.mktemp("smoke")
-    proc = subprocess.run([sys.executable, "-m", "bench", "run", str(SMOKE), "--out", str(out),
-                           "--json"], capture_output=True, text=True, cwd=ROOT, timeout=600)
-    assert proc.returncode == 0, proc.stderr
-    result = json.loads(proc.stdout)
-    return result, Path(result["mcap"])
+from bench.scenario import load_scenario
 
 
 @pytest.mark.slow
-def test_report_of_a_flown_run_agrees_with_the_runs_result(smoke, tmp_path, capsys):
-    result, log = smoke
+def test_report_of_a_flown_run_agrees_with_the_runs_result(smoke_run, tmp_path, capsys):
+    assert smoke_run.proc.returncode == 0, smoke_run.proc.stderr
+    result, log = smoke_run.result, Path(smoke_run.result["mcap"])
     assert main(["report", str(log), "--out", str(tmp_path)]) == 0
     assert f"verdict {result['verdict']}" in capsys.readouterr().out
     assert {p.name for p in tmp_path.iterdir()} == {f"{n}.png" for n in FIGURES} | {"summary.md"}
@@ -36,7 +23,7 @@ def test_report_of_a_flown_run_agrees_with_the_runs_result(smoke, tmp_path, caps
         (c["name"], c["passed"], c["value"], c["limit"], c["unit"]) for c in result["checks"]]
     assert [leg["fuel_flown_kg"] for leg in run.legs] == [
         leg["fuel_flown_kg"] for leg in result["legs"]]
-    assert run.reserve_kg == 30.0  # aircraft.reserve_kg of scenarios/smoke.toml
+    assert run.reserve_kg == load_scenario(SMOKE).reserve_kg  # from the scenario text logged
     assert run.plans[0].path == tuple(result["path"])
     reached = [e.message.removeprefix("reached ") for e in run.events]
     assert reached == result["path"][1:]

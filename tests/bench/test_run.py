@@ -1,41 +1,29 @@
-"""`bench run` on the smoke scenario: plan, fly, compare, check, log; a violated check exits 1
-naming it; two runs with one seed log identical contents."""
+"""`bench run` on the smoke scenario: plan, fly, compare, check, log; the fuel check fails with a
+tolerance below its measured error and passes above it; flights of one scenario and seed log
+identical contents. The smoke flights are the session's (tests/bench/conftest.py)."""
 
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
+from shared_flights import SMOKE, bench
 
 from bench.mcaplog import read_run
 
-SMOKE = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.toml"
+CHECKS_TOPIC = "/checks"
 
 
-def bench_run(*argv):
-    return subprocess.run([sys.executable, "-m", "bench", "run", *argv], capture_output=True,
-                          text=True)
-
-
-@pytest.fixture(scope="module")
-def smoke(tmp_path_factory):
-    out = tmp_path_factory.mktemp("runs")
-    proc = bench_run(str(SMOKE), "--out", str(out), "--json")
-    return proc, json.loads(proc.stdout), out
-
-
-def test_smoke_passes_every_check(smoke):
-    proc, result, _ = smoke
+def test_smoke_passes_every_check(smoke_run):
+    proc, result = smoke_run.proc, smoke_run.result
     assert proc.returncode == 0, result["checks"]
     assert result["verdict"] == "pass"
+    assert all(c["passed"] for c in result["checks"]), result["checks"]
     names = {c["name"] for c in result["checks"]}
     assert {"plan_verified", "landing_reached", "fuel_reserve", "time_windows",
             "danger_exposure", "mission_fuel_error", "mission_time_error"} <= names
 
 
-def test_json_has_the_documented_keys(smoke):
-    _, result, _ = smoke
+def test_json_has_the_documented_keys(smoke_run):
+    result = smoke_run.result
     assert {"scenario", "seed", "verdict", "checks", "fuel_planned_kg", "fuel_flown_kg",
             "duration_planned_s", "duration_flown_s", "legs", "events", "replans",
             "realtime_factor", "mcap"} <= set(result)
@@ -45,56 +33,97 @@ def test_json_has_the_documented_keys(smoke):
                 "alt_err_rms_m", "tas_err_rms_kt"} <= set(leg)
 
 
-def test_profit_and_survival_achieved_along_the_flown_track(smoke):
+def test_profit_and_survival_achieved_along_the_flown_track(smoke_run):
     # smoke: one objective (30,000) observed ENO11 -> EXO11 and sent at EXO11 (in range); the
     # plan skirts DG1, so survival flown matches the plan's to within the exposure tolerance
-    _, r, _ = smoke
+    r = smoke_run.result
     assert r["profit_planned"] == r["profit_achieved"] == 30000.0
     assert r["expected_profit_achieved"] == pytest.approx(30000.0 * r["survival_flown"], rel=1e-3)
     assert r["survival_flown"] == pytest.approx(r["survival_planned"], abs=1e-4)
     assert 0.99 < r["survival_flown"] < 1.0
 
 
-def test_planned_and_flown_fuel_and_time_agree(smoke):
-    _, r, _ = smoke
-    assert r["fuel_flown_kg"] == pytest.approx(r["fuel_planned_kg"], rel=0.03)
-    assert r["duration_flown_s"] == pytest.approx(r["duration_planned_s"], rel=0.02)
+def test_planned_and_flown_fuel_and_time_agree(smoke_run):
+    r, checks = smoke_run.result, smoke_run.checks
+    # the checks' values are the relative errors of the run's own totals, in %
+    fuel_err = abs(r["fuel_flown_kg"] - r["fuel_planned_kg"]) / r["fuel_planned_kg"] * 100
+    time_err = abs(r["duration_flown_s"] - r["duration_planned_s"]) / r["duration_planned_s"] * 100
+    assert checks["mission_fuel_error"]["value"] == pytest.approx(fuel_err, rel=1e-12)
+    assert checks["mission_time_error"]["value"] == pytest.approx(time_err, rel=1e-12)
+    # within the default tolerances of scenarios/README.md (3 % fuel, 2 % time)
+    assert checks["mission_fuel_error"]["limit"] == 3.0
+    assert checks["mission_time_error"]["limit"] == 2.0
+    assert fuel_err <= 3.0 and time_err <= 2.0
 
 
-def test_log_is_finished_and_holds_the_run(smoke):
-    _, result, _ = smoke
+def test_log_is_finished_and_holds_the_run(smoke_run):
+    result = smoke_run.result
     with read_run(result["mcap"]) as run:
         assert run.status == "completed"
+        assert (run.scenario, run.seed) == ("smoke", 0)
         counts = run.message_counts
         assert counts["/plan"] == 1 and counts["/checks"] == len(result["checks"])
         assert counts["/comparison"] == len(result["legs"])
         assert counts["/state"] > 1000 and counts["/track"] == counts["/state"]
+        logged = [(c["name"], c["passed"], c["value"], c["limit"]) for c in run.topic("/checks")]
+    assert logged == [(c["name"], c["passed"], c["value"], c["limit"]) for c in result["checks"]]
 
 
-def test_same_seed_gives_identical_log_contents(smoke, tmp_path):
-    _, first, _ = smoke
-    proc = bench_run(str(SMOKE), "--out", str(tmp_path), "--json")
-    second = json.loads(proc.stdout)
-    with read_run(first["mcap"]) as a, read_run(second["mcap"]) as b:
-        msgs_a = [(m.topic, m.log_time_ns, m.data) for m in a.messages()]
-        msgs_b = [(m.topic, m.log_time_ns, m.data) for m in b.messages()]
-    assert msgs_a == msgs_b
+def _messages(path):
+    with read_run(path) as run:
+        return [(m.topic, m.log_time_ns, m.data) for m in run.messages()]
 
 
-def test_violated_check_exits_1_and_names_it(tmp_path):
-    strict = tmp_path / "strict.toml"
-    strict.write_text(SMOKE.read_text().replace(
-        'name = "smoke"', 'name = "smoke_strict"') + "\n[checks]\nfuel_rel_tol = 0.0001\n")
-    proc = bench_run(str(strict), "--out", str(tmp_path))
-    assert proc.returncode == 1
-    line = next(ln for ln in proc.stdout.splitlines() if "mission_fuel_error" in ln)
-    assert "FAIL" in line and "limit 0.01" in line
+def _without_fuel_tolerance(messages):
+    """The log with the fuel check's limit and verdict blanked (the only thing set apart)."""
+    out = []
+    for topic, t, data in messages:
+        if topic == CHECKS_TOPIC and data["name"] == "mission_fuel_error":
+            data = {k: v for k, v in data.items() if k not in ("limit", "passed")}
+        out.append((topic, t, data))
+    return out
 
 
+@pytest.mark.slow
+def test_fuel_check_fails_below_its_measured_error_and_passes_above_it(smoke_run,
+                                                                      tolerance_runs):
+    measured = tolerance_runs.measured_pct
+    below, above, _ = tolerance_runs.rows
+    assert (below.exit_code, above.exit_code) == (1, 0), (below.error, above.error)
+    fuel = {r.result["scenario"]: next(c for c in r.result["checks"]
+                                       if c["name"] == "mission_fuel_error")
+            for r in (below, above)}
+    assert fuel["smoke_below"]["passed"] is False and fuel["smoke_above"]["passed"] is True
+    assert fuel["smoke_below"]["limit"] == pytest.approx(0.5 * measured, rel=1e-12)
+    assert fuel["smoke_above"]["limit"] == pytest.approx(2.0 * measured, rel=1e-12)
+    # the same flight: the error is the one measured on the first run, every other check equal
+    for r in (below, above):
+        assert fuel[r.result["scenario"]]["value"] == measured
+        others = [c for c in r.result["checks"] if c["name"] != "mission_fuel_error"]
+        assert others == [c for c in smoke_run.result["checks"]
+                          if c["name"] != "mission_fuel_error"]
+        assert [c["name"] for c in r.result["checks"] if not c["passed"]] == (
+            ["mission_fuel_error"] if r is below else [])
+
+
+@pytest.mark.slow
+def test_same_seed_gives_identical_log_contents(smoke_run, tolerance_runs):
+    # three flights of smoke seed 0 in three processes (the CLI's and two batch workers'):
+    # message for message the same log, but for the fuel check's limit and verdict
+    first = _messages(smoke_run.result["mcap"])
+    assert len(first) > 1000
+    for row in tolerance_runs.rows[:2]:
+        other = _messages(row.result["mcap"])
+        assert _without_fuel_tolerance(other) == _without_fuel_tolerance(first)
+        assert other != first  # and the limit really differs, so the blanking was needed
+
+
+@pytest.mark.slow
 def test_a_bypass_plan_is_flown_round_its_zones(tmp_path):
     # method B on the nominal mission bypasses DG1 and DG2: flown as detours, no exposure at all
     nominal = SMOKE.parent / "nominal.toml"
-    proc = bench_run(str(nominal), "--algorithm", "FBH3E2R2", "--out", str(tmp_path), "--json")
+    proc = bench("run", str(nominal), "--algorithm", "FBH3E2R2", "--out", str(tmp_path),
+                 "--json")
     result = json.loads(proc.stdout)
     assert any(label.endswith("'") for label in result["path"])
     checks = {c["name"]: c for c in result["checks"]}

@@ -1,23 +1,29 @@
-"""Scenarios made to violate a check (`scenarios/violations/CHECK.toml`) fail with exit 1 and
-name that check with its value and limit."""
-
-import json
-import subprocess
-import sys
-from pathlib import Path
+"""Scenarios made to violate a check (`scenarios/violations/CHECK.toml`) fail with exit 1,
+and `bench run` prints that check as FAIL with the value and limit its log records."""
 
 import pytest
+from shared_flights import ROOT, bench
 
-VIOLATIONS = sorted((Path(__file__).resolve().parents[2] / "scenarios" / "violations")
-                    .glob("*.toml"))
+from bench.mcaplog import read_run
+
+VIOLATIONS = sorted((ROOT / "scenarios" / "violations").glob("*.toml"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", VIOLATIONS, ids=[p.stem for p in VIOLATIONS])
 def test_violation_scenario_fails_its_check(path, tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "bench", "run", str(path), "--out",
-                           str(tmp_path), "--json"], capture_output=True, text=True)
+    proc = bench("run", str(path), "--out", str(tmp_path))
     assert proc.returncode == 1, proc.stderr
-    checks = {c["name"]: c for c in json.loads(proc.stdout)["checks"]}
+    (log,) = tmp_path.glob("*.mcap")
+    with read_run(log) as run:
+        checks = {c["name"]: c for c in run.topic("/checks")}
     failed = checks[path.stem]
-    assert not failed["passed"]
-    assert failed["value"] is not None and failed["limit"] is not None
+    assert failed["passed"] is False
+    # the printed line is the logged check: FAIL, its value and limit as `bench run` formats them
+    (line,) = [ln for ln in proc.stdout.splitlines() if f" {path.stem} " in ln]
+    assert line.split()[:2] == ["FAIL", path.stem]
+    assert f"{failed['value']:12.4g}" in line and line.endswith(f"limit {failed['limit']:.4g}")
+    # and it is the only failing line when it is the only failed check
+    fails = sorted(name for name, c in checks.items() if not c["passed"])
+    assert sorted(ln.split()[1] for ln in proc.stdout.splitlines()
+                  if ln.strip().startswith("FAIL")) == fails
