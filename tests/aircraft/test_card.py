@@ -49,9 +49,14 @@ def test_best_range_is_faster_than_best_endurance(card):
     assert card.range_km > 0
 
 
-def test_cli_json_has_the_documented_keys():
+def test_cli_json_is_the_card_with_the_documented_keys(card):
+    # `bench aircraft --json` in its own process: the card computed here (trims are
+    # deterministic), key for key, with every key the README documents
     out = subprocess.run([sys.executable, "-m", "bench", "aircraft", "--json"],
                          capture_output=True, text=True, check=True)
-    keys = set(json.loads(out.stdout))
-    assert {"stall_kt", "vmax_3000m_kt", "v_endurance_kt", "fuel_flow_endurance_kg_h",
-            "endurance_h", "range_km", "ceiling_m", "climb_rate_sl_mps"} <= keys
+    printed = json.loads(out.stdout)
+    assert set(printed) == {"mass_kg", "stall_kt", "vmin_kt", "vmax_sl_kt", "vmax_3000m_kt",
+                            "v_endurance_kt", "fuel_flow_endurance_kg_h", "v_range_kt",
+                            "fuel_flow_range_kg_h", "endurance_h", "range_km", "ceiling_m",
+                            "climb_rate_sl_mps", "v_climb_sl_kt", "climb_rate_sl_mct_mps"}
+    assert printed == card.as_dict()

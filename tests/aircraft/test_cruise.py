@@ -2,11 +2,13 @@
 burned matches the performance table's prediction within 2 %."""
 
 import numpy as np
+import pytest
 
 from aircraft.flight import start_trimmed
 from aircraft.units import MPS_PER_KT
 
 
+@pytest.mark.slow  # 30 simulated minutes
 def test_thirty_minute_cruise_holds_and_burns_what_the_table_says(ac, table):
     start_trimmed(ac, lat_rad=0.75, lon_rad=0.05, alt_m=3000.0, tas_mps=42.0, heading_rad=2.0,
                   fuel_kg=300.0, payload_kg=204.0)

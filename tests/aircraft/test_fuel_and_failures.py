@@ -23,16 +23,26 @@ def fly(ac, seconds: float, *, every_s: float = 1.0):
 
 
 def test_fuel_bookkeeping_closes(ac):
+    # ten minutes in 1 s chunks: the tank loses what the engine's fuel flow integrates to.
+    # The tolerance is what sampling the flow once a second can cost, from this run's samples:
+    # a rectangle rule is off by at most the flow's variation per interval times the interval
+    # while the flow is monotone between samples (trimmed cruise: it drifts with the mass).
     start_trimmed(ac, **START)
     fuel0 = ac.fuel_kg
-    integrated = 0.0
     flow = ac.node("propulsion/engine[0]/fuel-flow-rate-pps")
-    for _ in range(600 * 120):  # ten minutes, every step
-        ac.step()
-        integrated += flow.get_double_value() * 0.45359237 * ac.dt_s
+    per = round(1.0 / ac.dt_s)
+    dt = per * ac.dt_s
+    flows = [flow.get_double_value() * 0.45359237]
+    for _ in range(600):
+        ac.step(per)
+        flows.append(flow.get_double_value() * 0.45359237)
+    flows = np.array(flows)
     burned = fuel0 - ac.fuel_kg
+    integrated = float(np.sum(flows[1:]) * dt)
+    sampling_bound = float(np.sum(np.abs(np.diff(flows))) * dt)
     assert burned > 1.0
-    assert integrated == pytest.approx(burned, rel=0.005)
+    assert sampling_bound < 1e-3 * burned  # tight: a 0.1 % bookkeeping error would show
+    assert abs(integrated - burned) <= sampling_bound, (integrated, burned, sampling_bound)
 
 
 def test_leak_drains_the_tank_at_its_rate(ac):

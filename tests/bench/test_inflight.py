@@ -15,6 +15,7 @@ from bench.run import run_scenario
 from bench.scenario import load_scenario
 
 SMOKE = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.toml"
+pytestmark = pytest.mark.slow  # five flights of about 40 simulated minutes
 
 
 def _scenario(tmp_path, extra: str, fuel_kg: float = 250.0):
