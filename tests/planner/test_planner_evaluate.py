@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -27,13 +28,28 @@ def chain_plan(m, wind=(0.0, 0.0)):
                         tuple(sol.durations_s), sol.g, 0.0)
 
 
-@pytest.mark.parametrize("seed", range(10))
-def test_optimiser_g_matches_the_evaluator(seed):
+def _draw(seed):
     rng = np.random.default_rng(300 + seed)
     wind = tuple(rng.uniform(-10, 10, 2))
-    m, sol, plan = chain_plan(random_chain_mission(rng, n_legs=6, zones=2, windows=True), wind)
+    return random_chain_mission(rng, n_legs=6, zones=2, windows=True), wind
+
+
+@pytest.mark.parametrize("seed", range(12))  # 10 feasible draws, 2 with unreachable windows
+def test_optimiser_g_matches_the_evaluator(seed):
+    m, sol, plan = chain_plan(*_draw(seed))
     if sol.status is not Status.OPTIMAL:
-        pytest.skip(f"draw infeasible: {sol.status}")
+        # a draw whose windows cannot all be met (seeds 5 and 8 today): the optimiser must say
+        # so, and the evaluator must agree that the best schedule ignoring the windows breaks
+        # one of them
+        assert sol.status is Status.WINDOW_UNREACHABLE, sol.status
+        free = dataclasses.replace(m, nodes=tuple(
+            dataclasses.replace(n, window_s=(-math.inf, math.inf)) for n in m.nodes))
+        _, free_sol, free_plan = chain_plan(free, m.wind_mps)
+        assert free_sol.status is Status.OPTIMAL, free_sol.status
+        assert evaluate(free, PERF, STATE, free_plan).feasible
+        late = evaluate(m, PERF, STATE, free_plan).violations
+        assert any("window" in v for v in late), late
+        return
     ev = evaluate(m, PERF, STATE, plan)
     assert ev.feasible, ev.violations
     assert abs(ev.g - sol.g) <= 1e-5 * abs(ev.g)

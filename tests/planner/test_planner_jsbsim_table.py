@@ -2,17 +2,57 @@
 not only on its analytic stand-in: it satisfies the protocol, the search finds a plan, and the
 independent evaluator finds no violation."""
 
+import csv
+import inspect
+
+import numpy as np
+import pytest
 from planner_fixtures import two_area_mission
 
 from aircraft.performance import PerformanceTable
+from aircraft.sim import PROJECT_ROOT
 from planner.evaluate import evaluate
 from planner.performance import PerformanceModel
 from planner.plan import PlanState, Status
 from planner.search import search
 
+TABLE_DIR = PROJECT_ROOT / "aircraft" / "male"
 
-def test_table_satisfies_the_planner_protocol():
-    assert isinstance(PerformanceTable(), PerformanceModel)
+
+def _rows(name):
+    with (TABLE_DIR / name).open() as f:
+        return list(csv.DictReader(ln for ln in f if not ln.startswith("#")))
+
+
+def test_table_implements_every_protocol_method_with_its_signature():
+    members = [n for n, v in vars(PerformanceModel).items()
+               if inspect.isfunction(v) and not n.startswith("_")]
+    assert members, "the protocol declares no method"
+    for name in members:
+        want = inspect.signature(getattr(PerformanceModel, name))
+        got = inspect.signature(getattr(PerformanceTable, name))
+        assert list(got.parameters) == list(want.parameters), name
+        assert [p.default for p in got.parameters.values()] == [
+            p.default for p in want.parameters.values()], name
+
+
+def test_protocol_answers_are_the_committed_trims():
+    # at the grid's nodes the planner reads exactly what `bench calibrate` wrote (the CSV
+    # rows read here with the csv module): fuel flow of every trimmed steady point, and the
+    # TAS band of every (altitude, mass) of the envelope
+    table = PerformanceTable()
+    steady = [r for r in _rows("performance.csv") if r["kind"] == "steady" and r["status"] == "ok"]
+    assert len(steady) > 1000
+    rng = np.random.default_rng(7)
+    for i in rng.choice(len(steady), 300, replace=False):
+        r = steady[i]
+        tas, alt, mass, vs = (float(r[k]) for k in ("tas_mps", "alt_m", "mass_kg", "vs_mps"))
+        assert float(table.fuel_flow_kg_s(tas, alt, mass, vs)) == pytest.approx(
+            float(r["fuel_flow_kg_h"]) / 3600.0, rel=1e-9), r
+    for r in _rows("envelope.csv"):
+        alt, mass = float(r["alt_m"]), float(r["mass_kg"])
+        assert table.tas_limits_mps(alt, mass) == pytest.approx(
+            (float(r["min_tas_mps"]), float(r["max_level_tas_mps"])), rel=1e-12), r
 
 
 def test_search_on_the_table_gives_a_verified_plan():

@@ -89,8 +89,13 @@ def test_bypass_variant_matches_exhaustive_with_bypass_arcs(seed):
     assert g_b <= g_plain + 1e-6 * max(1.0, abs(g_plain))
     r = search(m, STATE, PERF, "FBH1E1R2", **FAST)
     if g_b < 0:
+        assert r.status is Status.OPTIMAL, (r.status, r.reason)
         assert abs(r.plan.g - g_b) <= 1e-5 * abs(g_b), (r.plan.g, g_b)
         check_plan(m, r)
+    else:  # no route, bypassed or not, is worth flying: the search must not return one
+        assert r.plan is None and r.status is not Status.OPTIMAL, (r.status, r.plan)
+        assert r.status in (Status.NOT_WORTH_FLYING, Status.FUEL_SHORT,
+                            Status.WINDOW_UNREACHABLE, Status.NO_LANDING_REACHABLE), r.status
 
 
 def test_paper_like_mission_all_variants_admissible_and_bypass_helps():
