@@ -135,10 +135,20 @@ def test_same_seed_same_outputs_other_seed_other_noise(table):
 
 
 def test_estimate_is_a_valid_awareness_message(table):
-    estimates, _ = run(table, synthetic_flight(table, hours=0.05, stop_at_s=60.0), seed=6)
-    for e in estimates[::10] + estimates[-1:]:
-        validate("/awareness", "bench.Awareness", e.as_log())
-    assert set(estimates[-1].alarms) <= set(ALARM_KINDS)
+    # an engine stop at 60 s: every message fits the schema and carries the estimate's own
+    # values, and the alarms it lists are exactly the ones raised (latched) up to its time
+    th = AwarenessSettings().thresholds
+    estimates, alarms = run(table, synthetic_flight(table, hours=0.05, stop_at_s=60.0), seed=6)
+    assert [a.kind for a in alarms] == ["engine_stop"]
+    assert 60.0 <= alarms[0].time_s <= 60.0 + th.stop_steps
+    for e in estimates:
+        msg = e.as_log()
+        validate("/awareness", "bench.Awareness", msg)
+        assert (msg["time_s"], msg["fuel_est_kg"], msg["fuel_std_kg"], msg["leak_est_kg_s"]) == (
+            e.time_s, e.fuel_est_kg, e.fuel_std_kg, e.leak_est_kg_s)
+        raised = [a.kind for a in alarms if a.time_s <= e.time_s]
+        assert msg["alarms"] == raised, (e.time_s, msg["alarms"], raised)
+    assert set(ALARM_KINDS) >= {"engine_stop", "fuel_leak", "power_loss"}
 
 
 def test_power_fraction_and_max_speed_against_the_table(table):
