@@ -49,6 +49,7 @@ def test_best_range_is_faster_than_best_endurance(card):
     assert card.range_km > 0
 
 
+@pytest.mark.slow  # computes the card a second time, in its own process
 def test_cli_json_is_the_card_with_the_documented_keys(card):
     # `bench aircraft --json` in its own process: the card computed here (trims are
     # deterministic), key for key, with every key the README documents

@@ -10,6 +10,7 @@ from shared_flights import SMOKE, bench
 from bench.mcaplog import read_run
 
 CHECKS_TOPIC = "/checks"
+pytestmark = pytest.mark.slow  # every test here reads a flown mission
 
 
 def test_smoke_passes_every_check(smoke_run):
@@ -84,7 +85,6 @@ def _without_fuel_tolerance(messages):
     return out
 
 
-@pytest.mark.slow
 def test_fuel_check_fails_below_its_measured_error_and_passes_above_it(smoke_run,
                                                                       tolerance_runs):
     measured = tolerance_runs.measured_pct
@@ -106,7 +106,6 @@ def test_fuel_check_fails_below_its_measured_error_and_passes_above_it(smoke_run
             ["mission_fuel_error"] if r is below else [])
 
 
-@pytest.mark.slow
 def test_same_seed_gives_identical_log_contents(smoke_run, tolerance_runs):
     # three flights of smoke seed 0 in three processes (the CLI's and two batch workers'):
     # message for message the same log, but for the fuel check's limit and verdict
@@ -118,7 +117,6 @@ def test_same_seed_gives_identical_log_contents(smoke_run, tolerance_runs):
         assert other != first  # and the limit really differs, so the blanking was needed
 
 
-@pytest.mark.slow
 def test_a_bypass_plan_is_flown_round_its_zones(tmp_path):
     # method B on the nominal mission bypasses DG1 and DG2: flown as detours, no exposure at all
     nominal = SMOKE.parent / "nominal.toml"
