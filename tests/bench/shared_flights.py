@@ -7,6 +7,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from mcap.reader import make_reader
+
 ROOT = Path(__file__).resolve().parents[2]
 SMOKE = ROOT / "scenarios" / "smoke.toml"
 
@@ -49,3 +51,11 @@ def smoke_with_fuel_tolerance(folder: Path, name: str, fuel_rel_tol: float) -> P
     path.write_text(text.replace('name = "smoke"', f'name = "{name}"')
                     + f"\n[checks]\nfuel_rel_tol = {fuel_rel_tol!r}\n")
     return path
+
+
+def raw_messages(path) -> list[tuple[str, int, bytes]]:
+    """(topic, log time, payload bytes) in log-time order, read with the mcap library itself:
+    messages are canonical JSON, so equal bytes are equal contents."""
+    with open(path, "rb") as f:
+        return [(channel.topic, message.log_time, message.data)
+                for _, channel, message in make_reader(f).iter_messages(log_time_order=True)]

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 import pytest
+from shared_flights import raw_messages
 
 from bench.mcaplog import read_run, validate
 from bench.mcaplog.schemas import DEFAULT_TOPICS
@@ -126,5 +127,6 @@ def test_a_replanning_run_is_reproducible(leak, tmp_path):
     # wall time is kept out of the log for this reason)
     sc, first = leak
     second = run_scenario(sc, seed=3, out_dir=tmp_path)
-    assert _log(first) == _log(second)
+    first_log, second_log = raw_messages(first.mcap), raw_messages(second.mcap)
+    assert len(first_log) > 1000 and first_log == second_log
     assert [r["new_path"] for r in first.replans] == [r["new_path"] for r in second.replans]

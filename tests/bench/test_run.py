@@ -5,7 +5,7 @@ identical contents. The smoke flights are the session's (tests/bench/conftest.py
 import json
 
 import pytest
-from shared_flights import SMOKE, bench
+from shared_flights import SMOKE, bench, raw_messages
 
 from bench.mcaplog import read_run
 
@@ -70,17 +70,15 @@ def test_log_is_finished_and_holds_the_run(smoke_run):
     assert logged == [(c["name"], c["passed"], c["value"], c["limit"]) for c in result["checks"]]
 
 
-def _messages(path):
-    with read_run(path) as run:
-        return [(m.topic, m.log_time_ns, m.data) for m in run.messages()]
-
-
 def _without_fuel_tolerance(messages):
     """The log with the fuel check's limit and verdict blanked (the only thing set apart)."""
     out = []
     for topic, t, data in messages:
-        if topic == CHECKS_TOPIC and data["name"] == "mission_fuel_error":
-            data = {k: v for k, v in data.items() if k not in ("limit", "passed")}
+        if topic == CHECKS_TOPIC:
+            check = json.loads(data)
+            if check["name"] == "mission_fuel_error":
+                del check["limit"], check["passed"]
+            data = check
         out.append((topic, t, data))
     return out
 
@@ -109,10 +107,10 @@ def test_fuel_check_fails_below_its_measured_error_and_passes_above_it(smoke_run
 def test_same_seed_gives_identical_log_contents(smoke_run, tolerance_runs):
     # three flights of smoke seed 0 in three processes (the CLI's and two batch workers'):
     # message for message the same log, but for the fuel check's limit and verdict
-    first = _messages(smoke_run.result["mcap"])
+    first = raw_messages(smoke_run.result["mcap"])
     assert len(first) > 1000
     for row in tolerance_runs.rows[:2]:
-        other = _messages(row.result["mcap"])
+        other = raw_messages(row.result["mcap"])
         assert _without_fuel_tolerance(other) == _without_fuel_tolerance(first)
         assert other != first  # and the limit really differs, so the blanking was needed
 
