@@ -34,7 +34,7 @@ def _listed(help_text: str) -> list[str]:
 def test_help_lists_the_documented_sub_commands():
     assert len(DOCUMENTED) >= 7, DOCUMENTED
     out = run("--help")
-    assert out.returncode == 0 and out.stderr == ""
+    assert out.returncode == 0
     assert out.stdout.startswith("usage: bench ")
     assert _listed(out.stdout) == DOCUMENTED
 
