@@ -29,16 +29,15 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
     """Compare the flight with its plans; `window_tol_s` is how far outside a window an
     arrival still counts for profit (the scenario's time-window tolerance)."""
     clock = rec.clock
-    t0 = clock.t0_sim_s
     samples = rec.samples
     times = [s.time_s for s in samples]
     fuel_t = [s.fuel_kg for s in samples]
     landing = rec.landing_sim_s()
     landed = rec.finished and landing is not None
     end_t = landing if landing is not None else rec.end_sim_s
-    segs = segments(rec.plans, t0, end_t, landed)
+    segs = segments(rec.plans, clock, end_t, landed)
     legs = tuple((seg.end_s, row) for seg in segs
-                 for row in leg_rows(seg, samples, rec.arrivals, t0))
+                 for row in leg_rows(seg, samples, rec.arrivals, clock))
     fuel_planned, end_planned, expo_planned = mission_planned(segs)
     worst_window = 0.0
     for k, wp, t in rec.arrivals:
@@ -49,7 +48,7 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
         lo, hi = p.mission.windows_s[p.mission.index[p.plan.node_ids[node]]]
         worst_window = max(worst_window, lo - clock.mission_s(t), clock.mission_s(t) - hi)
     first = rec.plans[0].state
-    out = outcome(rec.plans, rec.arrivals, t0, rec.exposure_at,
+    out = outcome(rec.plans, rec.arrivals, clock, rec.exposure_at,
                   first.p_alive * math.exp(-expo_planned), window_tol_s=window_tol_s)
     measures = FlightMeasures(
         landed=landed, fuel_min_kg=min(fuel_t), worst_window_s=worst_window,

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bench.clock import MissionClock
 from bench.onboard.active_plan import ActivePlan
 from guidance.tracking import TrackSample, tracking_report
 from planner.evaluate import evaluate
@@ -25,13 +26,13 @@ class Segment:
     finished: bool  # the plan was flown to its last waypoint
 
 
-def segments(plans: Sequence[ActivePlan], t0_sim: float, end_sim_s: float,
+def segments(plans: Sequence[ActivePlan], clock: MissionClock, end_sim_s: float,
              finished: bool) -> list[Segment]:
     """Split the flight by take-over times."""
     out = []
     for k, p in enumerate(plans):
         end = plans[k + 1].start_sim_s if k + 1 < len(plans) else end_sim_s
-        out.append(Segment(p, p.start_sim_s - t0_sim, end - t0_sim,
+        out.append(Segment(p, clock.mission_s(p.start_sim_s), clock.mission_s(end),
                            finished and k == len(plans) - 1))
     return out
 
@@ -74,11 +75,11 @@ def _combine(values: list[float], weights: list[float]) -> float:
 
 
 def leg_rows(seg: Segment, samples: Sequence[TrackSample],
-             arrivals: Sequence[tuple[int, int, float]], t0_sim: float) -> list[dict]:
+             arrivals: Sequence[tuple[int, int, float]], clock: MissionClock) -> list[dict]:
     """Per-leg comparison rows of one segment (a bypassed leg's pieces summed into its plan
     leg); a leg cut by a replan is a row marked `cut`."""
     p = seg.plan
-    a0, a1 = seg.start_s + t0_sim, seg.end_s + t0_sim
+    a0, a1 = clock.sim_s(seg.start_s), clock.sim_s(seg.end_s)
     mine = [s for s in samples if a0 - 1e-6 <= s.time_s <= a1 + 1e-6]
     arr = [(wp, t) for k, wp, t in arrivals if k == p.index]
     if len(mine) < 2:
@@ -109,7 +110,8 @@ def leg_rows(seg: Segment, samples: Sequence[TrackSample],
         t = np.array([s.time_s for s in mine])
         fuel = np.array([s.fuel_kg for s in mine])
         flown = float(np.interp(t_from, t, fuel) - np.interp(a1, t, fuel))
-        planned = planned_fuel_at(p, a1 - t0_sim) - planned_fuel_at(p, t_from - t0_sim)
+        planned = (planned_fuel_at(p, clock.mission_s(a1))
+                   - planned_fuel_at(p, clock.mission_s(t_from)))
         rows.append({"plan": p.index, "from": p.plan.labels[done],
                      "to": p.plan.labels[done + 1], "fuel_planned_kg": planned,
                      "fuel_flown_kg": flown, "time_planned_s": a1 - t_from,

@@ -7,6 +7,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from bench.clock import MissionClock
 from bench.onboard.active_plan import ActivePlan
 from planner.observations import Ledger, advance, observation
 
@@ -23,7 +24,7 @@ class Outcome:
 
 
 def outcome(plans: Sequence[ActivePlan], arrivals: Sequence[tuple[int, int, float]],
-            t0_sim: float, exposure_at, survival_planned: float, *,
+            clock: MissionClock, exposure_at, survival_planned: float, *,
             window_tol_s: float) -> Outcome:
     """Replay the flown arrivals through the observation and transmission rules of the
     criterion (an observation is the leg ENO → EXO of one area, both arrivals inside their
@@ -31,11 +32,11 @@ def outcome(plans: Sequence[ActivePlan], arrivals: Sequence[tuple[int, int, floa
     flown exposure by mission time t_s."""
     visits = []  # (mission time, plan, node index in that plan's path)
     for p in plans[1:]:
-        visits.append((p.start_sim_s - t0_sim, p, 0))  # the start node of a replan (IW)
+        visits.append((clock.mission_s(p.start_sim_s), p, 0))  # the start node of a replan (IW)
     for k, wp, t in arrivals:
         node = plans[k].node_of_waypoint(wp)
         if node is not None:
-            visits.append((t - t0_sim, plans[k], node))
+            visits.append((clock.mission_s(t), plans[k], node))
     visits.sort(key=lambda v: v[0])
     profit_of = {o.id: o.profit for pl in plans for o in pl.mission.objectives}
     ledger = Ledger()

@@ -9,6 +9,7 @@ from types import SimpleNamespace
 
 import pytest
 
+from bench.clock import MissionClock
 from bench.evaluation.outcome import outcome
 from bench.onboard.active_plan import ActivePlan
 from planner.mission import Mission, Node, NodeType, Objective, Subset
@@ -56,8 +57,8 @@ def arrivals_every_500_s(k: int, path: tuple[str, ...], first_s: float) -> list:
 def test_profits_go_down_where_the_rule_says(window, achieved):
     m = chain_mission(window)
     plans = [active(0, m, PlanState("TOW"), PATH, T0_SIM)]
-    out = outcome(plans, arrivals_every_500_s(0, PATH, 500.0), T0_SIM, exposure_at, 0.9,
-                  window_tol_s=1.0)
+    out = outcome(plans, arrivals_every_500_s(0, PATH, 500.0), MissionClock(T0_SIM),
+                  exposure_at, 0.9, window_tol_s=1.0)
     # O1: observed at EXO1 (1,000 s, out of range), sent at TW (1,500 s); O2: observed and sent
     # at EXO2 (2,500 s) when that arrival is inside its window (late for (0, 2000))
     want = {"O1": 10_000.0 * math.exp(-RATE * 1500.0), "O2": 20_000.0 * math.exp(-RATE * 2500.0)}
@@ -78,7 +79,7 @@ def test_an_observation_leg_split_by_a_replan_still_counts(observing):
              active(1, m1, PlanState("IW1", time_s=750.0, observing=observing), rest,
                     T0_SIM + 750.0)]
     arrivals = [(0, 1, T0_SIM + 500.0), *arrivals_every_500_s(1, rest, 1000.0)]
-    out = outcome(plans, arrivals, T0_SIM, exposure_at, 1.0, window_tol_s=1.0)
+    out = outcome(plans, arrivals, MissionClock(T0_SIM), exposure_at, 1.0, window_tol_s=1.0)
     o1 = 10_000.0 if observing else 0.0  # without the split state the IW is no area entry
     assert out.profit_achieved == o1 + 20_000.0
     assert math.isclose(out.expected_profit_achieved,
