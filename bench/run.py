@@ -203,7 +203,7 @@ def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSyst
         plans=tuple(onboard.plans), finished=end is FlightEnd.FINISHED,
         end_sim_s=loop.time_s, exposure=world.exposure,
         exposure_trace=tuple(world.exposure_trace), failures=tuple(world.failures),
-        alarm_times_s=tuple(e["time_s"] for e in recorder.events if e["type"] == "alarm"),
+        alarm_times_s=tuple(onboard.alarm_times_s),
         replans=tuple(recorder.replans), fallback_unsafe=onboard.fallback_unsafe)
     return record, loop.realtime_factor
 

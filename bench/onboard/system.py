@@ -64,6 +64,7 @@ class OnboardSystem:
         self.mission: Mission = initial.mission  # the mission as known on board now
         self.reached: dict[str, float] = {}  # waypoint -> last arrival (mission s)
         self.alarms: list[Alarm] = []
+        self.alarm_times_s: list[float] = []  # mission time each alarm was raised
         self.estimate: Estimate | None = None
         self.fallback_unsafe = False  # a replan found no admissible plan, not even home
         self._queue = RequestQueue()
@@ -108,6 +109,7 @@ class OnboardSystem:
         self.recorder.awareness(t_s, est.as_log())
         for alarm in raised:
             self.alarms.append(alarm)
+            self.alarm_times_s.append(t_s)
             self.recorder.note(t_s, "alarm", f"alarm {alarm.kind}: {alarm.message}",
                                LogLevel.WARNING, alarm=alarm.kind.value)
             self._degraded = {"max_tas_factor": min(1.0, est.max_tas_factor),
