@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.optw import OptwInstance
+from planner.optw import OptwInstance, check_decimals
 
 
 @dataclass(frozen=True)
@@ -33,13 +33,15 @@ class OptwResult:
     end_time_s: float
     nodes_developed: int
     ils_iterations: int
+    decimals: int = 1  # travel-time truncation the route was planned (and is feasible) under
 
 
 class _Problem:
     """Lists of the instance's data for fast scalar access."""
 
-    def __init__(self, inst: OptwInstance, decimals: int):
-        self.tt = inst.travel_times(decimals=decimals).tolist()
+    def __init__(self, inst: OptwInstance, decimals: int | None):
+        self.decimals = check_decimals(inst.decimals if decimals is None else decimals)
+        self.tt = inst.travel_times(decimals=self.decimals).tolist()
         self.d = inst.service.tolist()
         self.p = inst.profit.tolist()
         self.o = inst.open_t.tolist()
@@ -98,6 +100,8 @@ def _fill(prob: _Problem, route: list[int]) -> list[int]:
     free = set(range(1, prob.n + 1)) - set(route)
     while True:
         sch = prob.schedule(route)
+        if sch is None:  # only when even depot → depot misses the budget: nothing fits
+            return route
         ins = prob.best_insertion(route, sch[0], sch[1], free)
         if ins is None:
             return route
@@ -176,7 +180,7 @@ def solve_optw(
     *,
     budget_s: float | None = 1.0,
     budget_nodes: int | None = None,
-    decimals: int = 1,
+    decimals: int | None = None,
     seed: int = 0,
     tree_share: float = 0.3,
     ils_patience: int = 200,
@@ -185,7 +189,8 @@ def solve_optw(
     at most tree_share of the budget (it proves optimality when it finishes), then ILS again.
 
     budget_nodes (deterministic) caps each phase's iterations / developments; budget_s caps the
-    wall time.
+    wall time. decimals: travel-time truncation, None for the instance family's (1 Solomon-based,
+    2 Cordeau-based `pr`).
     """
     t0 = time.perf_counter()
     prob = _Problem(inst, decimals)
@@ -219,10 +224,11 @@ def solve_optw(
     sch = prob.schedule(best)
     end = sch[0][-1] if sch is not None else float("nan")
     return OptwResult(tuple(best), best_p, end, completed, first_time, first_p, best_time,
-                      time.perf_counter() - t0, developed, its)
+                      time.perf_counter() - t0, developed, its, prob.decimals)
 
 
-def exact_optw(inst: OptwInstance, *, decimals: int = 1, max_customers: int = 16) -> float:
+def exact_optw(inst: OptwInstance, *, decimals: int | None = None,
+               max_customers: int = 16) -> float:
     """Optimal score by dynamic programming over subsets (earliest finish per (set, last))."""
     prob = _Problem(inst, decimals)
     n = prob.n

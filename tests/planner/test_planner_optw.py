@@ -42,7 +42,7 @@ def test_reader_and_brute_force_score(tmp_path):
 def test_reader_rejects_bad_lines(tmp_path):
     f = tmp_path / "bad.txt"
     f.write_text("1 1 1 1\n0 0\n0 0 0 0 0 0 0 100\n1 x 1 1 1 1 1 0 10\n")
-    with pytest.raises(ValueError, match="bad vertex line"):
+    with pytest.raises(ValueError, match=r"bad.txt:4:2: x: not a number"):
         read_optw(f)
 
 
