@@ -27,9 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     budget.add_argument("--budget-nodes", type=int, default=None,
                         help="developed-node budget (deterministic; default: the scenario's)")
     budget.add_argument("--budget-s", type=float, default=None, help="wall-time budget, s")
-    parser.add_argument("--optw-decimals", type=int, default=1, choices=(1, 2),
-                        help="OPTW travel times truncated to this many decimals (1: Solomon-based "
-                        "sets, 2: Cordeau-based)")
+    parser.add_argument("--decimals", "--optw-decimals", dest="decimals", type=int, default=None,
+                        choices=range(7), metavar="N", help="OPTW travel times truncated to N "
+                        "decimals (default: the instance family's, 2 for pr*, else 1)")
     parser.add_argument("--seed", type=int, default=0, help="OPTW local-search seed")
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
@@ -85,8 +85,8 @@ def _run_optw(args: argparse.Namespace) -> int:
     budget_s = args.budget_s if args.budget_s is not None else (
         None if args.budget_nodes is not None else 1.0)
     res = solve_optw(inst, budget_s=budget_s, budget_nodes=args.budget_nodes,
-                     decimals=args.optw_decimals, seed=args.seed)
-    out = optw_to_dict(inst, res, decimals=args.optw_decimals)
+                     decimals=args.decimals, seed=args.seed)
+    out = optw_to_dict(inst, res, decimals=res.decimals)
     if args.json:
         print(json.dumps(out, sort_keys=True))
     else:
