@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 from enum import Enum
 
@@ -115,7 +116,16 @@ class ArcTable:
     bypass_zone_frac: np.ndarray  # (N, N, K) danger fractions left on the bypass variant
 
 
-def _arc_table(nodes, zones, succ_nodes) -> ArcTable:
+class PrecomputationTimeout(RuntimeError):
+    """The arc table could not be built before the deadline: `rows_done` of `rows` source nodes
+    done in `elapsed_s`."""
+
+    def __init__(self, rows_done: int, rows: int, elapsed_s: float):
+        super().__init__(f"arc table: {rows_done} of {rows} source nodes in {elapsed_s:.3g} s")
+        self.rows_done, self.rows, self.elapsed_s = rows_done, rows, elapsed_s
+
+
+def _arc_table(nodes, zones, succ_nodes, deadline: float | None = None) -> ArcTable:
     n, k = len(nodes), len(zones)
     pos = np.array([nd.pos_m for nd in nodes], dtype=float)
     exists = np.zeros((n, n), dtype=bool)
@@ -129,7 +139,12 @@ def _arc_table(nodes, zones, succ_nodes) -> ArcTable:
     frac = np.zeros((n, n, k))
     by_ground = np.full((n, n), np.nan)
     by_frac = np.zeros((n, n, k))
+    t_start, row = time.perf_counter(), -1
     for i, j in zip(*np.nonzero(exists), strict=True):
+        if deadline is not None and i != row:
+            row = i
+            if time.perf_counter() > deadline:
+                raise PrecomputationTimeout(int(i), n, time.perf_counter() - t_start)
         course[i, j] = course_unit(pos[i], pos[j])
         frac[i, j], by_ground[i, j], by_frac[i, j] = leg_zone_fractions(
             pos[i], pos[j], ground[i, j], zones)
@@ -151,7 +166,7 @@ class Mission:
     subset_of: np.ndarray = field(init=False, repr=False, compare=False)
     succ_nodes: tuple = field(init=False, repr=False, compare=False)
     windows_s: np.ndarray = field(init=False, repr=False, compare=False)
-    arcs: ArcTable = field(init=False, repr=False, compare=False)
+    _arcs: ArcTable | None = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self) -> None:
         ids = [nd.id for nd in self.nodes]
@@ -202,7 +217,24 @@ class Mission:
         object.__setattr__(self, "subset_of", subset_of)
         object.__setattr__(self, "succ_nodes", tuple(succ))
         object.__setattr__(self, "windows_s", windows)
-        object.__setattr__(self, "arcs", _arc_table(self.nodes, self.zones, succ))
+
+    @property
+    def arcs(self) -> ArcTable:
+        """The arc table, built on first use (so that a search's budget counts its cost)."""
+        return self.build_arcs()
+
+    def build_arcs(self, deadline: float | None = None) -> ArcTable:
+        """The arc table, built once; with a `deadline` (time.perf_counter() value) the build
+        stops at the first source row begun after it and raises PrecomputationTimeout."""
+        if self._arcs is None:
+            table = _arc_table(self.nodes, self.zones, self.succ_nodes, deadline)
+            object.__setattr__(self, "_arcs", table)
+        return self._arcs
+
+    @property
+    def n_arcs(self) -> int:
+        """Number of arcs i→j allowed by the partition (before removing zero-length ones)."""
+        return sum(len(js) for js in self.succ_nodes)
 
     @property
     def n_nodes(self) -> int:

@@ -19,7 +19,7 @@ from planner import fixed_speed
 from planner.criterion import breakdown
 from planner.heuristics import HeuristicTables, build_tables, estimate
 from planner.lmo import chain_polytope, feasible_near
-from planner.mission import Mission, NodeType
+from planner.mission import Mission, NodeType, PrecomputationTimeout
 from planner.path_problem import freeze, path_data
 from planner.performance import PerformanceModel
 from planner.plan import Leg, Plan, PlanState, Status
@@ -45,6 +45,20 @@ class SearchSettings:
     f_landings_optimised: int = 3
     f_min_ground_speed_mps: float = 1.0
     polish_iter_factor: int = 20
+
+
+#: Largest mission a timed search accepts (waypoints, danger zones): the arc table holds
+#: N² · (2K + 6) floats (N = 400, K = 40: 110 MB) and its build is ≈ 1.6·10⁻⁵ s per arc and zone
+#: on the reference machine (README, Planner: supported sizes), ≈ 30 s at this limit.
+MAX_WAYPOINTS = 400
+MAX_ZONES = 40
+#: Share of budget_s the arc table may take before the mission is refused (the rest is for the
+#: heuristic tables, F's first admissible plan and the search).
+PRECOMPUTE_SHARE = 0.5
+
+
+class MissionTooLargeError(ValueError):
+    """A mission the planner refuses under its wall-time budget; the message names the limit."""
 
 
 #: Frozen, so one shared default instance is safe.
@@ -275,6 +289,8 @@ def search(
     """Best plan from state to a landing waypoint under the strategy, anytime within the budgets."""
     strat = parse_strategy(strategy) if isinstance(strategy, str) else strategy
     t0 = time.perf_counter()
+    if budget_s is not None:
+        _precompute_within(mission, budget_s, t0)
     tables = build_tables(mission, state, perf, bypass=strat.bypass)
     fw_opts = dict(gap_rel_tol=fw_gap_rel_tol, max_iter=fw_max_iter, variant=fw_variant)
     ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0, settings=settings)
@@ -292,8 +308,8 @@ def search(
     heap_mode = strat.ordering in (3, 4)
     p_list: list = [(strat.key(root.g, root.h), 0, next(counter), root)] if heap_mode else [root]
     developed = 0
-    completed = False
-    while True:
+    completed = out_of_time = False
+    while not out_of_time:
         if not p_list:
             completed = True
             break
@@ -308,6 +324,9 @@ def search(
         developed += 1
         kids = []
         for leg, used in _children(ctx, u):
+            if budget_s is not None and ctx.elapsed() >= budget_s:
+                out_of_time = True  # a development on a large mission can take long
+                break
             legs = (*u.legs, leg)
             sol = _optimise(ctx, legs, u.sol)
             is_lw = mission.nodes[leg.node].type is NodeType.LW
@@ -333,23 +352,44 @@ def search(
             kids.sort(key=lambda c: strat.key(c.g, c.h), reverse=True)
             p_list.extend(kids)  # best child ends on top of the stack
     st = ctx.stats
-    stats = SearchStats(st.get("first_time_s", math.nan), st.get("first_g", math.nan),
-                        st.get("best_time_s", math.nan), st.get("best_g", math.nan),
-                        ctx.elapsed(), developed, st.get("fw_calls", 0),
-                        st.get("fw_iterations", 0), completed)
+
+    def stats() -> SearchStats:  # end time taken when called: after the polish, when one runs
+        return SearchStats(st.get("first_time_s", math.nan), st.get("first_g", math.nan),
+                           st.get("best_time_s", math.nan), st.get("best_g", math.nan),
+                           ctx.elapsed(), developed, st.get("fw_calls", 0),
+                           st.get("fw_iterations", 0), completed)
+
     if ctx.best is None:
         status, reason = _failure(ctx)
-        return SearchResult(status, None, stats, reason, strat.name)
+        return SearchResult(status, None, stats(), reason, strat.name)
     best = ctx.best
-    polished = optimise_speeds(mission, state, perf, best.legs, warm_active=best.sol.active,
-                               warm_s=best.sol.durations_s, cache=ctx.cache,
-                               gap_rel_tol=final_gap_rel_tol,
-                               max_iter=settings.polish_iter_factor * fw_max_iter,
-                               variant=fw_variant)
-    if polished.status is Status.OPTIMAL and polished.g <= best.sol.g:
-        best = _Node(best.legs, polished, polished.g, 0.0, best.used, best.visited)
+    if budget_s is None or ctx.elapsed() < budget_s:  # a timed search keeps its plan unpolished
+        polished = optimise_speeds(mission, state, perf, best.legs, warm_active=best.sol.active,
+                                   warm_s=best.sol.durations_s, cache=ctx.cache,
+                                   gap_rel_tol=final_gap_rel_tol,
+                                   max_iter=settings.polish_iter_factor * fw_max_iter,
+                                   variant=fw_variant)
+        if polished.status is Status.OPTIMAL and polished.g <= best.sol.g:
+            best = _Node(best.legs, polished, polished.g, 0.0, best.used, best.visited)
     return SearchResult(Status.OPTIMAL if completed else Status.FEASIBLE, _plan(ctx, best),
-                        stats, "", strat.name)
+                        stats(), "", strat.name)
+
+
+def _precompute_within(mission: Mission, budget_s: float, t0: float) -> None:
+    """Build the mission's arc table inside the budget (its cost counts), or refuse the mission:
+    above the size limit up front, or when the table is not done by PRECOMPUTE_SHARE of it."""
+    n, k = mission.n_nodes, len(mission.zones)
+    if n > MAX_WAYPOINTS or k > MAX_ZONES:
+        raise MissionTooLargeError(f"mission of {n} waypoints and {k} danger zones is above "
+                                   f"the planner's limit of {MAX_WAYPOINTS} waypoints and "
+                                   f"{MAX_ZONES} zones (README, Planner: supported sizes)")
+    try:
+        mission.build_arcs(deadline=t0 + PRECOMPUTE_SHARE * budget_s)
+    except PrecomputationTimeout as exc:
+        raise MissionTooLargeError(
+            f"mission of {n} waypoints and {k} danger zones: its arc table takes more than "
+            f"{PRECOMPUTE_SHARE:.0%} of budget_s = {budget_s:g} s ({exc}); give a larger "
+            f"budget_s or a budget in nodes") from None
 
 
 def _failure(ctx: _Ctx) -> tuple[Status, str]:
