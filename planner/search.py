@@ -48,8 +48,8 @@ class SearchSettings:
 
 
 #: Largest mission a timed search accepts (waypoints, danger zones): the arc table holds
-#: N² · (2K + 6) floats (N = 400, K = 40: 110 MB) and its build is ≈ 1.6·10⁻⁵ s per arc and zone
-#: on the reference machine (README, Planner: supported sizes), ≈ 30 s at this limit.
+#: N² · (2K + 6) floats (N = 400, K = 40: 110 MB) and its build is ≈ 5·10⁻⁶ s per arc and zone
+#: on the reference machine (README, Planner: budgets and supported sizes), ≈ 8 s at this limit.
 MAX_WAYPOINTS = 400
 MAX_ZONES = 40
 #: Share of budget_s the arc table may take before the mission is refused (the rest is for the
@@ -382,7 +382,8 @@ def _precompute_within(mission: Mission, budget_s: float, t0: float) -> None:
     if n > MAX_WAYPOINTS or k > MAX_ZONES:
         raise MissionTooLargeError(f"mission of {n} waypoints and {k} danger zones is above "
                                    f"the planner's limit of {MAX_WAYPOINTS} waypoints and "
-                                   f"{MAX_ZONES} zones (README, Planner: supported sizes)")
+                                   f"{MAX_ZONES} zones (README, Planner: budgets and supported "
+                                   "sizes)")
     try:
         mission.build_arcs(deadline=t0 + PRECOMPUTE_SHARE * budget_s)
     except PrecomputationTimeout as exc:

@@ -111,8 +111,46 @@ def bench_optw():
         print("  ".join(row))
 
 
+def bench_budget():
+    """Precomputation time (arc table, heuristic tables) and memory by mission size, then a 1 s
+    timed search: its reported end time, or the refusal (README, budgets and supported sizes)."""
+    import tracemalloc
+
+    from scaled_mission import scaled_mission
+
+    from planner.heuristics import build_tables
+    from planner.search import MissionTooLargeError
+
+    print("\nPrecomputation by mission size (scaled_mission), then search(budget_s=1)")
+    for areas, per, zones in ((2, 3, 2), (4, 5, 5), (6, 10, 10), (10, 10, 20), (16, 12, 40)):
+        m = scaled_mission(areas, per, zones)
+        t = time.perf_counter()
+        m.build_arcs()
+        t_arc = time.perf_counter() - t
+        t = time.perf_counter()
+        build_tables(m, STATE, PERF, bypass=True)
+        t_tab = time.perf_counter() - t
+        tracemalloc.start()
+        m2 = scaled_mission(areas, per, zones)
+        m2.build_arcs()
+        build_tables(m2, STATE, PERF, bypass=True)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        try:
+            r = search(scaled_mission(areas, per, zones), STATE, PERF, "FH2E1R4", budget_s=1.0)
+            out = (f"{r.status.value}, first plan {r.stats.first_time_s:.3f} s, end "
+                   f"{r.stats.end_time_s:.3f} s")
+        except MissionTooLargeError as exc:
+            out = f"refused: {exc}"
+        print(f"  N={m.n_nodes:3d} K={zones:2d} arcs={m.n_arcs:6d}: arc table {t_arc:.3f} s, "
+              f"tables {t_tab:.3f} s, peak {peak / 1e6:.1f} MB; {out}")
+
+
 if __name__ == "__main__":
     quick = "--quick" in sys.argv
+    if "--budget" in sys.argv:
+        bench_budget()
+        sys.exit(0)
     if "--optw" in sys.argv:
         bench_optw()
         sys.exit(0)

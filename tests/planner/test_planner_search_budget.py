@@ -37,7 +37,7 @@ def test_reported_elapsed_including_precomputation_within_budget(make, budget_s)
 
 
 def test_precomputation_longer_than_its_share_is_refused_within_budget():
-    mission = scaled_mission(4, 5, 5)  # arc table ≈ 0.1 s here, far above 1 % of 0.01 s
+    mission = scaled_mission(4, 5, 5)  # arc table ≈ 20 ms here, far above 50 % of 0.01 s
     budget_s = 0.01
     t = time.perf_counter()
     with pytest.raises(MissionTooLargeError, match=r"52 waypoints and 5 danger zones.*budget_s"):
