@@ -17,7 +17,11 @@ from typing import Any, ClassVar
 
 from aircraft.units import MPS_PER_KT
 from bench.errors import ScenarioError
+from bench.scenario.limits import MAX_ZONE_RADIUS_KM
 from bench.scenario.toml_table import NON_NEGATIVE, POSITIVE, Rule, Table
+
+Near = Callable[[float, float], str | None]
+"""Why a (lat, lon) position is too far from the scenario's origin, or None."""
 
 
 class EventKind(StrEnum):
@@ -225,9 +229,11 @@ class _Context:
     lon: Rule
     known_wps: set[str]
     subset_ids: set[str]
+    near: Near
 
 
-def _new_waypoints(path: str, where: str, value: Any, lat, lon) -> tuple[NewWaypoint, ...]:
+def _new_waypoints(cx: _Context, where: str, value: Any) -> tuple[NewWaypoint, ...]:
+    path, lat, lon = cx.path, cx.lat, cx.lon
     if not isinstance(value, list) or not value:
         raise ScenarioError(path, where, "expected a non-empty list of waypoint tables")
     out = []
@@ -252,6 +258,9 @@ def _new_waypoints(path: str, where: str, value: Any, lat, lon) -> tuple[NewWayp
             if not check(v):
                 raise ScenarioError(path, f"{key}.{name}", f"{v!r}: {why}")
             nums[name] = float(v)
+        far = cx.near(nums["lat_deg"], nums["lon_deg"])
+        if far is not None:
+            raise ScenarioError(path, key, far)
         in_range = item.get("in_station_range", False)
         if not isinstance(in_range, bool):
             raise ScenarioError(path, f"{key}.in_station_range", "expected a boolean")
@@ -260,17 +269,23 @@ def _new_waypoints(path: str, where: str, value: Any, lat, lon) -> tuple[NewWayp
 
 
 def _threat(t: Table, eid: str, trigger: Trigger, cx: _Context) -> ThreatEvent:
-    return ThreatEvent(
+    event = ThreatEvent(
         eid, trigger, lat_deg=t.get("lat_deg", float, check=cx.lat[0], why=cx.lat[1]),
         lon_deg=t.get("lon_deg", float, check=cx.lon[0], why=cx.lon[1]),
-        radius_m=1e3 * t.get("radius_km", float, check=POSITIVE[0], why=POSITIVE[1]),
+        radius_m=1e3 * t.get("radius_km", float, check=lambda v: 0 < v <= MAX_ZONE_RADIUS_KM,
+                             why=f"outside (0, {MAX_ZONE_RADIUS_KM:g}] km (air-defence "
+                             "envelopes; the flat mission frame)"),
         kill_rate_per_s=t.get("kill_rate_per_h", float, check=NON_NEGATIVE[0],
                               why=NON_NEGATIVE[1]) / 3600.0)
+    far = cx.near(event.lat_deg, event.lon_deg)
+    if far is not None:
+        raise ScenarioError(cx.path, t.where, far)
+    return event
 
 
 def _objective(t: Table, eid: str, trigger: Trigger, cx: _Context) -> ObjectiveEvent:
-    entry = _new_waypoints(cx.path, f"{t.where}.entry", t.get("entry", list), cx.lat, cx.lon)
-    exit_ = _new_waypoints(cx.path, f"{t.where}.exit", t.get("exit", list), cx.lat, cx.lon)
+    entry = _new_waypoints(cx, f"{t.where}.entry", t.get("entry", list))
+    exit_ = _new_waypoints(cx, f"{t.where}.exit", t.get("exit", list))
     for w in (*entry, *exit_):
         if w.id in cx.known_wps:
             raise ScenarioError(cx.path, f"{t.where}", f"waypoint id {w.id!r} already exists")
@@ -347,16 +362,18 @@ def _trigger(path: str, t: Table, kind: EventKind, known_wps: set[str]) -> Trigg
 
 
 def parse_events(path: str, tables: list[Table], *, waypoint_ids: set[str],
-                 subset_ids: set[str], lat: Rule, lon: Rule) -> tuple[Event, ...]:
+                 subset_ids: set[str], lat: Rule, lon: Rule,
+                 near: Near = lambda lat, lon: None) -> tuple[Event, ...]:
     """Validate `[[events]]` tables (the loader's typed `Table`s) into events.
 
-    `lat`, `lon` are the loader's (check, reason) pairs for coordinates. References are checked:
+    `lat`, `lon` are the loader's (check, reason) pairs for coordinates, `near` its range check
+    from the origin (threat centres, new waypoints). References are checked:
     `after` and `waypoint` must name a waypoint (or one that an earlier event adds), subsets in
     `reachable_from` / `leads_to` must exist, ids must be unique. A key that the event's type
     does not have is an unknown key.
     """
     events: list[Event] = []
-    cx = _Context(path, lat, lon, set(waypoint_ids), subset_ids)
+    cx = _Context(path, lat, lon, set(waypoint_ids), subset_ids, near)
     seen: set[str] = set()
     for t in tables:
         eid = t.get("id", str)

@@ -71,6 +71,9 @@ def _read(path: str, referrer: str | None) -> tuple[str, dict[str, Any]]:
         return text, tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(path, "(syntax)", str(exc)) from None
+    except RecursionError:
+        raise ScenarioError(path, "(syntax)", "arrays or tables nested too deeply for the "
+                            "TOML parser") from None
 
 
 def resolve(path: str | Path) -> Resolved:
@@ -98,7 +101,11 @@ def resolve(path: str | Path) -> Resolved:
                                 "expected a path (a non-empty string) relative to this file")
         referrer, current = current, os.path.normpath(Path(current).parent / base)
     chain.reverse()
-    doc, origins = merge([(p, d) for p, _, d in chain])
+    try:
+        doc, origins = merge([(p, d) for p, _, d in chain])
+    except RecursionError:
+        raise ScenarioError(chain[-1][0], "(syntax)", "arrays or tables nested too deeply "
+                            "to merge") from None
     return Resolved(doc, tuple((p, t) for p, t, _ in chain), origins)
 
 

@@ -10,6 +10,19 @@ from aircraft.units import MPS_PER_KT
 from bench.errors import ScenarioError
 from bench.scenario.events import parse_events
 from bench.scenario.extends import resolve
+from bench.scenario.limits import (
+    AIRCRAFT_EMPTY_MASS_KG,
+    MAX_DETECTION_DELAY_S,
+    MAX_EXPOSURE_ABS_TOL,
+    MAX_RANGE_FROM_ORIGIN_KM,
+    MAX_REL_TOL,
+    MAX_REPLANS,
+    MAX_WINDOW_TOL_S,
+    MAX_ZONE_RADIUS_KM,
+    MTOW_KG,
+    NAME_PATTERN,
+    great_circle_m,
+)
 from bench.scenario.spec import (
     NODE_TYPES,
     Checks,
@@ -20,7 +33,30 @@ from bench.scenario.spec import (
     SubsetSpec,
     WaypointSpec,
 )
-from bench.scenario.toml_table import LATITUDE, LONGITUDE, NON_NEGATIVE, POSITIVE, Table, array
+from bench.scenario.toml_table import (
+    LATITUDE,
+    LONGITUDE,
+    NON_NEGATIVE,
+    POSITIVE,
+    Rule,
+    Table,
+    array,
+)
+from planner.strategy import parse_strategy
+
+_CHECK_RULES: dict[str, Rule] = {
+    "fuel_rel_tol": (lambda v: 0 < v <= MAX_REL_TOL, f"outside (0, {MAX_REL_TOL:g}]"),
+    "time_rel_tol": (lambda v: 0 < v <= MAX_REL_TOL, f"outside (0, {MAX_REL_TOL:g}]"),
+    "window_tol_s": (lambda v: 0 < v <= MAX_WINDOW_TOL_S, f"outside (0, {MAX_WINDOW_TOL_S:g}] s"),
+    "exposure_rel_tol": (lambda v: 0 < v <= MAX_REL_TOL, f"outside (0, {MAX_REL_TOL:g}]"),
+    "exposure_abs_tol": (lambda v: 0 < v <= MAX_EXPOSURE_ABS_TOL,
+                         f"outside (0, {MAX_EXPOSURE_ABS_TOL:g}] (hazard integral)"),
+}
+"""The range of each `[checks]` tolerance (limits in bench.scenario.limits)."""
+_REPLANS: Rule = (lambda v: 0 <= v <= MAX_REPLANS, f"outside 0..{MAX_REPLANS}")
+_ZONE_RADIUS: Rule = (lambda v: 0 < v <= MAX_ZONE_RADIUS_KM,
+                      f"outside (0, {MAX_ZONE_RADIUS_KM:g}] km (air-defence envelopes; the "
+                      "flat mission frame)")
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -40,17 +76,24 @@ def _build(p: str, raw: dict[str, Any], sources: tuple[tuple[str, str], ...]) ->
     """Validate the merged document `raw` of file `p` into a Scenario, section by section in
     the order errors are reported."""
     top = Table(p, "", raw)
-    head = {"name": top.get("name", str), "description": top.get("description", str, default="")}
+    head = {"name": top.get("name", str, check=NAME_PATTERN.fullmatch,
+                            why="a name is 1-100 letters, digits, '-', '_', '.', not starting "
+                            "with '.' (it names the log file)"),
+            "description": top.get("description", str, default="")}
     fields = {**head, **_origin(p, top), **_aircraft(p, top), **_environment(p, top),
               **_costs(p, top), **_planner(p, top), **_checks(p, top)}
+    origin = (fields["origin_lat_deg"], fields["origin_lon_deg"])
     waypoints = _waypoints(p, top)
+    _check_range(p, "waypoints", origin, [(w.lat_deg, w.lon_deg) for w in waypoints])
     ids = [w.id for w in waypoints]
     subsets = _subsets(p, top, ids)
     subset_ids = {s.id for s in subsets}
-    objectives = _objectives(p, top, subset_ids)
+    objectives = _objectives(p, top, waypoints, subsets)
     zones = _zones(p, top)
+    _check_range(p, "danger_zones", origin, [(z.lat_deg, z.lon_deg) for z in zones])
     events = parse_events(p, array(p, top, "events"), waypoint_ids=set(ids),
-                          subset_ids=subset_ids, lat=LATITUDE, lon=LONGITUDE)
+                          subset_ids=subset_ids, lat=LATITUDE, lon=LONGITUDE,
+                          near=lambda lat, lon: _range_error(origin, lat, lon))
     top.done()
     _check_partition(p, waypoints, subsets)
     return Scenario(path=p, **fields, waypoints=tuple(waypoints), subsets=tuple(subsets),
@@ -75,6 +118,11 @@ def _aircraft(p: str, top: Table) -> dict[str, Any]:
     air.done()
     if reserve >= fuel:
         raise ScenarioError(p, "aircraft.reserve_kg", f"{reserve} kg is not below fuel_kg {fuel}")
+    total = AIRCRAFT_EMPTY_MASS_KG + payload + fuel
+    if total > MTOW_KG:
+        raise ScenarioError(p, "aircraft", f"total mass {total:g} kg (empty "
+                            f"{AIRCRAFT_EMPTY_MASS_KG:g} + payload {payload:g} + fuel {fuel:g}) "
+                            f"is above MTOW {MTOW_KG:g} kg (the performance table's top mass)")
     return {"fuel_kg": fuel, "payload_kg": payload, "reserve_kg": reserve}
 
 
@@ -105,7 +153,7 @@ def _costs(p: str, top: Table) -> dict[str, Any]:
 def _planner(p: str, top: Table) -> dict[str, Any]:
     plan = Table(p, "planner", top.get("planner", dict, default={}))
     positive, non_negative = POSITIVE, NON_NEGATIVE
-    out = {"algorithm": plan.get("algorithm", str, default="FH2E1R4"),
+    out = {"algorithm": _algorithm(p, plan),
            "budget_nodes": plan.get("budget_nodes", int, default=2000, check=positive[0],
                                     why=positive[1]),
            "close_budget_nodes": plan.get("close_budget_nodes", int, default=40,
@@ -121,17 +169,19 @@ def _planner(p: str, top: Table) -> dict[str, Any]:
 def _checks(p: str, top: Table) -> dict[str, Any]:
     chk = Table(p, "checks", top.get("checks", dict, default={}))
     defaults = Checks()
-    checks = Checks(**{k: chk.get(k, float, default=getattr(defaults, k), check=POSITIVE[0],
-                                  why=POSITIVE[1]) for k in defaults.__dataclass_fields__})
+    checks = Checks(**{k: chk.get(k, float, default=getattr(defaults, k),
+                                  check=_CHECK_RULES[k][0], why=_CHECK_RULES[k][1])
+                       for k in defaults.__dataclass_fields__})
     exp_d = Expectations()
     expect = Expectations(
         replans_min=chk.get("replans_min", int, default=exp_d.replans_min,
-                            check=NON_NEGATIVE[0], why=NON_NEGATIVE[1]),
+                            check=_REPLANS[0], why=_REPLANS[1]),
         replans_max=chk.get("replans_max", int, default=exp_d.replans_max,
-                            check=NON_NEGATIVE[0], why=NON_NEGATIVE[1]),
+                            check=_REPLANS[0], why=_REPLANS[1]),
         detection_delay_max_s=chk.get("detection_delay_max_s", float,
                                       default=exp_d.detection_delay_max_s,
-                                      check=POSITIVE[0], why=POSITIVE[1]))
+                                      check=lambda v: 0 < v <= MAX_DETECTION_DELAY_S,
+                                      why=f"outside (0, {MAX_DETECTION_DELAY_S:g}] s"))
     if expect.replans_max < expect.replans_min:
         raise ScenarioError(p, "checks.replans_max", f"{expect.replans_max} is below "
                             f"replans_min {expect.replans_min}")
@@ -152,10 +202,7 @@ def _waypoints(p: str, top: Table) -> list[WaypointSpec]:
             window_s=t.window("window_s"),
             in_station_range=t.get("in_station_range", bool, default=False)))
         t.done()
-    ids = [w.id for w in waypoints]
-    for i, wid in enumerate(ids):
-        if ids.index(wid) != i:
-            raise ScenarioError(p, f"waypoints[{i}].id", f"duplicate id {wid!r}")
+    _check_unique(p, "waypoints", [w.id for w in waypoints])
     return waypoints
 
 
@@ -165,7 +212,11 @@ def _subsets(p: str, top: Table, ids: list[str]) -> list[SubsetSpec]:
         subsets.append(SubsetSpec(id=t.get("id", str), nodes=t.strings("nodes"),
                                   disjunctive=t.get("disjunctive", bool),
                                   successors=t.strings("successors")))
+        if not subsets[-1].nodes:
+            raise ScenarioError(p, f"{t.where}.nodes", "empty: a subset holds at least one "
+                                "waypoint")
         t.done()
+    _check_unique(p, "subsets", [s.id for s in subsets])
     subset_ids = {s.id for s in subsets}
     for i, s in enumerate(subsets):
         for n in s.nodes:
@@ -177,7 +228,10 @@ def _subsets(p: str, top: Table, ids: list[str]) -> list[SubsetSpec]:
     return subsets
 
 
-def _objectives(p: str, top: Table, subset_ids: set[str]) -> list[ObjectiveSpec]:
+def _objectives(p: str, top: Table, waypoints: list[WaypointSpec],
+                subsets: list[SubsetSpec]) -> list[ObjectiveSpec]:
+    types = {w.id: w.type for w in waypoints}
+    by_id = {s.id: s for s in subsets}
     objectives = []
     for t in array(p, top, "objectives"):
         o = ObjectiveSpec(id=t.get("id", str), profit=t.get("profit", float, check=POSITIVE[0],
@@ -185,10 +239,23 @@ def _objectives(p: str, top: Table, subset_ids: set[str]) -> list[ObjectiveSpec]
                           entry=t.get("entry", str), exit=t.get("exit", str),
                           window_s=t.window("window_s"))
         for key in ("entry", "exit"):
-            if getattr(o, key) not in subset_ids:
+            if getattr(o, key) not in by_id:
                 raise ScenarioError(p, f"{t.where}.{key}", f"{getattr(o, key)!r} names no subset")
+        if o.exit == o.entry:
+            raise ScenarioError(p, f"{t.where}.exit", f"{o.exit!r} is also the entry subset")
+        for key, want in (("entry", "ENO"), ("exit", "EXO")):
+            sub = by_id[getattr(o, key)]
+            wrong = [n for n in sub.nodes if types[n] != want]
+            if wrong:
+                raise ScenarioError(p, f"{t.where}.{key}", f"subset {sub.id!r} holds "
+                                    f"{wrong[0]!r} ({types[wrong[0]]}): an objective's {key} "
+                                    f"subset holds only {want} waypoints")
+        if o.exit not in by_id[o.entry].successors:
+            raise ScenarioError(p, f"{t.where}.exit", f"{o.exit!r} is not a successor of the "
+                                f"entry subset {o.entry!r}")
         objectives.append(o)
         t.done()
+    _check_unique(p, "objectives", [o.id for o in objectives])
     return objectives
 
 
@@ -199,11 +266,49 @@ def _zones(p: str, top: Table) -> list[DangerZoneSpec]:
             id=t.get("id", str), lat_deg=t.get("lat_deg", float, check=LATITUDE[0],
                                                why=LATITUDE[1]),
             lon_deg=t.get("lon_deg", float, check=LONGITUDE[0], why=LONGITUDE[1]),
-            radius_m=1e3 * t.get("radius_km", float, check=POSITIVE[0], why=POSITIVE[1]),
+            radius_m=1e3 * t.get("radius_km", float, check=_ZONE_RADIUS[0], why=_ZONE_RADIUS[1]),
             kill_rate_per_s=t.get("kill_rate_per_h", float, check=NON_NEGATIVE[0],
                                   why=NON_NEGATIVE[1]) / 3600.0))
         t.done()
+    _check_unique(p, "danger_zones", [z.id for z in zones])
     return zones
+
+
+def _algorithm(p: str, plan: Table) -> str:
+    """The variant name, parsed by the planner's own parser (`planner.strategy`)."""
+    name = plan.get("algorithm", str, default="FH2E1R4")
+    try:
+        parse_strategy(name)
+    except ValueError as exc:
+        raise ScenarioError(p, "planner.algorithm", str(exc)) from None
+    return name
+
+
+def _check_unique(p: str, key: str, ids: list[str]) -> None:
+    """No id given twice in the array of tables `key`: the first repeat is named."""
+    seen: set[str] = set()
+    for i, eid in enumerate(ids):
+        if eid in seen:
+            raise ScenarioError(p, f"{key}[{i}].id", f"duplicate id {eid!r}")
+        seen.add(eid)
+
+
+def _range_error(origin: tuple[float, float], lat_deg: float, lon_deg: float) -> str | None:
+    """Why a position is too far from the origin (None if it is not)."""
+    d_km = great_circle_m(*origin, lat_deg, lon_deg) / 1e3
+    if d_km <= MAX_RANGE_FROM_ORIGIN_KM:
+        return None
+    return (f"{d_km:.0f} km from the origin, beyond {MAX_RANGE_FROM_ORIGIN_KM:.0f} km (the "
+            "mission's flat ENU frame)")
+
+
+def _check_range(p: str, key: str, origin: tuple[float, float],
+                 positions: list[tuple[float, float]]) -> None:
+    """Every position of the array `key` within MAX_RANGE_FROM_ORIGIN_KM of the origin."""
+    for i, (lat, lon) in enumerate(positions):
+        why = _range_error(origin, lat, lon)
+        if why is not None:
+            raise ScenarioError(p, f"{key}[{i}]", why)
 
 
 def _check_partition(p: str, waypoints: list[WaypointSpec], subsets: list[SubsetSpec]) -> None:

@@ -8,6 +8,7 @@ from collections.abc import Callable
 from typing import Any
 
 from bench.errors import ScenarioError
+from bench.scenario.limits import MAX_TIME_S
 
 Rule = tuple[Callable[[Any], bool], str]
 """A value check and the reason given when it fails."""
@@ -63,6 +64,13 @@ class Table:
                                       for v in value):
             raise ScenarioError(self.path, self._key(key), "expected [open_s, close_s]")
         lo, hi = float(value[0]), float(value[1])
+        for i, v in enumerate((lo, hi)):
+            if not math.isfinite(v):
+                raise ScenarioError(self.path, f"{self._key(key)}[{i}]", "must be finite")
+            if not 0.0 <= v <= MAX_TIME_S:
+                raise ScenarioError(self.path, f"{self._key(key)}[{i}]",
+                                    f"{v!r}: outside 0..{MAX_TIME_S:.0f} s (two days, beyond "
+                                    "any flight of the aircraft)")
         if hi <= lo:
             raise ScenarioError(self.path, self._key(key),
                                 f"window closes ({hi} s) before it opens ({lo} s)")

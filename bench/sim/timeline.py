@@ -1,5 +1,6 @@
 """The scenario's timeline in flight: which events are due, by mission time, by a waypoint
-reached, or (threats) by the aircraft coming within detection range of the threat's centre."""
+reached, or (threats) by the aircraft coming within detection range of the threat's centre;
+each then after its trigger's `delay_s`."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ class Timeline:
     def __init__(self, events: Sequence[Event], frame: LocalFrame):
         self._waiting = list(events)
         self._frame = frame
+        self._detected_s: dict[str, float] = {}  # event id -> mission time of detection, s
 
     @property
     def waiting(self) -> tuple[Event, ...]:
@@ -38,5 +40,9 @@ class Timeline:
             return t_s >= tr.at_s + tr.delay_s
         if tr.after is not None:
             return tr.after in reached and t_s >= reached[tr.after] + tr.delay_s
-        ze, zn, _ = self._frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
-        return math.hypot(e_m - ze, n_m - zn) <= tr.detect_m
+        if event.id not in self._detected_s:
+            ze, zn, _ = self._frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
+            if math.hypot(e_m - ze, n_m - zn) > tr.detect_m:
+                return False
+            self._detected_s[event.id] = t_s
+        return t_s >= self._detected_s[event.id] + tr.delay_s

@@ -1,0 +1,69 @@
+"""The bounds a scenario's values must keep, each with its unit and the reason for it (a value
+beyond one would be rejected, crash or be silently wrong later, in the planner, the flight or
+the log)."""
+
+from __future__ import annotations
+
+import math
+import re
+
+from aircraft.calibrate import EMPTY_MASS_KG, Grid
+
+NAME_PATTERN = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]{0,99}")
+"""A scenario name: 1-100 letters, digits, `-`, `_`, `.`, not starting with `.`. The run log is
+`logs/NAME-seedN.mcap`: no separator, no control character, no hidden file, no `..` escaping the
+output folder, and well below the 255-byte file-name limit of common file systems."""
+
+MTOW_KG = max(Grid().mass_kg)
+"""Maximum take-off mass, kg: the top mass of the performance table's grid (1,016 kg); a heavier
+aircraft would be clamped to it silently by the table's interpolation."""
+
+AIRCRAFT_EMPTY_MASS_KG = EMPTY_MASS_KG
+"""Empty mass, kg (the calibration's): total mass = empty + payload + fuel."""
+
+MAX_RANGE_FROM_ORIGIN_KM = 1000.0
+"""Farthest a waypoint, a zone or an event's position may lie from the origin, km (great circle).
+The mission is planned in one flat ENU frame at the origin: a point at distance d is projected at
+R·sin(d/R), a length error of about d²/(6R²), 0.4 % at 1,000 km, a fifth of the tightest check
+tolerance (time, 2 %); the farthest shipped waypoint is at 316 km (long.toml)."""
+
+MAX_ZONE_RADIUS_KM = 500.0
+"""Largest danger-zone radius (initial zones and threat events), km. The zones model air-defence
+envelopes (the shipped ones 4-15 km; the longest-range surface-to-air systems reach ~400 km);
+500 km is half the frame's range limit, so a zone stays within the region where the flat frame
+holds, and far below an Earth quadrant (10,008 km), where the log's circle drawing
+(great-circle destination points) breaks down."""
+
+MAX_TIME_S = 2 * 86400.0
+"""Latest time in an arrival or observation window, s from the start: two days, beyond any
+flight of the aircraft (300 kg of fuel lasts about 30 h at the table's lowest fuel flow)."""
+
+MAX_REL_TOL = 1.0
+"""Largest relative tolerance of a check (fuel, time, exposure): 100 % of the planned value; a
+larger one passes anything and only hides a broken comparison."""
+
+MAX_WINDOW_TOL_S = 3600.0
+"""Largest lateness or earliness allowed at a window, s: one hour, beyond which a window check
+no longer checks anything on missions of 0.7-20 h."""
+
+MAX_EXPOSURE_ABS_TOL = 1.0
+"""Largest absolute exposure tolerance, λ·s (the hazard integral): 1 is a survival factor of
+e⁻¹ = 37 %, already more than any plan would accept."""
+
+MAX_DETECTION_DELAY_S = 3600.0
+"""Longest onset-to-alarm delay that may be required, s: an alarm an hour late is no alarm on
+these missions (the shipped scenarios ask for 600-900 s)."""
+
+MAX_REPLANS = 1000
+"""Largest replan-count bound: the default `replans_max`, i.e. no limit in practice."""
+
+EARTH_MEAN_RADIUS_M = 6_371_008.8
+"""Mean Earth radius R1 of WGS84 (IUGG), m, for the great-circle range check."""
+
+
+def great_circle_m(lat1_deg: float, lon1_deg: float, lat2_deg: float, lon2_deg: float) -> float:
+    """Great-circle distance on the mean sphere, m (haversine)."""
+    p1, p2 = math.radians(lat1_deg), math.radians(lat2_deg)
+    dp, dl = p2 - p1, math.radians(lon2_deg - lon1_deg)
+    h = math.sin(dp / 2) ** 2 + math.cos(p1) * math.cos(p2) * math.sin(dl / 2) ** 2
+    return 2.0 * EARTH_MEAN_RADIUS_M * math.asin(min(1.0, math.sqrt(h)))
