@@ -230,6 +230,7 @@ class _Context:
     known_wps: set[str]
     subset_ids: set[str]
     near: Near
+    objective_ids: frozenset[str]
 
 
 def _new_waypoints(cx: _Context, where: str, value: Any) -> tuple[NewWaypoint, ...]:
@@ -286,6 +287,8 @@ def _threat(t: Table, eid: str, trigger: Trigger, cx: _Context) -> ThreatEvent:
 def _objective(t: Table, eid: str, trigger: Trigger, cx: _Context) -> ObjectiveEvent:
     entry = _new_waypoints(cx, f"{t.where}.entry", t.get("entry", list))
     exit_ = _new_waypoints(cx, f"{t.where}.exit", t.get("exit", list))
+    if eid in cx.objective_ids:
+        raise ScenarioError(cx.path, f"{t.where}.id", f"{eid!r} is already an objective's id")
     for w in (*entry, *exit_):
         if w.id in cx.known_wps:
             raise ScenarioError(cx.path, f"{t.where}", f"waypoint id {w.id!r} already exists")
@@ -363,17 +366,19 @@ def _trigger(path: str, t: Table, kind: EventKind, known_wps: set[str]) -> Trigg
 
 def parse_events(path: str, tables: list[Table], *, waypoint_ids: set[str],
                  subset_ids: set[str], lat: Rule, lon: Rule,
-                 near: Near = lambda lat, lon: None) -> tuple[Event, ...]:
+                 near: Near = lambda lat, lon: None,
+                 objective_ids: frozenset[str] = frozenset()) -> tuple[Event, ...]:
     """Validate `[[events]]` tables (the loader's typed `Table`s) into events.
 
     `lat`, `lon` are the loader's (check, reason) pairs for coordinates, `near` its range check
-    from the origin (threat centres, new waypoints). References are checked:
+    from the origin (threat centres, new waypoints); a new objective's id must not be one of
+    `objective_ids`. References are checked:
     `after` and `waypoint` must name a waypoint (or one that an earlier event adds), subsets in
     `reachable_from` / `leads_to` must exist, ids must be unique. A key that the event's type
     does not have is an unknown key.
     """
     events: list[Event] = []
-    cx = _Context(path, lat, lon, set(waypoint_ids), subset_ids, near)
+    cx = _Context(path, lat, lon, set(waypoint_ids), subset_ids, near, frozenset(objective_ids))
     seen: set[str] = set()
     for t in tables:
         eid = t.get("id", str)

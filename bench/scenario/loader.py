@@ -93,7 +93,8 @@ def _build(p: str, raw: dict[str, Any], sources: tuple[tuple[str, str], ...]) ->
     _check_range(p, "danger_zones", origin, [(z.lat_deg, z.lon_deg) for z in zones])
     events = parse_events(p, array(p, top, "events"), waypoint_ids=set(ids),
                           subset_ids=subset_ids, lat=LATITUDE, lon=LONGITUDE,
-                          near=lambda lat, lon: _range_error(origin, lat, lon))
+                          near=lambda lat, lon: _range_error(origin, lat, lon),
+                          objective_ids=frozenset(o.id for o in objectives))
     top.done()
     _check_partition(p, waypoints, subsets)
     return Scenario(path=p, **fields, waypoints=tuple(waypoints), subsets=tuple(subsets),
