@@ -24,7 +24,7 @@ from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 from typing import Any
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from bench.cli import main
@@ -34,7 +34,7 @@ from bench.scenario import EventKind, Scenario, load_scenario
 ROOT = Path(__file__).resolve().parents[2] / "scenarios"
 BASES = {name: tomllib.loads((ROOT / name).read_text()) for name in ("smoke.toml", "nominal.toml")}
 
-_COMMON = {"deadline": None, "derandomize": False,
+_COMMON = {"deadline": None,
            "suppress_health_check": [HealthCheck.too_slow, HealthCheck.filter_too_much,
                                      HealthCheck.data_too_large]}
 settings.register_profile("scenario-fuzz-default", max_examples=120, **_COMMON)
@@ -172,11 +172,13 @@ def _parent(doc: Any, path: tuple) -> Any:
 
 @st.composite
 def documents(draw) -> dict[str, Any]:
-    """One shipped scenario with 1-4 random mutations."""
+    """One shipped scenario with 0-4 random mutations (a number scaled by 0.5-1.5 is often still
+    valid, so that some mutants load and reach the planner)."""
     doc = copy.deepcopy(BASES[draw(st.sampled_from(sorted(BASES)))])
-    for _ in range(draw(st.integers(1, 4))):
+    for _ in range(draw(st.integers(0, 4))):
         paths = _paths(doc)
-        op = draw(st.sampled_from(["delete", "set", "set", "duplicate", "event", "id"]))
+        op = draw(st.sampled_from(["delete", "set", "set", "duplicate", "event", "id", "scale",
+                                   "scale", "scale"]))
         if op == "event":
             doc.setdefault("events", []).append(draw(events()))
             continue
@@ -184,7 +186,12 @@ def documents(draw) -> dict[str, Any]:
             break
         path = draw(st.sampled_from(paths))
         parent = _parent(doc, path)
-        if op == "delete":
+        if op == "scale":
+            numbers = [q for q in paths if isinstance(_parent(doc, q)[q[-1]], float)]
+            if numbers:
+                q = draw(st.sampled_from(numbers))
+                _parent(doc, q)[q[-1]] *= draw(st.floats(0.5, 1.5))
+        elif op == "delete":
             del parent[path[-1]]
         elif op == "set":
             parent[path[-1]] = draw(VALUES)
@@ -204,17 +211,23 @@ def scenario_files(draw) -> list[tuple[str, str]]:
     """(file name, text) to write in one folder; the last is loaded. Sometimes an `extends`
     chain: a mutated base and a child that changes a few keys (or a cycle)."""
     doc = draw(documents())
-    if not draw(st.booleans()):
+    if draw(st.sampled_from([True, True, False])):  # hypothesis favours small integers
         return [("mutant.toml", to_toml(doc))]
     child: dict[str, Any] = {"extends": draw(st.sampled_from(
-        ["base.toml", "base.toml", "child.toml", "missing.toml", "", "../base.toml"])),
-        "name": draw(st.sampled_from(["child", "child/x", "", ".c"]))}
+        ["base.toml"] * 6 + ["child.toml", "missing.toml", "", "../base.toml"])),
+        "name": draw(st.sampled_from(["child"] * 6 + ["child/x", "", ".c"]))}
     for key in draw(st.lists(st.sampled_from(sorted(doc)), max_size=3, unique=True)):
-        child[key] = draw(documents())[key] if key in BASES["smoke.toml"] else doc[key]
+        other = draw(documents())
+        child[key] = other[key] if key in other and draw(st.booleans()) else doc[key]
     base_doc = copy.deepcopy(BASES["smoke.toml"]) if draw(st.booleans()) else doc
-    if draw(st.booleans()):
+    if draw(st.sampled_from([False] * 5 + [True])):
         base_doc = {"extends": "child.toml", **base_doc}  # a cycle
     return [("base.toml", to_toml(base_doc)), ("child.toml", to_toml(child))]
+
+
+def _section(key: str) -> str:
+    """The top-level part of a key path ('waypoints' of 'waypoints[3].alt_m')."""
+    return key.split(".", 1)[0].split("[", 1)[0]
 
 
 def _write(folder: str, files: list[tuple[str, str]]) -> Path:
@@ -234,8 +247,10 @@ def test_loader_returns_a_scenario_or_raises_scenario_error(files):
             sc = load_scenario(path)
         except ScenarioError as exc:
             assert "\n" not in str(exc) and str(exc).startswith(exc.path)
+            event(f"refused at {_section(exc.key)}")
         else:
             assert isinstance(sc, Scenario)
+            event("loaded")
 
 
 @settings(CLI_SETTINGS)
@@ -247,6 +262,7 @@ def test_plan_command_exits_0_1_or_2_with_one_line(files):
         with redirect_stdout(out), redirect_stderr(err):
             code = main(["plan", "--budget-nodes", "30", str(path)])
         assert code in (0, 1, 2), err.getvalue()
+        event(f"exit {code}")
         assert "Traceback" not in err.getvalue()
         assert len(err.getvalue().strip().splitlines()) <= 1, err.getvalue()
         if code == 2:
