@@ -57,6 +57,15 @@ these missions (the shipped scenarios ask for 600-900 s)."""
 MAX_REPLANS = 1000
 """Largest replan-count bound: the default `replans_max`, i.e. no limit in practice."""
 
+MAX_BUDGET_NODES = 1_000_000
+"""Largest node budget of a search: the nominal mission develops 84 nodes for its best plan and
+the 25-waypoint mission a few thousand; a million developed nodes is hours of planning, beyond
+which a budget is a typing error that would only look like a hung run."""
+
+MAX_LATENCY_S = 600.0
+"""Longest replan latency, s: a plan that takes over ten minutes after its request was
+computed for a point several tens of km back; the scenarios use 2 and 20 s."""
+
 EARTH_MEAN_RADIUS_M = 6_371_008.8
 """Mean Earth radius R1 of WGS84 (IUGG), m, for the great-circle range check."""
 

@@ -12,8 +12,10 @@ from bench.scenario.events import parse_events
 from bench.scenario.extends import resolve
 from bench.scenario.limits import (
     AIRCRAFT_EMPTY_MASS_KG,
+    MAX_BUDGET_NODES,
     MAX_DETECTION_DELAY_S,
     MAX_EXPOSURE_ABS_TOL,
+    MAX_LATENCY_S,
     MAX_RANGE_FROM_ORIGIN_KM,
     MAX_REL_TOL,
     MAX_REPLANS,
@@ -153,16 +155,17 @@ def _costs(p: str, top: Table) -> dict[str, Any]:
 
 def _planner(p: str, top: Table) -> dict[str, Any]:
     plan = Table(p, "planner", top.get("planner", dict, default={}))
-    positive, non_negative = POSITIVE, NON_NEGATIVE
+    budget = (lambda v: 1 <= v <= MAX_BUDGET_NODES, f"outside 1..{MAX_BUDGET_NODES} nodes")
+    latency = (lambda v: 0 <= v <= MAX_LATENCY_S, f"outside 0..{MAX_LATENCY_S:.0f} s")
     out = {"algorithm": _algorithm(p, plan),
-           "budget_nodes": plan.get("budget_nodes", int, default=2000, check=positive[0],
-                                    why=positive[1]),
+           "budget_nodes": plan.get("budget_nodes", int, default=2000, check=budget[0],
+                                    why=budget[1]),
            "close_budget_nodes": plan.get("close_budget_nodes", int, default=40,
-                                          check=positive[0], why=positive[1]),
+                                          check=budget[0], why=budget[1]),
            "replan_latency_s": plan.get("replan_latency_s", float, default=20.0,
-                                        check=non_negative[0], why=non_negative[1]),
+                                        check=latency[0], why=latency[1]),
            "close_latency_s": plan.get("close_latency_s", float, default=2.0,
-                                       check=non_negative[0], why=non_negative[1])}
+                                       check=latency[0], why=latency[1])}
     plan.done()
     return out
 

@@ -361,3 +361,17 @@ def test_cli_gives_exit_2_and_one_line(tmp_path, text):
     assert code == 2
     lines = err.getvalue().strip().splitlines()
     assert len(lines) == 1 and str(path) in lines[0] and "Traceback" not in lines[0]
+
+
+@pytest.mark.parametrize(("key", "value", "why"), [
+    ("budget_nodes", 0, "outside 1..1000000 nodes"),
+    ("budget_nodes", 10**18, "outside 1..1000000 nodes"),
+    ("close_budget_nodes", 10**7, "outside 1..1000000 nodes"),
+    ("replan_latency_s", 1e9, "outside 0..600 s"),
+    ("close_latency_s", -1.0, "outside 0..600 s"),
+])
+def test_planner_budgets_and_latencies_have_ranges(tmp_path, key, value, why):
+    text = _edit("budget_nodes = 500\n", f"budget_nodes = 500\n{key} = {value!r}\n"
+                 if key != "budget_nodes" else f"budget_nodes = {value!r}\n")
+    err = _refused(tmp_path, text)
+    assert err.key == f"planner.{key}" and why in err.reason
