@@ -10,9 +10,11 @@ guidance, the MCAP log) to classify them, and they never import it. The bench's 
     │   └── UsageError      a bad option value
     └── RunError (exit 3: the run could not complete)
         └── SupervisorError the supervisor driven in a way its net forbids (a bench bug)
+    Interrupted (a KeyboardInterrupt, exit 3): SIGINT or SIGTERM, naming the signal
 
 `exit_code_of(exc)` classifies any exception (README "Commands": 0 pass, 1 a check failed,
-2 bad input or usage, 3 could not complete); `message_of(exc)` is its one-line reason.
+2 bad input or usage, 3 could not complete); `message_of(exc)` is its one-line reason. An
+exception of no class named here is an internal error (a bug): `bench.cli` saves its trace.
 """
 
 from __future__ import annotations
@@ -22,8 +24,11 @@ from bench.exit_codes import ExitCode
 from bench.mcaplog.errors import LogReadError, McapLogError
 from guidance.flight_plan import FlightPlanError
 
-__all__ = ["CLI_HANDLED", "BenchError", "ExitCode", "InputError", "ReportError", "RunError",
-           "ScenarioError", "SupervisorError", "UsageError", "exit_code_of", "message_of"]
+__all__ = ["CLI_HANDLED", "BenchError", "ExitCode", "InputError", "Interrupted", "ReportError",
+           "RunError", "ScenarioError", "SupervisorError", "UsageError", "exit_code_of",
+           "is_known", "message_of", "one_line"]
+
+MAX_MESSAGE_CHARS = 500  # a one-line message is cut here: a crafted input can make it huge
 
 
 class BenchError(Exception):
@@ -58,11 +63,19 @@ class SupervisorError(RunError):
     """The supervisor was driven in a way its net does not allow: a bench bug (exit 3)."""
 
 
-#: What `bench.cli.main` turns into a one-line message and an exit code; anything else is a
-#: crash that still shows its traceback (widening this is the reliability issue's job).
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM received: the run was stopped (exit 3); `signal_name` says which."""
+
+    def __init__(self, signal_name: str):
+        super().__init__(signal_name)
+        self.signal_name = signal_name
+
+
+#: The classes `bench.cli.main` reports with their own code and one-line message; any other
+#: exception is an internal error (exit 3, one line, the trace saved to a file).
 CLI_HANDLED: tuple[type[BaseException], ...] = (
-    BenchError, aircraft_errors.AircraftError, KeyboardInterrupt, McapLogError,
-    NotImplementedError)
+    BenchError, aircraft_errors.AircraftError, FlightPlanError, KeyboardInterrupt, McapLogError,
+    NotImplementedError, OSError)
 
 # Most specific first: the first class `exc` is an instance of gives its code.
 _CODES: tuple[tuple[type[BaseException], ExitCode], ...] = (
@@ -81,6 +94,8 @@ _CODES: tuple[tuple[type[BaseException], ExitCode], ...] = (
     (McapLogError, ExitCode.RUN_FAILED),
     (KeyboardInterrupt, ExitCode.RUN_FAILED),
     (NotImplementedError, ExitCode.RUN_FAILED),  # e.g. a plan with bypass arcs, not flown yet
+    # the file system refused: --out read-only, a file, below a file; a full disk
+    (OSError, ExitCode.RUN_FAILED),
 )
 
 
@@ -92,13 +107,39 @@ def exit_code_of(exc: BaseException) -> ExitCode:
     return ExitCode.RUN_FAILED
 
 
+def is_known(exc: BaseException) -> bool:
+    """Whether `exc` is of a class with its own message (else it is an internal error)."""
+    return isinstance(exc, CLI_HANDLED)
+
+
+def one_line(text: str) -> str:
+    """`text` as one line: its first non-empty line, cut to MAX_MESSAGE_CHARS."""
+    first = next((line.strip() for line in str(text).splitlines() if line.strip()), "")
+    if len(first) > MAX_MESSAGE_CHARS:
+        first = first[: MAX_MESSAGE_CHARS - 3] + "..."
+    return first
+
+
+def _os_error_text(exc: OSError) -> str:
+    """'PATH: reason' (both paths for a rename or link) or the reason alone."""
+    reason = exc.strerror or type(exc).__name__
+    paths = [p for p in (exc.filename, exc.filename2) if p is not None]
+    if not paths:
+        return f"{reason}: {exc}" if exc.strerror is None and str(exc) else reason
+    return f"{' -> '.join(map(str, paths))}: {reason}"
+
+
 def message_of(exc: BaseException) -> str:
     """One line saying what went wrong, prefixed as `bench` prints it after 'CMD: '."""
+    if isinstance(exc, Interrupted):
+        return f"interrupted ({exc.signal_name})"
     if isinstance(exc, KeyboardInterrupt):
         return "interrupted"
     kind = "error" if exit_code_of(exc) == ExitCode.BAD_INPUT else "failed"
     if isinstance(exc, McapLogError):
-        return f"{kind}: run log: {exc}"
+        return one_line(f"{kind}: run log: {exc}")
     if isinstance(exc, NotImplementedError):
-        return f"{kind}: not supported: {exc}"
-    return f"{kind}: {exc}"
+        return one_line(f"{kind}: not supported: {exc}")
+    if isinstance(exc, OSError) and not isinstance(exc, BenchError):
+        return one_line(f"{kind}: {_os_error_text(exc)}")
+    return one_line(f"{kind}: {exc}")

@@ -7,6 +7,7 @@ or `salvage`. Schemas live in `schemas/` as JSON files.
 
 from bench.mcaplog.errors import (
     LogReadError,
+    LogWriteError,
     McapLogError,
     MessageValidationError,
     UnknownTopicError,
@@ -30,12 +31,19 @@ from bench.mcaplog.reader import (
     salvage,
 )
 from bench.mcaplog.schemas import DEFAULT_TOPICS, Topic, schema, schema_names, validate
-from bench.mcaplog.writer import RunLogWriter, package_versions, partial_path
+from bench.mcaplog.writer import (
+    RunLogWriter,
+    log_path,
+    package_versions,
+    partial_path,
+    safe_log_stem,
+)
 
 __all__ = [
     "DEFAULT_TOPICS",
     "LogLevel",
     "LogReadError",
+    "LogWriteError",
     "LoggedMessage",
     "McapLogError",
     "MessageValidationError",
@@ -50,11 +58,13 @@ __all__ = [
     "geojson_message",
     "location_fix",
     "log_message",
+    "log_path",
     "package_versions",
     "partial_path",
     "path_features",
     "read_run",
     "recover_partial",
+    "safe_log_stem",
     "salvage",
     "schema",
     "schema_names",

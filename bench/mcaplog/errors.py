@@ -36,3 +36,8 @@ class WriterStateError(McapLogError, RuntimeError):
 class LogReadError(McapLogError):
     """A log file cannot be read: missing, not MCAP, or not written by this package."""
 
+
+
+class LogWriteError(McapLogError):
+    """The log file cannot be created or written (read-only or missing folder, full disk); the
+    message names the file and the operating system's reason."""

@@ -2,7 +2,11 @@
 
 The file is written as `NAME.mcap.partial` and renamed to `NAME.mcap` once `finish()` has
 written the summary: on a normal end, on an exception in the `with` block, and on SIGINT or
-SIGTERM. A chunk is closed and flushed to the operating system before it would exceed
+SIGTERM. A run never overwrites another's file: the `.partial` is created exclusively
+(`NAME-2.mcap.partial`, ... when taken) and the finished file is hard-linked to the first of
+`NAME.mcap`, `NAME-2.mcap`, ... that does not exist (`RunLogWriter.path` then names it).
+
+A chunk is closed and flushed to the operating system before it would exceed
 `chunk_size_bytes` (uncompressed) or span `flush_interval_s` of simulated time, so a writer
 killed with SIGKILL loses at most the chunk it was filling (`reader.recover_partial` reads the
 rest).
@@ -13,10 +17,13 @@ messages are canonical JSON, so one sequence of calls always gives the same byte
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import json
 import os
 import signal
 import threading
+import unicodedata
 from collections.abc import Mapping
 from pathlib import Path
 from types import FrameType, TracebackType
@@ -26,7 +33,12 @@ from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
 
 from bench.mcaplog import schemas
 from bench.mcaplog.encoding import encode_message, seconds_to_ns
-from bench.mcaplog.errors import MessageValidationError, UnknownTopicError, WriterStateError
+from bench.mcaplog.errors import (
+    LogWriteError,
+    MessageValidationError,
+    UnknownTopicError,
+    WriterStateError,
+)
 
 LIBRARY = f"male-bench mcaplog; {LIBRARY_IDENTIFIER}"
 RUN_METADATA = "run"  # metadata record with the scenario name and the seed
@@ -35,18 +47,99 @@ _MESSAGE_RECORD_OVERHEAD = 31  # opcode, length, channel id, sequence, log and p
 _COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
                 "none": CompressionType.NONE}
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
+PARTIAL_SUFFIX = ".partial"
+MAX_STEM_CHARS = 100  # a log's name from a scenario name: short enough for any file system
+MAX_UNIQUE_NAMES = 10_000  # NAME, NAME-2, ... tried before a folder counts as full
+_UNSAFE_CATEGORIES = ("C", "Zl", "Zp")  # control, format, surrogate, unassigned; line breaks
+_NO_HARD_LINKS = {errno.EPERM, errno.EOPNOTSUPP, errno.ENOTSUP, errno.ENOSYS, errno.EMLINK,
+                  errno.EXDEV}  # file systems without link(2): reserve the name, then replace
 
 
 def partial_path(path: str | os.PathLike[str]) -> Path:
-    """Where the log of final path `path` is written until it is finished."""
-    return Path(f"{os.fspath(path)}.partial")
+    """Where the log of final path `path` is written until it is finished (if not taken)."""
+    return Path(f"{os.fspath(path)}{PARTIAL_SUFFIX}")
+
+
+def safe_log_stem(name: str) -> str:
+    """A file-name stem from `name`: no path separator, no control or format character, no
+    leading dot, at most MAX_STEM_CHARS characters ('run' if nothing is left)."""
+    chars = ["_" if c in "/\\" or c == os.sep or c == os.altsep
+             or unicodedata.category(c).startswith(_UNSAFE_CATEGORIES) else c for c in str(name)]
+    stem = "".join(chars).lstrip(". ")[:MAX_STEM_CHARS].rstrip(" ")
+    return stem or "run"
+
+
+def log_path(out_dir: str | os.PathLike[str], name: str, seed: int) -> Path:
+    """`out_dir/NAME-seedN.mcap`, NAME made safe; refuses anything that would leave out_dir."""
+    out = Path(out_dir)
+    path = out / f"{safe_log_stem(name)}-seed{int(seed)}.mcap"
+    if Path(os.path.normpath(path)).parent != Path(os.path.normpath(out)):
+        raise ValueError(f"log name {name!r} would leave {out}")
+    return path
+
+
+def unique_names(path: Path, suffix: str = "") -> list[Path]:
+    """`NAME.mcap<suffix>`, `NAME-2.mcap<suffix>`, ...: the names a log may take, in order."""
+    stem = path.name[: -len(path.suffix)] if path.suffix else path.name
+    return [path.with_name(f"{stem}{'' if k == 1 else f'-{k}'}{path.suffix}{suffix}")
+            for k in range(1, MAX_UNIQUE_NAMES + 1)]
+
+
+def _create_exclusive(path: Path) -> tuple[IO[bytes], Path]:
+    """Create the first free `.partial` name for `path` (O_EXCL: never an existing file)."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    for candidate in unique_names(path, PARTIAL_SUFFIX):
+        try:
+            fd = os.open(candidate, flags, 0o666)
+        except FileExistsError:
+            continue
+        except OSError as exc:
+            raise LogWriteError(f"{candidate}: cannot create the log: "
+                                f"{exc.strerror or exc}") from None
+        return os.fdopen(fd, "wb"), candidate
+    raise LogWriteError(f"{path}: cannot create the log: {MAX_UNIQUE_NAMES} names taken")
+
+
+def _publish(partial: Path, path: Path) -> Path:
+    """Give the finished `partial` the first free name of `unique_names(path)`, atomically and
+    without overwriting anything; the name it got."""
+    for candidate in unique_names(path):
+        try:
+            os.link(partial, candidate)
+        except FileExistsError:
+            continue
+        except OSError as exc:
+            if exc.errno not in _NO_HARD_LINKS:
+                raise LogWriteError(f"{partial} -> {candidate}: cannot rename the finished "
+                                    f"log: {exc.strerror or exc}") from None
+            if not _reserve_and_replace(partial, candidate):
+                continue
+            return candidate
+        partial.unlink()
+        return candidate
+    raise LogWriteError(f"{path}: cannot name the finished log: {MAX_UNIQUE_NAMES} names taken")
+
+
+def _reserve_and_replace(partial: Path, candidate: Path) -> bool:
+    """Without hard links: claim `candidate` with an empty O_EXCL file, then replace it (ours)."""
+    try:
+        os.close(os.open(candidate, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+    except FileExistsError:
+        return False
+    except OSError as exc:
+        raise LogWriteError(f"{candidate}: cannot name the finished log: "
+                            f"{exc.strerror or exc}") from None
+    os.replace(partial, candidate)
+    return True
 
 
 class RunLogWriter:
     """Writes one run's MCAP log; use as a context manager (or `open()` ... `close()`).
 
-    `path` is the final name and must end in `.mcap`. `scenario` and `seed` go into the `run`
-    metadata record; `metadata` adds more records (name -> {key: value}, strings only), written
+    `path` is the name wanted and must end in `.mcap`; once closed, `path` is the name the
+    file got (`NAME-2.mcap`, ... when `NAME.mcap` exists) and `partial_path` the one it had.
+    `scenario` and `seed` go into the `run` metadata record; `metadata` adds more records
+    (name -> {key: value}, strings only), written
     in name order. `topics` maps topic -> schema name (default `schemas.DEFAULT_TOPICS`).
     `validate=True` checks every message against its schema before writing it (needs
     `jsonschema`; slower, meant for tests). With `handle_signals`, SIGINT and SIGTERM finish the
@@ -69,6 +162,7 @@ class RunLogWriter:
         handle_signals: bool = True,
     ) -> None:
         self.path = Path(path)
+        self.requested_path = self.path
         if self.path.suffix != ".mcap":
             raise ValueError(f"log path must end in .mcap, got {os.fspath(path)!r}")
         if not isinstance(scenario, str):
@@ -118,7 +212,7 @@ class RunLogWriter:
         """Create `NAME.mcap.partial`, write header and metadata, flush, install handlers."""
         if self._mcap is not None or self.status is not None:
             raise WriterStateError(f"{self.path}: a RunLogWriter can be opened only once")
-        self._file = open(self.partial_path, "wb")  # noqa: SIM115 - closed by close()
+        self._file, self.partial_path = _create_exclusive(self.requested_path)
         try:
             # MCAP's own chunk limit is set above ours, so that chunks close where we decide
             self._mcap = Writer(
@@ -130,18 +224,21 @@ class RunLogWriter:
             for name, data in self._metadata.items():
                 self._mcap.add_metadata(name, data)
             self.flush()
-        except BaseException:
+        except BaseException as exc:
             self._mcap = None
-            self._file.close()
+            _close_quietly(self._file)
             self._file = None
             self.partial_path.unlink(missing_ok=True)
+            if isinstance(exc, OSError):
+                raise self._write_error(exc) from None
             raise
         if self._handle_signals and threading.current_thread() is threading.main_thread():
             self._install_signal_handlers()
         return self
 
     def close(self, *, status: str = "completed", reason: str = "") -> Path:
-        """Write the `run_end` record and the summary (`finish()`), rename to `NAME.mcap`."""
+        """Write the `run_end` record and the summary (`finish()`), rename to `NAME.mcap` (or
+        the first free `NAME-k.mcap`); the name the file got."""
         if self._mcap is None or self._file is None:
             raise WriterStateError(f"{self.path}: close() of a writer that is not open")
         self._busy = True
@@ -149,17 +246,19 @@ class RunLogWriter:
             total = sum(self.message_counts.values())
             self._mcap.add_metadata(END_METADATA, {"status": status, "reason": reason,
                                                    "messages": str(total)})
-            self._mcap.finish()
-            self._file.flush()
-            os.fsync(self._file.fileno())
-            self._file.close()
-            os.replace(self.partial_path, self.path)
+            try:
+                self._mcap.finish()
+                self._file.flush()
+                os.fsync(self._file.fileno())
+                self._file.close()
+            except OSError as exc:
+                raise self._write_error(exc) from None
+            self.path = _publish(self.partial_path, self.requested_path)
             self.status = status
         finally:
             self._mcap = None
             self._busy = False
-            if self._file is not None and not self._file.closed:
-                self._file.close()
+            _close_quietly(self._file)
             self._file = None
             self._restore_signal_handlers()
         self._deliver_pending()
@@ -178,10 +277,14 @@ class RunLogWriter:
             return  # already closed, e.g. by a signal
         if exc is None:
             self.close()
-        elif isinstance(exc, KeyboardInterrupt):
-            self.close(status="interrupted", reason="KeyboardInterrupt")
-        else:
-            self.close(status="error", reason=f"{type(exc).__name__}: {exc}")
+            return
+        try:
+            if isinstance(exc, KeyboardInterrupt):
+                self.close(status="interrupted", reason=type(exc).__name__)
+            else:
+                self.close(status="error", reason=f"{type(exc).__name__}: {exc}")
+        except (LogWriteError, OSError):
+            pass  # e.g. the disk is still full: `exc` says what happened; the .partial stays
 
     # -- writing ----------------------------------------------------------------------------
     def write(self, topic: str, t_s: float, message: Mapping[str, Any]) -> None:
@@ -210,7 +313,10 @@ class RunLogWriter:
             if channel_id is None:
                 channel_id = self._register(topic, schema_name)
             sequence = self._sequence[topic]
-            self._mcap.add_message(channel_id, t_ns, data, t_ns, sequence)
+            try:
+                self._mcap.add_message(channel_id, t_ns, data, t_ns, sequence)
+            except OSError as exc:
+                raise self._write_error(exc) from None
             self._sequence[topic] = sequence + 1
             self.message_counts[topic] += 1
             self._unflushed_bytes += size
@@ -229,6 +335,8 @@ class RunLogWriter:
         self._busy = True
         try:
             self._mcap.add_metadata(name, checked)
+        except OSError as exc:
+            raise self._write_error(exc) from None
         finally:
             self._busy = False
         self._deliver_pending()
@@ -244,9 +352,17 @@ class RunLogWriter:
             self._busy = False
         self._deliver_pending()
 
+    def _write_error(self, exc: OSError) -> LogWriteError:
+        """The one-line error for an OSError while writing the file."""
+        return LogWriteError(f"{self.partial_path}: cannot write the log: "
+                             f"{exc.strerror or exc}")
+
     def _flush(self) -> None:
         assert self._mcap is not None
-        self._mcap.flush()  # finishes the chunk, writes it and flushes the stream
+        try:
+            self._mcap.flush()  # finishes the chunk, writes it and flushes the stream
+        except OSError as exc:
+            raise self._write_error(exc) from None
         self._unflushed_bytes = 0
         self._chunk_start_ns = None
 
@@ -308,6 +424,13 @@ class RunLogWriter:
         if self._mcap is not None:
             self.close(status="interrupted", reason=signal.Signals(signum).name)
         signal.raise_signal(signum)
+
+
+def _close_quietly(file: IO[bytes] | None) -> None:
+    """Close `file` if open; an error flushing it (already reported) is not raised again."""
+    if file is not None and not file.closed:
+        with contextlib.suppress(OSError):
+            file.close()
 
 
 def _record_size(*fields: str | bytes) -> int:
