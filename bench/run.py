@@ -14,7 +14,7 @@ from bench.clock import MissionClock
 from bench.evaluation.checks import CheckResult, flight_checks, plan_checks
 from bench.evaluation.flown import judge_flight
 from bench.evaluation.record import FlightRecord, detection_delays_s
-from bench.mcaplog import RunLogWriter, package_versions
+from bench.mcaplog import LogWriteError, RunLogWriter, log_path, package_versions
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.awareness import Awareness
 from bench.onboard.flight_plans import flight_plan_of
@@ -116,8 +116,12 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
     ev = evaluate(mission, table, state, plan)
     result.checks.extend(plan_checks(True, len(ev.violations)))
     result.path = list(plan.node_ids)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    mcap_path = out_dir / f"{sc.name}-seed{seed}.mcap"
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:  # a file, below a file, read-only: one line naming the folder
+        raise LogWriteError(f"{out_dir}: cannot create the log folder: "
+                            f"{exc.strerror or exc}") from None
+    mcap_path = log_path(out_dir, sc.name, seed)  # a safe name inside out_dir
     metadata = {"scenario": {"path": sc.path, "toml": sc.text},
                 "scenario_sources": dict(sc.sources),
                 "versions": package_versions("jsbsim", "numpy", "scipy", "mcap", "male-bench")}
@@ -149,7 +153,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
         result.replans = [r.as_dict() for r in recorder.replans]
         result.path = list(onboard.active.plan.labels)
         _judge(sc, record, recorder, result)
-    result.mcap = str(mcap_path)
+    result.mcap = str(log.path)  # the name the file got (NAME-2.mcap, ... if NAME.mcap exists)
     return result
 
 

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import json
 
+from bench.commands.options import dumps_json
 from bench.exit_codes import ExitCode
 
 NAME = "aircraft"
@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
 
     card = compute_card(Aircraft(args.model), PerformanceTable(model=args.model)).as_dict()
     if args.json:
-        print(json.dumps(card, sort_keys=True))
+        print(dumps_json(card))
     else:
         width = max(len(label) for _, label, _ in _ROWS)
         for key, label, unit in _ROWS:

@@ -5,10 +5,18 @@ and print the search statistics."""
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
+from bench.commands.options import (
+    algorithm_name,
+    budget_nodes,
+    budget_seconds,
+    dumps_json,
+    load_scenario_input,
+    seed,
+)
+from bench.errors import one_line
 from bench.exit_codes import ExitCode
 
 NAME = "plan"
@@ -21,16 +29,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     what.add_argument("scenario", type=Path, nargs="?", default=None, help="scenario TOML file")
     what.add_argument("--optw", type=Path, default=None, metavar="FILE",
                       help="an OPTW instance (standard text format) instead of a scenario")
-    parser.add_argument("--algorithm", default=None, help="variant, e.g. FH2E1R4 (default: the "
-                        "scenario's; not used with --optw)")
+    parser.add_argument("--algorithm", type=algorithm_name, default=None,
+                        help="variant, e.g. FH2E1R4 (default: the scenario's; not used with "
+                        "--optw)")
     budget = parser.add_mutually_exclusive_group()
-    budget.add_argument("--budget-nodes", type=int, default=None,
+    budget.add_argument("--budget-nodes", type=budget_nodes, default=None,
                         help="developed-node budget (deterministic; default: the scenario's)")
-    budget.add_argument("--budget-s", type=float, default=None, help="wall-time budget, s")
+    budget.add_argument("--budget-s", type=budget_seconds, default=None,
+                        help="wall-time budget, s")
     parser.add_argument("--optw-decimals", type=int, default=1, choices=(1, 2),
                         help="OPTW travel times truncated to this many decimals (1: Solomon-based "
                         "sets, 2: Cordeau-based)")
-    parser.add_argument("--seed", type=int, default=0, help="OPTW local-search seed")
+    parser.add_argument("--seed", type=seed, default=0, help="OPTW local-search seed (>= 0)")
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
 
@@ -39,13 +49,12 @@ def run(args: argparse.Namespace) -> int:
     if args.optw is not None:
         return _run_optw(args)
     from aircraft.performance import PerformanceTable
-    from bench.scenario import load_scenario
     from bench.scenario.mission import build_mission, initial_state
     from planner.report import result_to_dict, table1_text
     from planner.search import search
     from planner.strategy import parse_strategy
 
-    sc = load_scenario(args.scenario)
+    sc = load_scenario_input(args.scenario)
     name = args.algorithm or sc.algorithm
     try:
         parse_strategy(name)
@@ -53,18 +62,33 @@ def run(args: argparse.Namespace) -> int:
         print(f"bench plan: error: --algorithm {name!r}: {exc}", file=sys.stderr)
         return ExitCode.BAD_INPUT
     budget = ({"budget_s": args.budget_s} if args.budget_s is not None
-              else {"budget_nodes": args.budget_nodes or sc.budget_nodes})
+              else {"budget_nodes": sc.budget_nodes if args.budget_nodes is None
+                    else args.budget_nodes})
     result = search(build_mission(sc), initial_state(sc), PerformanceTable(), name, **budget)
     out = result_to_dict(result)
     if args.json:
-        print(json.dumps(out, sort_keys=True))
+        print(dumps_json(out))
     else:
         print(f"{sc.name}: {out['status']} {' '.join(out['path'])}  g = {out['g']}")
         print(table1_text([out]))
     return ExitCode.OK if result.plan is not None else ExitCode.CHECK_FAILED
 
 
+def _first_non_finite(inst) -> str:
+    """'vertex K: FIELD is VALUE' for the first non-finite number of an OPTW instance, or ''."""
+    import numpy as np
+
+    for name in ("xy", "service", "profit", "open_t", "close_t"):
+        values = np.asarray(getattr(inst, name), dtype=float)
+        bad = np.argwhere(~np.isfinite(values))
+        if bad.size:
+            k = int(bad[0][0])
+            return f"vertex {k}: {name} is {values[tuple(bad[0])]} (must be finite)"
+    return ""
+
+
 def _run_optw(args: argparse.Namespace) -> int:
+    """Solve an OPTW instance and print; exit 2 for a file that cannot be read."""
     from planner.optw import read_optw
     from planner.optw_solver import solve_optw
     from planner.report import optw_to_dict, table1_text
@@ -73,14 +97,14 @@ def _run_optw(args: argparse.Namespace) -> int:
         print("bench plan: error: --algorithm does not apply to --optw (F construction, local "
               "search, then the tree search)", file=sys.stderr)
         return ExitCode.BAD_INPUT
-    for flag, value in (("--budget-s", args.budget_s), ("--budget-nodes", args.budget_nodes)):
-        if value is not None and not value > 0:
-            print(f"bench plan: error: {flag} must be > 0, got {value}", file=sys.stderr)
-            return ExitCode.BAD_INPUT
     try:
         inst = read_optw(args.optw)
-    except (OSError, ValueError, IndexError) as exc:
-        print(f"bench plan: error: --optw {args.optw}: {exc}", file=sys.stderr)
+    except (OSError, ValueError, IndexError, RecursionError) as exc:
+        print(f"bench plan: error: --optw {args.optw}: {one_line(str(exc))}", file=sys.stderr)
+        return ExitCode.BAD_INPUT
+    bad = _first_non_finite(inst)
+    if bad:
+        print(f"bench plan: error: --optw {args.optw}: {bad}", file=sys.stderr)
         return ExitCode.BAD_INPUT
     budget_s = args.budget_s if args.budget_s is not None else (
         None if args.budget_nodes is not None else 1.0)
@@ -88,7 +112,7 @@ def _run_optw(args: argparse.Namespace) -> int:
                      decimals=args.optw_decimals, seed=args.seed)
     out = optw_to_dict(inst, res, decimals=args.optw_decimals)
     if args.json:
-        print(json.dumps(out, sort_keys=True))
+        print(dumps_json(out))
     else:
         print(f"{inst.name}: {out['status']} profit {out['profit']:g} route "
               f"{' '.join(out['path'])}")

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
+from bench.commands.options import algorithm_name, dumps_json, load_scenario_input, seed
 from bench.exit_codes import ExitCode
 
 NAME = "run"
@@ -15,8 +15,10 @@ HELP = "plan, fly in JSBSim, compare planned with flown, check and log one scena
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the sub-command."""
     parser.add_argument("scenario", type=Path, help="scenario TOML file")
-    parser.add_argument("--algorithm", default=None, help="planner variant, e.g. FH2E1R4")
-    parser.add_argument("--seed", type=int, default=0, help="seed of turbulence and noise")
+    parser.add_argument("--algorithm", type=algorithm_name, default=None,
+                        help="planner variant, e.g. FH2E1R4")
+    parser.add_argument("--seed", type=seed, default=0,
+                        help="seed of turbulence and noise (>= 0)")
     parser.add_argument("--out", type=Path, default=Path("logs"), help="where the MCAP goes")
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
@@ -26,14 +28,13 @@ def run(args: argparse.Namespace) -> int:
     import dataclasses
 
     from bench.run import run_scenario
-    from bench.scenario import load_scenario
 
-    sc = load_scenario(args.scenario)
+    sc = load_scenario_input(args.scenario)
     if args.algorithm:
         sc = dataclasses.replace(sc, algorithm=args.algorithm)
     result = run_scenario(sc, seed=args.seed, out_dir=args.out)
     if args.json:
-        print(json.dumps(result.as_dict(), sort_keys=True))
+        print(dumps_json(result.as_dict()))
     else:
         print(f"scenario {result.scenario} (seed {result.seed}): path {' '.join(result.path)}")
         print(f"{'leg':<16}{'fuel plan':>10}{'flown':>9}{'time plan':>11}{'flown':>9}"

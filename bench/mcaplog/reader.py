@@ -25,7 +25,7 @@ from mcap.stream_reader import StreamReader
 from mcap.writer import Writer
 
 from bench.mcaplog.encoding import decode_message, encode_message, ns_to_seconds
-from bench.mcaplog.errors import LogReadError
+from bench.mcaplog.errors import LogReadError, LogWriteError
 from bench.mcaplog.writer import END_METADATA, LIBRARY, RUN_METADATA
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -257,8 +257,9 @@ def _recover(path: Path, data: mmap.mmap) -> Recovery:
 def salvage(partial: str | os.PathLike[str], out: str | os.PathLike[str] | None = None) -> Path:
     """Write what `recover_partial` reads from `partial` into a finished MCAP file.
 
-    `out` defaults to the partial's name without `.partial`. The `run_end` record says
-    `status=recovered`; messages keep their topics, log times, sequences and bytes.
+    `out` defaults to the partial's name without `.partial`; an existing file is never
+    overwritten (LogWriteError). The `run_end` record says `status=recovered`; messages keep
+    their topics, log times, sequences and bytes.
     """
     partial = Path(partial)
     if out is None:
@@ -267,7 +268,12 @@ def salvage(partial: str | os.PathLike[str], out: str | os.PathLike[str] | None 
         out = partial.with_name(partial.name[: -len(".partial")])
     recovered = recover_partial(partial)
     out = Path(out)
-    with open(out, "wb") as f:
+    try:
+        f = open(out, "xb")  # noqa: SIM115 - closed by the with below
+    except OSError as exc:
+        raise LogWriteError(f"{out}: cannot write the salvaged log: "
+                            f"{exc.strerror or exc}") from None
+    with f:
         writer = Writer(f)
         writer.start(profile="", library=LIBRARY)
         for name, data in recovered.metadata.items():
