@@ -170,6 +170,7 @@ class Recovery:
     bytes_lost: int  # bytes after it: the unfinished tail
     finished: bool  # the footer was reached: the file is in fact complete
     stopped_because: str = ""  # why reading stopped before the footer ('' if finished)
+    truncated: bool = False  # stopped because the bytes ran out (a cut file), not at bad bytes
     schemas: dict[str, bytes] = field(default_factory=dict)  # schema name -> document
 
     def topic(self, topic: str) -> list[Any]:
@@ -208,14 +209,16 @@ def _recover(path: Path, data: mmap.mmap) -> Recovery:
     channels: dict[int, Channel] = {}
     messages: list[LoggedMessage] = []
     metadata: dict[str, dict[str, str]] = {}
-    chunks, pos, finished, stopped = 0, len(MCAP_MAGIC), False, ""
+    chunks, pos, finished, stopped, truncated = 0, len(MCAP_MAGIC), False, "", False
     while not finished:
         if pos + _RECORD_PREFIX > len(data):
             stopped = "end of file" if pos == len(data) else "incomplete record header"
+            truncated = True
             break
         end = pos + _RECORD_PREFIX + int.from_bytes(data[pos + 1 : pos + 9], "little")
         if end > len(data):
             stopped = f"incomplete record (opcode 0x{data[pos]:02x}) at byte {pos}"
+            truncated = True
             break
         try:
             records = _records(data[pos:end])
@@ -250,6 +253,7 @@ def _recover(path: Path, data: mmap.mmap) -> Recovery:
         bytes_lost=len(data) - pos,
         finished=finished,
         stopped_because="" if finished else stopped,
+        truncated=truncated and not finished,
         schemas={s.name: s.data for s in schemas.values()},
     )
 

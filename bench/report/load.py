@@ -18,7 +18,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from bench.errors import ReportError
+from bench.errors import ReportError, one_line
 from bench.mcaplog import LogReadError, Topic, read_run, recover_partial
 
 
@@ -294,6 +294,11 @@ def from_source(src: _Source, path: Path, *, status: str, notes: list[str]) -> R
         awareness=awareness, reserve_kg=reserve, notes=tuple(notes))
 
 
+#: What a message or metadata record not as the schemas say raises while it is read: a wrong
+#: type or key, a number too large for a float, nesting too deep for the parsers.
+_MALFORMED = (KeyError, TypeError, ValueError, IndexError, AttributeError, ArithmeticError,
+              RecursionError)
+
 _TOPICS = (Topic.STATE, Topic.SETPOINTS, Topic.PLAN, Topic.AWARENESS, Topic.SUPERVISOR,
            Topic.COMPARISON, Topic.CHECKS, Topic.MAP_PLAN, Topic.MAP_DANGER_ZONES, Topic.EVENTS,
            Topic.MISSION)
@@ -310,22 +315,102 @@ class _Decoded:
         return self.topics.get(topic, [])
 
 
+def _recovered(path: Path, what: str) -> tuple[_Source, str, list[str]]:
+    """What `recover_partial` reads of `path`, with the note saying how much was lost."""
+    rec = recover_partial(path)
+    if not rec.messages:
+        raise ReportError(f"{path}: {what} log with no readable message "
+                          f"({rec.stopped_because or 'empty'})")
+    notes = []
+    if not rec.finished:
+        notes.append(f"{what} log: {rec.chunks} complete chunks read, "
+                     f"{rec.bytes_lost} bytes lost ({rec.stopped_because})")
+    return rec, "completed" if rec.finished else "incomplete", notes
+
+
 def _decode_all(path: Path) -> tuple[_Source, str, list[str]]:
-    notes: list[str] = []
     if path.name.endswith(".partial"):
-        rec = recover_partial(path)
-        if not rec.messages:
-            raise ReportError(f"{path}: unfinished log with no readable message "
-                              f"({rec.stopped_because or 'empty'})")
-        if not rec.finished:
-            notes.append(f"unfinished log: {rec.chunks} complete chunks read, "
-                         f"{rec.bytes_lost} bytes lost ({rec.stopped_because})")
-        return rec, "completed" if rec.finished else "incomplete", notes
-    with read_run(path) as log:
-        by_topic: dict[str, list[Any]] = {t: [] for t in _TOPICS}
-        for m in log.messages(list(_TOPICS)):
-            by_topic[m.topic].append(m.data)
-        return _Decoded(log.metadata, by_topic), log.status, notes
+        return _recovered(path, "unfinished")
+    try:
+        with read_run(path) as log:
+            by_topic: dict[str, list[Any]] = {t: [] for t in _TOPICS}
+            for m in log.messages(list(_TOPICS)):
+                by_topic[m.topic].append(m.data)
+            return _Decoded(log.metadata, by_topic), log.status, []
+    except Exception as first:  # no summary, bad footer: a cut file is read as a .partial
+        try:
+            rec = recover_partial(path)
+        except Exception:  # not even that: the first reason is the one to give
+            raise first from None
+        if not (rec.truncated and rec.messages):
+            raise first from None  # bad bytes inside, not a cut: refused as corrupt
+        return _recovered(path, "truncated")
+
+
+#: Bounds of what a run log can hold (a crafted or corrupt log goes beyond and is refused, as
+#: matplotlib cannot draw it): (topic or record, field) -> (low, high), units as the field's.
+MAX_LOG_TIME_S = 1.0e7  # 116 days of simulated time: far beyond any MALE flight (~40 h)
+_BOUNDS: dict[str, tuple[float, float]] = {
+    "time_s": (-1.0, MAX_LOG_TIME_S),  # -1 s: rounding of a time just before the start
+    "lat_deg": (-90.0, 90.0),
+    "lon_deg": (-360.0, 360.0),  # a longitude unwrapped once either side is still a longitude
+    "alt_m": (-1.0e4, 1.0e5),  # below the Dead Sea to above any aircraft
+    "speed_mps": (-1.0e4, 1.0e4),  # 30 times the speed of sound
+    "fuel_kg": (-1.0e6, 1.0e6),  # a thousand times any tank
+    "duration_s": (0.0, MAX_LOG_TIME_S),
+    "count": (0.0, 1.0e6),  # plan indices: a replan every 10 s for 116 days
+}
+
+
+def _out_of_bounds(where: str, kind: str, values: Any) -> str:
+    """'WHERE: value V outside [LO, HI]' for the first infinite or out-of-range value, or ''.
+    NaN is allowed: it stands for a value the log does not have."""
+    lo, hi = _BOUNDS[kind]
+    arr = np.asarray(values, dtype=float).ravel()
+    bad = np.flatnonzero(np.isinf(arr) | (arr < lo) | (arr > hi))
+    if bad.size == 0:
+        return ""
+    return f"{where}: value {float(arr[bad[0]])!r} outside [{lo:g}, {hi:g}]"
+
+
+def _check_bounds(run: RunData) -> None:
+    """Refuse (ReportError, one line) a log whose numbers no flight can have."""
+    plans = run.plans
+    checks = [
+        ("/state time_s", "time_s", run.flown.time_s), ("/state lat_deg", "lat_deg",
+                                                        run.flown.lat_deg),
+        ("/state lon_deg", "lon_deg", run.flown.lon_deg), ("/state alt_m", "alt_m",
+                                                          run.flown.alt_m),
+        ("/state tas_mps", "speed_mps", run.flown.tas_mps),
+        ("/state gs_mps", "speed_mps", run.flown.gs_mps),
+        ("/state fuel_kg", "fuel_kg", run.flown.fuel_kg),
+        ("/setpoints time_s", "time_s", run.commanded.time_s),
+        ("/setpoints tas_mps", "speed_mps", run.commanded.tas_mps),
+        ("/setpoints alt_m", "alt_m", run.commanded.alt_m),
+        ("/plan time_s", "time_s", [p.time_s for p in plans]),
+        ("/plan plan_index", "count", [p.index for p in plans]),
+        ("/plan durations_s", "duration_s", [d for p in plans for d in p.durations_s]),
+        ("/plan end time", "time_s", [p.time_s + sum(p.durations_s) for p in plans]),
+        ("/plan speeds_mps", "speed_mps", [v for p in plans for v in p.speeds_mps]),
+        ("/plan fuel_kg", "fuel_kg", [f for p in plans for f in p.fuel_kg]),
+        ("/events time", "time_s", [e.time_s for e in run.events]),
+        ("/supervisor time_s", "time_s", [ph.time_s for ph in run.phases]),
+        ("waypoint lat_deg", "lat_deg", [w.lat_deg for w in run.waypoints.values()]),
+        ("waypoint lon_deg", "lon_deg", [w.lon_deg for w in run.waypoints.values()]),
+        ("waypoint alt_m", "alt_m", [w.alt_m for w in run.waypoints.values()]),
+        ("fuel reserve", "fuel_kg", [math.nan if run.reserve_kg is None else run.reserve_kg]),
+    ]
+    for ring in (*run.plan_paths_lonlat, *(z.ring_lonlat for z in run.zones)):
+        checks += [("/map longitude", "lon_deg", ring[:, 0]),
+                   ("/map latitude", "lat_deg", ring[:, 1])]
+    if run.awareness is not None:
+        checks += [("/awareness time_s", "time_s", run.awareness.time_s),
+                   ("/awareness fuel_est_kg", "fuel_kg", run.awareness.fuel_est_kg),
+                   ("/awareness fuel_std_kg", "fuel_kg", run.awareness.fuel_std_kg)]
+    for where, kind, values in checks:
+        reason = _out_of_bounds(where, kind, values)
+        if reason:
+            raise ReportError(f"{run.path}: value out of range in the log ({reason})")
 
 
 def load_run(path: str | Path) -> RunData:
@@ -341,10 +426,12 @@ def load_run(path: str | Path) -> RunData:
     except (LogReadError, ReportError) as exc:
         raise ReportError(str(exc)) from None
     except Exception as exc:  # corrupt bytes: the MCAP reader, zstd or JSON raise their own
-        reason = f"{type(exc).__name__}: {exc}".splitlines()[0]
+        reason = one_line(f"{type(exc).__name__}: {exc}")
         raise ReportError(f"{path}: corrupt log ({reason})") from None
     try:
-        return from_source(src, path, status=status, notes=notes)
-    except (KeyError, TypeError, ValueError, IndexError) as exc:  # a message not as schemas say
-        raise ReportError(f"{path}: malformed message in the log "
-                          f"({type(exc).__name__}: {exc})") from None
+        run = from_source(src, path, status=status, notes=notes)
+        _check_bounds(run)
+    except _MALFORMED as exc:  # a message not as the schemas say, or a crafted one
+        raise ReportError(f"{path}: malformed message or metadata in the log "
+                          f"({type(exc).__name__}: {one_line(str(exc))})") from None
+    return run
