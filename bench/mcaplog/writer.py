@@ -200,6 +200,7 @@ class RunLogWriter:
         self._previous_handlers: dict[int, Any] = {}
         self._busy = False
         self._pending: int | None = None  # a signal that arrived inside a write
+        self._stopping: int | None = None  # the signal being handled: later ones are dropped
         self.message_counts: dict[str, int] = {}
         self.status: str | None = None  # "completed", "interrupted" or "error" once closed
 
@@ -402,6 +403,8 @@ class RunLogWriter:
         self._previous_handlers = {}
 
     def _on_signal(self, signum: int, frame: FrameType | None) -> None:
+        if self._stopping is not None:  # finishing for an earlier signal, re-raised after
+            return
         if self._busy:  # inside a write: finish it first (see _deliver_pending)
             if self._pending is None:
                 self._pending = signum
@@ -421,6 +424,7 @@ class RunLogWriter:
         handler raises KeyboardInterrupt, SIG_DFL ends the process, SIG_IGN ignores it (the
         run then goes on without a log: further writes raise WriterStateError).
         """
+        self._stopping = signum
         if self._mcap is not None:
             self.close(status="interrupted", reason=signal.Signals(signum).name)
         signal.raise_signal(signum)
