@@ -342,7 +342,7 @@ def _decode_all(path: Path) -> tuple[_Source, str, list[str]]:
             rec = recover_partial(path)
         except Exception:  # not even that: the first reason is the one to give
             raise first from None
-        if not (rec.truncated and rec.messages):
+        if not rec.truncated:
             raise first from None  # bad bytes inside, not a cut: refused as corrupt
         return _recovered(path, "truncated")
 
