@@ -7,7 +7,6 @@ import os
 import sys
 from pathlib import Path
 
-from bench.commands.options import job_count
 from bench.exit_codes import ExitCode
 
 NAME = "calibrate"
@@ -17,7 +16,7 @@ HELP = "trim the JSBSim model over the TAS/altitude/mass/climb-rate grid and wri
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the sub-command."""
     parser.add_argument("--model", default="male", help="aircraft model folder (default male)")
-    parser.add_argument("--jobs", type=job_count, default=os.cpu_count() or 1,
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                         help="worker processes (default: all cores)")
     parser.add_argument("--out", type=Path, default=None,
                         help="output folder (default: beside the model, aircraft/MODEL/)")

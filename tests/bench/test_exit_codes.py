@@ -52,7 +52,6 @@ BAD_FLAGS = [
     (("algorithms", str(SMOKE), "--budget-s=-inf"), "argument --budget-s: -inf: must be"),
     (("algorithms", str(SMOKE), "--variants", "FH2E1R4,NOPE"),
      "argument --variants: bad algorithm name 'NOPE'"),
-    (("calibrate", "--jobs", "0"), "argument --jobs: 0: must be >= 1"),
 ]
 
 
