@@ -25,7 +25,7 @@ from mcap.stream_reader import StreamReader
 from mcap.writer import Writer
 
 from bench.mcaplog.encoding import decode_message, encode_message, ns_to_seconds
-from bench.mcaplog.errors import LogReadError
+from bench.mcaplog.errors import LogReadError, LogWriteError
 from bench.mcaplog.writer import END_METADATA, LIBRARY, RUN_METADATA
 
 MCAP_MAGIC = b"\x89MCAP0\r\n"
@@ -170,6 +170,7 @@ class Recovery:
     bytes_lost: int  # bytes after it: the unfinished tail
     finished: bool  # the footer was reached: the file is in fact complete
     stopped_because: str = ""  # why reading stopped before the footer ('' if finished)
+    truncated: bool = False  # stopped because the bytes ran out (a cut file), not at bad bytes
     schemas: dict[str, bytes] = field(default_factory=dict)  # schema name -> document
 
     def topic(self, topic: str) -> list[Any]:
@@ -208,14 +209,16 @@ def _recover(path: Path, data: mmap.mmap) -> Recovery:
     channels: dict[int, Channel] = {}
     messages: list[LoggedMessage] = []
     metadata: dict[str, dict[str, str]] = {}
-    chunks, pos, finished, stopped = 0, len(MCAP_MAGIC), False, ""
+    chunks, pos, finished, stopped, truncated = 0, len(MCAP_MAGIC), False, "", False
     while not finished:
         if pos + _RECORD_PREFIX > len(data):
             stopped = "end of file" if pos == len(data) else "incomplete record header"
+            truncated = True
             break
         end = pos + _RECORD_PREFIX + int.from_bytes(data[pos + 1 : pos + 9], "little")
         if end > len(data):
             stopped = f"incomplete record (opcode 0x{data[pos]:02x}) at byte {pos}"
+            truncated = True
             break
         try:
             records = _records(data[pos:end])
@@ -250,6 +253,7 @@ def _recover(path: Path, data: mmap.mmap) -> Recovery:
         bytes_lost=len(data) - pos,
         finished=finished,
         stopped_because="" if finished else stopped,
+        truncated=truncated and not finished,
         schemas={s.name: s.data for s in schemas.values()},
     )
 
@@ -257,8 +261,9 @@ def _recover(path: Path, data: mmap.mmap) -> Recovery:
 def salvage(partial: str | os.PathLike[str], out: str | os.PathLike[str] | None = None) -> Path:
     """Write what `recover_partial` reads from `partial` into a finished MCAP file.
 
-    `out` defaults to the partial's name without `.partial`. The `run_end` record says
-    `status=recovered`; messages keep their topics, log times, sequences and bytes.
+    `out` defaults to the partial's name without `.partial`; an existing file is never
+    overwritten (LogWriteError). The `run_end` record says `status=recovered`; messages keep
+    their topics, log times, sequences and bytes.
     """
     partial = Path(partial)
     if out is None:
@@ -267,7 +272,12 @@ def salvage(partial: str | os.PathLike[str], out: str | os.PathLike[str] | None 
         out = partial.with_name(partial.name[: -len(".partial")])
     recovered = recover_partial(partial)
     out = Path(out)
-    with open(out, "wb") as f:
+    try:
+        f = open(out, "xb")  # noqa: SIM115 - closed by the with below
+    except OSError as exc:
+        raise LogWriteError(f"{out}: cannot write the salvaged log: "
+                            f"{exc.strerror or exc}") from None
+    with f:
         writer = Writer(f)
         writer.start(profile="", library=LIBRARY)
         for name, data in recovered.metadata.items():

@@ -91,3 +91,11 @@ def test_batch_worker_gives_2_for_a_scenario_error(tmp_path):
     bad.write_text("not toml [")
     row = _run_one(str(bad), 0, str(tmp_path))
     assert row.exit_code == ExitCode.BAD_INPUT and str(bad) in row.error
+
+
+def test_planner_input_errors_are_bad_input():
+    from planner.optw import OptwFormatError
+    from planner.search import MissionTooLargeError
+
+    assert exit_code_of(OptwFormatError("f.txt", 3, "x", "must be finite")) == ExitCode.BAD_INPUT
+    assert exit_code_of(MissionTooLargeError("500 waypoints above 400")) == ExitCode.BAD_INPUT
