@@ -13,11 +13,11 @@ from __future__ import annotations
 import io
 import os
 import tempfile
-from contextlib import redirect_stderr, redirect_stdout
+from contextlib import chdir, redirect_stderr, redirect_stdout
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from bench.cli import main
@@ -39,9 +39,11 @@ _N_OPTW, _N_LOG, _N_FLAGS = _SIZES["fuzz" if os.environ.get("HYPOTHESIS_PROFILE"
 
 
 def _cli(argv: list[str]) -> tuple[int, str]:
-    """Run `bench ARGV` in this process: (exit code, stderr)."""
+    """Run `bench ARGV` in this process, in a fresh working folder (an internal error saves its
+    trace there, not in the repository): (exit code, stderr)."""
     err = io.StringIO()
-    with redirect_stderr(err), redirect_stdout(io.StringIO()):
+    with tempfile.TemporaryDirectory() as cwd, chdir(cwd), redirect_stderr(err), \
+            redirect_stdout(io.StringIO()):
         code = main(argv)
     return code, err.getvalue()
 
@@ -96,8 +98,10 @@ def test_the_optw_reader_returns_an_instance_or_raises_its_format_error(text):
             inst = read_optw(path)
         except OptwFormatError as exc:
             assert str(path) in str(exc) and "\n" not in str(exc)
+            event(f"refused: {exc.field.split(' ')[0]}")
         else:
             assert isinstance(inst, OptwInstance)
+            event("read")
 
 
 @settings(max_examples=max(10, _N_OPTW // 15), **_COMMON)
@@ -109,6 +113,7 @@ def test_bench_plan_optw_exits_0_or_2_with_one_line(text):
         code, err = _cli(["plan", "--optw", str(path), "--budget-nodes", "5", "--json"])
     assert code in (0, 2), err
     _one_line_no_trace(err)
+    event(f"exit {code}")
     if code == 2:
         assert "r10.txt" in err
 
@@ -156,9 +161,11 @@ def test_a_corrupted_log_is_read_or_refused_as_bad_input(sample_log, edits, name
             run = load_run(path)
         except ReportError as exc:
             assert "\n" not in str(exc)
+            event("refused")
         else:
             assert run.status in ("completed", "incomplete", "recovered", "interrupted",
                                   "error", "")
+            event(f"read: {run.status or 'no status'}")
 
 
 def test_bench_report_on_a_cut_log_is_0_or_2_and_one_line(sample_log, tmp_path):
