@@ -29,6 +29,14 @@ def _limit(result: Mapping[str, Any], check: str) -> float:
     return math.nan
 
 
+def scenario_label(result: Mapping[str, Any]) -> str:
+    """The scenario's name, else its file's stem (`scenario_path`; `path` is the planned
+    waypoint list of a `bench run --json` object, never a file)."""
+    if result.get("scenario"):
+        return str(result["scenario"])
+    return Path(str(result.get("scenario_path") or "?")).stem
+
+
 def signed_error_pct(flown: float, planned: float) -> float:
     """(flown − planned) / planned in %, NaN when either is missing or planned is 0."""
     if not (math.isfinite(flown) and math.isfinite(planned)) or planned == 0:
@@ -40,9 +48,9 @@ def batch_figure(results: Sequence[Mapping[str, Any]]) -> Figure:
     """2×2 panels: fuel and time planned vs flown (bars), their errors with tolerance bands.
 
     `results` are the objects of `bench batch --json` (a `bench run --json` object with
-    `path`, `exit_code`, `error`); a run without results is marked by its exit code.
+    `scenario_path`, `exit_code`, `error`); a run without results is marked by its exit code.
     """
-    names = [str(r.get("scenario") or Path(str(r.get("path", "?"))).stem) for r in results]
+    names = [scenario_label(r) for r in results]
     x = np.arange(len(results))
     fig = new_figure(max(8.0, 1.0 + 0.9 * len(results)), 7.5)
     (af, at), (ef, et) = fig.subplots(2, 2, sharex=True)

@@ -8,12 +8,18 @@ import struct
 import pytest
 
 from bench.cli import main
-from bench.report.batch_figure import batch_figure, signed_error_pct, write_batch_figure
+from bench.report.batch_figure import (
+    batch_figure,
+    scenario_label,
+    signed_error_pct,
+    write_batch_figure,
+)
 
 
 def _result(name, fuel, time, tol_fuel=3.0, tol_time=2.0):
     (fp, ff), (tp, tf) = fuel, time
-    return {"scenario": name, "path": f"scenarios/{name}.toml", "exit_code": 0, "error": "",
+    return {"scenario": name, "scenario_path": f"scenarios/{name}.toml", "path": ["TOW", "LW1"],
+            "exit_code": 0, "error": "",
             "fuel_planned_kg": fp, "fuel_flown_kg": ff, "duration_planned_s": tp,
             "duration_flown_s": tf,
             "checks": [{"name": "mission_fuel_error", "passed": True, "limit": tol_fuel,
@@ -24,7 +30,8 @@ def _result(name, fuel, time, tol_fuel=3.0, tol_time=2.0):
 
 RESULTS = [_result("a", (10.0, 10.2), (1000.0, 990.0)),
            _result("b", (20.0, 21.0), (2000.0, 2050.0), tol_fuel=4.0),
-           {"path": "scenarios/broken.toml", "exit_code": 2, "error": "name: expected a string"}]
+           {"scenario_path": "scenarios/broken.toml", "exit_code": 2,
+            "error": "name: expected a string"}]
 
 
 def test_signed_error_is_relative_to_the_plan():
@@ -32,6 +39,12 @@ def test_signed_error_is_relative_to_the_plan():
     assert signed_error_pct(990.0, 1000.0) == pytest.approx(-1.0)
     assert math.isnan(signed_error_pct(float("nan"), 1.0))
     assert math.isnan(signed_error_pct(1.0, 0.0))
+
+
+def test_label_is_the_name_else_the_file_never_the_planned_path():
+    assert scenario_label(RESULTS[0]) == "a"
+    assert scenario_label(RESULTS[2]) == "broken"
+    assert scenario_label({"path": ["TOW", "LW1"], "exit_code": 3}) == "?"
 
 
 def test_error_bars_and_tolerance_bands_per_scenario():
@@ -68,4 +81,5 @@ def test_bench_batch_writes_summary_png_beside_json_or_in_report_dir(tmp_path, w
     figure = (tmp_path / "figs" if where == "report-dir" else out) / "summary.png"
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert f"summary figure: {figure}" in capsys.readouterr().out
-    assert json.loads((out / "batch.json").read_text())[0]["exit_code"] == 2
+    (row,) = json.loads((out / "batch.json").read_text())
+    assert row["exit_code"] == 2 and row["scenario_path"] == str(broken)
