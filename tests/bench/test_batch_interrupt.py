@@ -65,14 +65,17 @@ def test_sigint_keeps_finished_rows_marks_the_others_and_writes_every_file(tmp_p
                                                                    queued)]
     assert [r["exit_code"] for r in rows] == [0, 3, 3, 3]
     assert rows[0]["verdict"] == "pass" and Path(rows[0]["mcap"]).is_file()
-    assert [r["error"] for r in rows[1:]] == ["interrupted", "interrupted",
-                                              "interrupted: not started"]
+    # `nom2` enters the pool as `first` leaves it, a few microseconds before SIGINT can come
+    assert rows[1]["error"] == "interrupted" and rows[3]["error"] == "interrupted: not started"
+    assert rows[2]["error"] in ("interrupted", "interrupted: not started")
     root = ET.parse(junit).getroot()
     validate(root, DECLS)
     assert [s.get("errors") for s in root] == ["0", "1", "1", "1"]
     assert "worst exit 3; interrupted, 3 runs not finished" in out
     assert out.splitlines()[1].split()[:2] == ["smoke", "0"]  # the summary table
-    for log_dir in (tmp_path / "logs", tmp_path / "logs" / "nominal-2"):
+    log_dirs = [tmp_path / "logs"] + [tmp_path / "logs" / "nominal-2"] * (
+        rows[2]["error"] == "interrupted")
+    for log_dir in log_dirs:
         with read_run(log_dir / "nominal-seed0.mcap") as log:
             assert log.status == "interrupted"  # SIGTERM after the grace closed it
     assert (tmp_path / "out" / "summary.png").is_file()
