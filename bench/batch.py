@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import multiprocessing
 import os
 import signal
 import tempfile
@@ -26,8 +27,9 @@ from bench.exit_codes import ExitCode
 #: smoke flight takes about 10 s, a nominal one a few minutes; 30 s lets the short ones finish
 #: and keeps a CI job's cancellation prompt.
 DEFAULT_GRACE_S = 30.0
-#: After the grace, each running worker gets SIGTERM (its run closes its log as interrupted);
-#: this long later (s) the ones still alive get SIGKILL. Closing a log takes well under 1 s.
+#: After the grace, each worker in a run gets STOP_RUN_SIGNAL (its run closes its log as
+#: interrupted); this long later (s) the ones still in it get SIGKILL. Closing a log takes well
+#: under 1 s; a long JSBSim step delays the signal's handler by as much.
 TERM_GRACE_S = 10.0
 #: How often the scheduler looks at the stop request while it waits for runs (s).
 POLL_S = 0.2
@@ -81,52 +83,50 @@ def _run_one(path: str, seed: int, out_dir: str) -> BatchRow:
         result = run_scenario(sc, seed=seed, out_dir=Path(out_dir))
     except (BenchError, AircraftError, NotImplementedError) as exc:
         return BatchRow(path, exit_code_of(exc), error=str(exc))
-    except KeyboardInterrupt:  # SIGTERM after the grace: the log was closed as interrupted
+    except KeyboardInterrupt:  # stopped after the grace: the log was closed as interrupted
         return BatchRow(path, ExitCode.RUN_FAILED, error=INTERRUPTED)
     code = ExitCode.OK if result.verdict == "pass" else ExitCode.CHECK_FAILED
     return BatchRow(path, code, result=result.as_dict())
 
 
 # --- worker processes of the batch's own pool ------------------------------------------------
+# Only workers in a run are ever signalled by the batch: an idle worker may hold the pool's
+# call-queue lock, and ending it would leave the other workers blocked on that lock for good.
+# SIGTERM keeps its default (the executor's own clean-up of a broken pool relies on it).
 
-_IN_RUN = False  # in a worker process: whether a run is going on (SIGTERM interrupts it)
+#: The signal that asks a worker's run to stop now: it raises KeyboardInterrupt in the run,
+#: which closes its log as interrupted (as Ctrl-C does to `bench run`); ignored when idle.
+STOP_RUN_SIGNAL = signal.SIGUSR1
+
+_IN_RUN = False  # in a worker process: whether a run is going on
+_PIDS = None  # in a worker process: the batch's table run index -> pid of the worker in it
 
 
-def _on_sigterm(signum: int, frame: object) -> None:
-    """In a worker: SIGTERM interrupts the run (its log is closed); idle, the process ends."""
+def _on_stop_run(signum: int, frame: object) -> None:
+    """In a worker: end the run going on (none: nothing to do)."""
     if _IN_RUN:
         raise KeyboardInterrupt
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    os.kill(os.getpid(), signal.SIGTERM)
 
 
-def _worker_init() -> None:
+def _worker_init(pids) -> None:
     """Pool initializer: Ctrl-C reaches the whole process group, but only the batch decides
-    when its runs stop (it sends SIGTERM after the grace)."""
+    when its runs stop; `pids` is where each run says which process runs it."""
+    global _PIDS
+    _PIDS = pids
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, _on_sigterm)
+    signal.signal(STOP_RUN_SIGNAL, _on_stop_run)
 
 
-def _guarded(worker: Worker, path: str, seed: int, out_dir: str) -> BatchRow:
-    """Run `worker` in a pool process with SIGTERM turned into KeyboardInterrupt."""
+def _guarded(worker: Worker, k: int, path: str, seed: int, out_dir: str) -> BatchRow:
+    """Run `worker` for run `k` in a pool process, its pid in the table while it runs."""
     global _IN_RUN
-    _IN_RUN = True
+    _PIDS[k] = os.getpid()
     try:
+        _IN_RUN = True
         return worker(path, seed, out_dir)
     finally:
         _IN_RUN = False
-
-
-def _new_pool(jobs: int) -> ProcessPoolExecutor:
-    return ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init)
-
-
-def _signal_workers(pool: Executor, signum: int) -> None:
-    """Send `signum` to the live processes of our own pool (private but long-stable API)."""
-    for proc in list(getattr(pool, "_processes", {}).values()):
-        if proc.is_alive():
-            with contextlib.suppress(ProcessLookupError, TypeError):  # ended meanwhile
-                os.kill(proc.pid, signum)
+        _PIDS[k] = 0
 
 
 # --- inputs and outputs -----------------------------------------------------------------------
@@ -259,11 +259,12 @@ class _Batch:
         self.own = executor is None
         self.jobs = max(1, jobs)
         self.limit = self.jobs if self.own else max(1, len(paths))  # runs in flight at most
-        self.pool: Executor = executor or _new_pool(self.jobs)
+        self.pids = multiprocessing.RawArray("q", max(1, len(paths)))  # run -> its worker
+        self.pool: Executor = executor or self._new_pool()
         self.rows: list[BatchRow | None] = [None] * len(paths)
         self.queue: deque[tuple[int, bool]] = deque((k, False) for k in range(len(paths)))
         self.inflight: dict[Future, tuple[int, bool]] = {}  # future -> (index, run alone)
-        self.signalled = False  # SIGTERM/SIGKILL sent to the workers: a broken pool is ours
+        self.signalled = False  # the batch signalled its workers: a broken pool is its own
 
     def run(self) -> list[BatchRow]:
         """Schedule every run, then handle a stop request; the rows."""
@@ -277,6 +278,20 @@ class _Batch:
             if self.own:
                 self.pool.shutdown(wait=True, cancel_futures=True)
         return [r for r in self.rows if r is not None]
+
+    def _new_pool(self) -> ProcessPoolExecutor:
+        return ProcessPoolExecutor(max_workers=self.jobs, initializer=_worker_init,
+                                   initargs=(self.pids,))
+
+    def _signal_running(self, signum: int, sent: set[tuple[int, int]]) -> None:
+        """Send `signum` once to each worker in a run of the batch (added to `sent`), and to no
+        idle one."""
+        for k, _ in list(self.inflight.values()):
+            pid = self.pids[k]
+            if pid > 0 and (k, pid) not in sent:
+                sent.add((k, pid))
+                with contextlib.suppress(ProcessLookupError):  # ended meanwhile
+                    os.kill(pid, signum)
 
     def _finish(self, k: int, row: BatchRow) -> None:
         self.rows[k] = row
@@ -295,7 +310,7 @@ class _Batch:
             self.queue.popleft()
             args = (self.paths[k], self.seed, str(self.dirs[k]))
             try:
-                fut = (self.pool.submit(_guarded, self.worker, *args) if self.own
+                fut = (self.pool.submit(_guarded, self.worker, k, *args) if self.own
                        else self.pool.submit(self.worker, *args))
             except BrokenProcessPool as exc:  # a given pool broke earlier: it stays broken
                 self._fail(k, f"{WORKER_DIED}: {exc}")
@@ -333,7 +348,7 @@ class _Batch:
             except BrokenProcessPool:
                 broken.append((k, alone))
                 continue
-            except KeyboardInterrupt:  # a fake worker interrupted by SIGTERM
+            except KeyboardInterrupt:  # a fake worker stopped after the grace
                 row = BatchRow(self.paths[k], ExitCode.RUN_FAILED, error=INTERRUPTED)
             except Exception as exc:  # a crash inside the worker is this run's failure
                 row = BatchRow(self.paths[k], ExitCode.RUN_FAILED,
@@ -345,13 +360,14 @@ class _Batch:
         """A worker process died and every run in flight came back broken: alone in the pool,
         the run is the one that died; with others, each is tried again alone (they have no
         result: their processes were ended with the pool)."""
-        if self.signalled:  # we ended the workers ourselves (after the grace)
+        if self.signalled or self.stop.requested:  # ended after a stop (by us, or a signal
+            # sent to the whole process group)
             for k, _ in broken:
                 self._fail(k, INTERRUPTED)
             return
         if self.own:
             self.pool.shutdown(wait=False, cancel_futures=True)
-            self.pool = _new_pool(self.jobs)
+            self.pool = self._new_pool()
         if len(broken) == 1 or not self.own or any(alone for _, alone in broken):
             for k, _ in broken:
                 self._fail(k, f"{WORKER_DIED} (its process ended abruptly: killed, or exited "
@@ -377,13 +393,12 @@ class _Batch:
             self._collect(self._wait(min(POLL_S, left)))
         if self.inflight and self.own:
             self.signalled = True
-            for signum in (signal.SIGTERM, signal.SIGKILL):
-                _signal_workers(self.pool, signum)
+            for signum in (STOP_RUN_SIGNAL, signal.SIGKILL):
+                sent: set[tuple[int, int]] = set()
                 deadline = time.monotonic() + TERM_GRACE_S
                 while self.inflight and time.monotonic() < deadline:
+                    self._signal_running(signum, sent)  # a run just starting gets it too
                     self._collect(self._wait(POLL_S))
-                if not self.inflight:
-                    break
         for fut, (k, _) in list(self.inflight.items()):
             fut.cancel()
             del self.inflight[fut]

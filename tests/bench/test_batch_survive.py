@@ -49,7 +49,7 @@ def fake_worker(path: str, seed: int, out_dir: str) -> BatchRow:
                                                "mcap": f"{out_dir}/{name}-seed{seed}.mcap"})
 
 
-@pytest.mark.parametrize("jobs", [1, 2])
+@pytest.mark.parametrize("jobs", [1, 2, 3])
 @pytest.mark.parametrize("death", ["kill", "exit"])
 def test_a_dead_worker_fails_only_its_own_run(jobs, death, tmp_path):
     paths = [Path(f"s/{n}.toml") for n in ("a", "slow3", death, "b", "slow2", "c")]
