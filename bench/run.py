@@ -11,6 +11,7 @@ from pathlib import Path
 from aircraft.calibrate import EMPTY_MASS_KG
 from aircraft.performance import PerformanceTable
 from bench.clock import MissionClock
+from bench.errors import InputError
 from bench.evaluation.checks import CheckResult, flight_checks, plan_checks
 from bench.evaluation.flown import judge_flight
 from bench.evaluation.record import FlightRecord, detection_delays_s
@@ -103,6 +104,8 @@ class RunResult:
 def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
                  settings: RunSettings | None = None) -> RunResult:
     """Plan, fly, compare and check one scenario; write its MCAP log to `out_dir`."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError(f"seed {seed!r}: must be an integer >= 0")
     settings = settings or RunSettings()
     result = RunResult(scenario=sc.name, seed=seed)
     table = PerformanceTable()

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 import math
 import os
 import signal
@@ -15,6 +14,7 @@ import threading
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+from bench.commands.options import dumps_json, job_count, seed
 from bench.errors import UsageError
 from bench.exit_codes import ExitCode
 
@@ -28,9 +28,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
     parser.add_argument("paths", nargs="*", type=Path, default=[Path("scenarios")],
                         help="scenario files or folders (default: scenarios/)")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+    parser.add_argument("--jobs", type=job_count, default=os.cpu_count() or 1,
                         help="processes (default and cap: the CPU count; capped at the runs)")
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=seed, default=0, help="seed of every run (>= 0)")
     parser.add_argument("--out", type=Path, default=Path("logs"), help="where the logs go")
     parser.add_argument("--junit", type=Path, default=None, help="write JUnit XML here")
     parser.add_argument("--json", type=Path, default=None, help="write the results as JSON here")
@@ -155,8 +155,7 @@ def run(args: argparse.Namespace) -> int:
         print("\n".join(summary_lines(rows)))
         code = worst_exit(rows)
         dicts = row_dicts(rows)
-        if args.json and not _write("--json", args.json, lambda: json.dumps(dicts,
-                                                                              sort_keys=True)):
+        if args.json and not _write("--json", args.json, lambda: dumps_json(dicts)):
             code = ExitCode.RUN_FAILED
         if args.junit and not _write("--junit", args.junit, lambda: junit_xml(rows)):
             code = ExitCode.RUN_FAILED
