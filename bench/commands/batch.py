@@ -120,8 +120,6 @@ def run(args: argparse.Namespace) -> int:
         worst_exit,
     )
 
-    if args.jobs < 1:
-        raise UsageError(f"--jobs {args.jobs}: must be >= 1")
     if not (math.isfinite(args.grace_s) and args.grace_s >= 0):
         raise UsageError(f"--grace-s {args.grace_s}: must be a finite number >= 0")
     paths = scenario_paths(args.paths)

@@ -74,22 +74,10 @@ def run(args: argparse.Namespace) -> int:
     return ExitCode.OK if result.plan is not None else ExitCode.CHECK_FAILED
 
 
-def _first_non_finite(inst) -> str:
-    """'vertex K: FIELD is VALUE' for the first non-finite number of an OPTW instance, or ''."""
-    import numpy as np
-
-    for name in ("xy", "service", "profit", "open_t", "close_t"):
-        values = np.asarray(getattr(inst, name), dtype=float)
-        bad = np.argwhere(~np.isfinite(values))
-        if bad.size:
-            k = int(bad[0][0])
-            return f"vertex {k}: {name} is {values[tuple(bad[0])]} (must be finite)"
-    return ""
-
 
 def _run_optw(args: argparse.Namespace) -> int:
     """Solve an OPTW instance and print; exit 2 for a file that cannot be read."""
-    from planner.optw import read_optw
+    from planner.optw import OptwFormatError, read_optw
     from planner.optw_solver import solve_optw
     from planner.report import optw_to_dict, table1_text
 
@@ -99,12 +87,11 @@ def _run_optw(args: argparse.Namespace) -> int:
         return ExitCode.BAD_INPUT
     try:
         inst = read_optw(args.optw)
+    except OptwFormatError as exc:  # names the file, line, column and field itself
+        print(f"bench plan: error: --optw {one_line(str(exc))}", file=sys.stderr)
+        return ExitCode.BAD_INPUT
     except (OSError, ValueError, IndexError, RecursionError) as exc:
         print(f"bench plan: error: --optw {args.optw}: {one_line(str(exc))}", file=sys.stderr)
-        return ExitCode.BAD_INPUT
-    bad = _first_non_finite(inst)
-    if bad:
-        print(f"bench plan: error: --optw {args.optw}: {bad}", file=sys.stderr)
         return ExitCode.BAD_INPUT
     budget_s = args.budget_s if args.budget_s is not None else (
         None if args.budget_nodes is not None else 1.0)

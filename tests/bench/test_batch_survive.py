@@ -112,7 +112,8 @@ def test_jobs_is_capped_at_runs_and_cpus():
 def test_bench_batch_refuses_jobs_below_one(jobs, capsys):
     assert main(["batch", str(SMOKE), "--jobs", jobs]) == ExitCode.BAD_INPUT
     err = capsys.readouterr().err
-    assert err == f"bench batch: error: --jobs {jobs}: must be >= 1\n"
+    # argparse's usage error, as for every command's flags
+    assert err.splitlines()[-1] == f"bench batch: error: argument --jobs: {jobs}: must be >= 1"
 
 
 @pytest.mark.parametrize("grace", ["-1", "nan", "inf"])

@@ -70,8 +70,8 @@ def test_an_optw_file_with_non_finite_numbers_is_bad_input(tmp_path, capsys):
     assert main(["plan", "--optw", str(bad), "--json"]) == 2
     captured = capsys.readouterr()
     assert captured.out == ""
-    assert captured.err == (f"bench plan: error: --optw {bad}: vertex 1: profit is inf "
-                            "(must be finite)\n")
+    assert captured.err == (f"bench plan: error: --optw {bad}:4:5: S (profit): must be finite, "
+                            "got 'inf'\n")
 
 
 @pytest.mark.parametrize("argv", [
