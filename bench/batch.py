@@ -37,6 +37,7 @@ POLL_S = 0.2
 WORKER_DIED = "worker died"
 INTERRUPTED = "interrupted"
 NOT_STARTED = "interrupted: not started"
+RETRIED = "retried alone: a worker died while it ran beside it"
 
 Worker = Callable[[str, int, str], "BatchRow"]
 
@@ -49,6 +50,7 @@ class BatchRow:
     exit_code: int
     result: dict = field(default_factory=dict)
     error: str = ""
+    retried: bool = False  # run again alone after a worker died in its pool
 
 
 @dataclass
@@ -353,6 +355,7 @@ class _Batch:
             except Exception as exc:  # a crash inside the worker is this run's failure
                 row = BatchRow(self.paths[k], ExitCode.RUN_FAILED,
                                error=f"{type(exc).__name__}: {exc}")
+            row.retried = alone  # only a run whose pool broke under it is run alone
             self._finish(k, row)
         return broken
 
@@ -412,7 +415,7 @@ def row_dicts(rows: list[BatchRow]) -> list[dict]:
     """The `--json` objects: each run's `bench run --json` object (whose `path` is the planned
     waypoint path) with the batch's `scenario_path` (the file), `exit_code` and `error`."""
     return [{**r.result, "scenario_path": r.path, "exit_code": int(r.exit_code),
-             "error": r.error} for r in rows]
+             "error": r.error, "retried_after_worker_death": r.retried} for r in rows]
 
 
 def worst_exit(rows: list[BatchRow]) -> int:
@@ -483,5 +486,5 @@ def summary_lines(rows: list[BatchRow]) -> list[str]:
             f"{res.get('scenario', Path(r.path).stem):<22}{r.exit_code:>5}"
             f"{f(res.get('fuel_planned_kg'), 2):>11}{f(res.get('fuel_flown_kg'), 2):>8}"
             f"{f(res.get('duration_planned_s'), 0):>11}{f(res.get('duration_flown_s'), 0):>8}"
-            f"  {', '.join(failed) or r.error}")
+            f"  {', '.join(failed) or r.error or (RETRIED if r.retried else '')}")
     return lines

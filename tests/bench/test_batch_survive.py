@@ -15,6 +15,7 @@ import pytest
 from bench import batch
 from bench.batch import (
     NOT_STARTED,
+    RETRIED,
     WORKER_DIED,
     BatchRow,
     StopRequest,
@@ -22,6 +23,7 @@ from bench.batch import (
     row_dicts,
     run_batch,
     run_out_dirs,
+    summary_lines,
 )
 from bench.cli import main
 from bench.errors import UsageError
@@ -60,6 +62,8 @@ def test_a_dead_worker_fails_only_its_own_run(jobs, death, tmp_path):
     assert [r.exit_code for r in rows] == [0, 0, 3, 0, 0, 0]
     assert rows[2].error.startswith(WORKER_DIED) and not rows[2].result
     assert [r.error for k, r in enumerate(rows) if k != 2] == [""] * 5
+    if jobs == 1:  # alone in its pool from the start: nobody else is run again
+        assert not any(r.retried for r in rows)
     assert sorted(r.path for r in seen) == sorted(r.path for r in rows)  # one progress each
 
 
@@ -231,3 +235,13 @@ def test_same_scenario_name_twice_gets_its_own_log(tmp_path):
     assert len(set(mcaps)) == 4
     assert mcaps[2] == f"{tmp_path / 'logs' / 'smoke-2'}/copy2-seed0.mcap"
     assert run_out_dirs(["a", "b"], Path("L"), smoke_named) == [Path("L"), Path("L/smoke-2")]
+
+
+def test_a_run_retried_after_a_worker_death_says_so():
+    rows = [BatchRow("a.toml", ExitCode.OK, {"scenario": "a"}),
+            BatchRow("b.toml", ExitCode.OK, {"scenario": "b"}, retried=True)]
+    dicts = row_dicts(rows)
+    assert [d["retried_after_worker_death"] for d in dicts] == [False, True]
+    lines = summary_lines(rows)
+    assert RETRIED not in lines[1]
+    assert lines[2].rstrip().endswith(RETRIED)
