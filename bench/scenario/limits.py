@@ -4,8 +4,9 @@ the log)."""
 
 from __future__ import annotations
 
-import math
 import re
+
+from pymap3d import vincenty
 
 from aircraft.calibrate import EMPTY_MASS_KG, Grid
 
@@ -66,13 +67,6 @@ MAX_LATENCY_S = 600.0
 """Longest replan latency, s: a plan that takes over ten minutes after its request was
 computed for a point several tens of km back; the scenarios use 2 and 20 s."""
 
-EARTH_MEAN_RADIUS_M = 6_371_008.8
-"""Mean Earth radius R1 of WGS84 (IUGG), m, for the great-circle range check."""
-
-
 def great_circle_m(lat1_deg: float, lon1_deg: float, lat2_deg: float, lon2_deg: float) -> float:
-    """Great-circle distance on the mean sphere, m (haversine)."""
-    p1, p2 = math.radians(lat1_deg), math.radians(lat2_deg)
-    dp, dl = p2 - p1, math.radians(lon2_deg - lon1_deg)
-    h = math.sin(dp / 2) ** 2 + math.cos(p1) * math.cos(p2) * math.sin(dl / 2) ** 2
-    return 2.0 * EARTH_MEAN_RADIUS_M * math.asin(min(1.0, math.sqrt(h)))
+    """Geodesic distance on the WGS84 ellipsoid, m (pymap3d's Vincenty)."""
+    return float(vincenty.vdist(lat1_deg, lon1_deg, lat2_deg, lon2_deg)[0])

@@ -323,7 +323,16 @@ def test_detect_km_with_delay_loads(tmp_path):
 def test_far_origin_is_refused(tmp_path):
     err = _refused(tmp_path, _edit("[origin]\nlat_deg = 43.6", "[origin]\nlat_deg = 20.0"))
     assert err.key == "waypoints[0]"
-    assert "2624 km from the origin, beyond 1000 km" in err.reason
+    km, rest = err.reason.split(" km from the origin, ", 1)
+    assert rest.startswith("beyond 1000 km")
+    # the loader measures on the ellipsoid; the mean sphere (haversine) agrees within 0.5 %
+    sc = load_scenario(SMOKE)
+    w = sc.waypoints[0]
+    p1, p2 = math.radians(20.0), math.radians(w.lat_deg)
+    dl = math.radians(w.lon_deg - sc.origin_lon_deg)
+    h = math.sin((p2 - p1) / 2) ** 2 + math.cos(p1) * math.cos(p2) * math.sin(dl / 2) ** 2
+    sphere_km = 2 * 6371.0088 * math.asin(math.sqrt(h))
+    assert abs(float(km) - sphere_km) / sphere_km < 0.005
 
 
 @pytest.mark.parametrize(("text", "key"), [
