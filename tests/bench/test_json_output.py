@@ -88,6 +88,7 @@ def test_each_command_prints_strict_json(argv):
     assert isinstance(strict(done.stdout), dict)
 
 
+@pytest.mark.slow  # flies the smoke mission
 def test_run_prints_strict_json(smoke_run):
     obj = strict(smoke_run.proc.stdout)
     assert obj["scenario"] == "smoke" and Path(obj["mcap"]).is_file()

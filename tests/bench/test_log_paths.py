@@ -123,6 +123,7 @@ def test_salvage_never_overwrites(tmp_path):
     log.close()
 
 
+@pytest.mark.slow  # flies the smoke mission twice, at once
 def test_two_concurrent_runs_into_one_folder_give_two_intact_logs(tmp_path):
     out = tmp_path / "logs"
     out.mkdir()
