@@ -79,7 +79,7 @@ def test_an_optw_file_with_non_finite_numbers_is_bad_input(tmp_path, capsys):
     ("plan", "--optw", str(OPTW), "--budget-nodes", "20", "--json"),
     ("algorithms", str(SMOKE), "--variants", "FH2E1R4,FH3E2R2", "--budget-nodes", "30",
      "--json"),
-    ("aircraft", "--json"),
+    pytest.param(("aircraft", "--json"), marks=pytest.mark.slow),  # trims the card (~7 s)
 ], ids=["plan", "plan-optw", "algorithms", "aircraft"])
 def test_each_command_prints_strict_json(argv):
     done = subprocess.run([sys.executable, "-m", "bench", *argv], capture_output=True,
