@@ -28,7 +28,7 @@ def mission_after(mission: Mission, event: Event, frame: LocalFrame) -> Mission:
             e, n, _ = frame.to_enu(w.lat_deg, w.lon_deg, 0.0)
             return Node(w.id, kind, (float(e), float(n), w.alt_m), (-math.inf, math.inf),
                         w.in_station_range)
-        ob = Objective(event.id, event.profit, f"W_{event.id}_ENO", f"W_{event.id}_EXO",
+        ob = Objective(event.id, event.profit, event.entry_subset_id, event.exit_subset_id,
                        event.window_s)
         return changes.add_objective(
             mission, ob, entry=tuple(node(w, NodeType.ENO) for w in event.entry),

@@ -129,6 +129,16 @@ class ObjectiveEvent(_EventBase):
     reachable_from: tuple[str, ...]
     leads_to: tuple[str, ...]
 
+    @property
+    def entry_subset_id(self) -> str:
+        """The subset of the entry points that the event adds to the mission."""
+        return f"W_{self.id}_ENO"
+
+    @property
+    def exit_subset_id(self) -> str:
+        """The subset of the exit points that the event adds to the mission."""
+        return f"W_{self.id}_EXO"
+
     def _fields(self) -> dict[str, Any]:
         out: dict[str, Any] = {"profit": self.profit} if math.isfinite(self.profit) else {}
         out["entry"] = [w.id for w in self.entry]
@@ -301,6 +311,10 @@ def _objective(t: Table, eid: str, trigger: Trigger, cx: _Context) -> ObjectiveE
         for sid in getattr(event, key):
             if sid not in cx.subset_ids:
                 raise ScenarioError(cx.path, f"{t.where}.{key}", f"{sid!r} names no subset")
+    for sid in (event.entry_subset_id, event.exit_subset_id):
+        if sid in cx.subset_ids:
+            raise ScenarioError(cx.path, f"{t.where}.id", f"the event adds subset {sid!r}, "
+                                "which the mission already has")
     return event
 
 

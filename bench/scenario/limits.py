@@ -19,6 +19,10 @@ MTOW_KG = max(Grid().mass_kg)
 """Maximum take-off mass, kg: the top mass of the performance table's grid (1,016 kg); a heavier
 aircraft would be clamped to it silently by the table's interpolation."""
 
+MIN_MASS_KG = min(Grid().mass_kg)
+"""Lowest mass of the performance table's grid (600 kg): the lightest mass a plan may fly,
+empty + payload + reserve, must not lie below it, or the table would clamp it silently."""
+
 AIRCRAFT_EMPTY_MASS_KG = EMPTY_MASS_KG
 """Empty mass, kg (the calibration's): total mass = empty + payload + fuel."""
 

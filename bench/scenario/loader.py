@@ -21,6 +21,7 @@ from bench.scenario.limits import (
     MAX_REPLANS,
     MAX_WINDOW_TOL_S,
     MAX_ZONE_RADIUS_KM,
+    MIN_MASS_KG,
     MTOW_KG,
     NAME_PATTERN,
     great_circle_m,
@@ -126,6 +127,12 @@ def _aircraft(p: str, top: Table) -> dict[str, Any]:
         raise ScenarioError(p, "aircraft", f"total mass {total:g} kg (empty "
                             f"{AIRCRAFT_EMPTY_MASS_KG:g} + payload {payload:g} + fuel {fuel:g}) "
                             f"is above MTOW {MTOW_KG:g} kg (the performance table's top mass)")
+    lightest = AIRCRAFT_EMPTY_MASS_KG + payload + reserve
+    if lightest < MIN_MASS_KG:
+        raise ScenarioError(p, "aircraft", f"lightest mass flown {lightest:g} kg (empty "
+                            f"{AIRCRAFT_EMPTY_MASS_KG:g} + payload {payload:g} + reserve "
+                            f"{reserve:g}) is below the performance table's lowest mass "
+                            f"{MIN_MASS_KG:g} kg")
     return {"fuel_kg": fuel, "payload_kg": payload, "reserve_kg": reserve}
 
 

@@ -384,3 +384,25 @@ def test_planner_budgets_and_latencies_have_ranges(tmp_path, key, value, why):
                  if key != "budget_nodes" else f"budget_nodes = {value!r}\n")
     err = _refused(tmp_path, text)
     assert err.key == f"planner.{key}" and why in err.reason
+
+
+def test_an_objective_event_may_not_add_a_subset_the_mission_has(tmp_path):
+    """The event's subsets are W_<id>_ENO and W_<id>_EXO (the names the on-board mission change
+    gives them): one that exists already is refused at load, not in flight."""
+    taken = _edit('id = "W_ENU"\n', 'id = "W_O3_ENO"\n')
+    taken = taken.replace('"W_ENU"', '"W_O3_ENO"')
+    _load(tmp_path, taken, "renamed.toml")  # the renamed mission itself is valid
+    err = _refused(tmp_path, taken + OBJECTIVE)
+    assert err.key == "events[0].id"
+    assert err.reason == "the event adds subset 'W_O3_ENO', which the mission already has"
+    event = _load(tmp_path, SMOKE_TEXT + OBJECTIVE, "ok.toml")[1].events[0]
+    assert (event.entry_subset_id, event.exit_subset_id) == ("W_O3_ENO", "W_O3_EXO")
+
+
+def test_a_mass_below_the_table_is_refused(tmp_path):
+    """Empty 512 + payload 50 + reserve 30 = 592 kg is below the table's 600 kg."""
+    err = _refused(tmp_path, _edit("payload_kg = 204.0", "payload_kg = 50.0"))
+    assert err.key == "aircraft"
+    assert err.reason == ("lightest mass flown 592 kg (empty 512 + payload 50 + reserve 30) is "
+                          "below the performance table's lowest mass 600 kg")
+    _load(tmp_path, _edit("payload_kg = 204.0", "payload_kg = 58.0"), "at_limit.toml")
