@@ -119,15 +119,20 @@ class Recorder:
         self.log.write(Topic.MAP_DANGER_ZONES, t_s, geojson_message(danger_zone_features(
             list(zones))))
 
+    def known_zones(self, t_s: float, mission: Mission) -> None:
+        """The map of every zone of `mission` (mission ENU centres drawn at lat/lon)."""
+        self.danger_zones(t_s, [(z.id, *self._geodetic(z.centre_m), z.radius_m)
+                                for z in mission.zones])
+
+    def _geodetic(self, pos_m: tuple[float, ...]) -> tuple[float, float]:
+        """(lat deg, lon deg) of a mission ENU position."""
+        lat, lon, _ = self.frame.to_geodetic(pos_m[0], pos_m[1], 0.0)
+        return float(lat), float(lon)
+
     def mission(self, t_s: float, reason: str, mission: Mission) -> None:
         """The mission as known on board (at the start and after every change): what the
         report reads for waypoints, windows and the reserve."""
-        frame = self.frame
-
-        def geodetic(pos: tuple[float, float, float]) -> tuple[float, float]:
-            lat, lon, _ = frame.to_geodetic(pos[0], pos[1], 0.0)
-            return float(lat), float(lon)
-
+        frame, geodetic = self.frame, self._geodetic
         waypoints = []
         for k, n in enumerate(mission.nodes):
             lat, lon = geodetic(n.pos_m)

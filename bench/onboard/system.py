@@ -130,10 +130,7 @@ class OnboardSystem:
         self.mission = changed
         reason = _EVENT_REASON[event.kind]
         if isinstance(event, ThreatEvent):  # the map shows every zone known so far
-            self.recorder.danger_zones(t_s, [
-                (z.id, *(float(x) for x in self.frame.to_geodetic(z.centre_m[0], z.centre_m[1],
-                                                                 0.0)[:2]), z.radius_m)
-                for z in self.mission.zones])
+            self.recorder.known_zones(t_s, self.mission)
             ze, zn, _ = self.frame.to_enu(event.lat_deg, event.lon_deg, 0.0)
             if (distance_to_zone_edge_m((ze, zn), event.radius_m, e_m, n_m)
                     < self.settings.close_threat_m):
