@@ -109,7 +109,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
     settings = settings or RunSettings()
     result = RunResult(scenario=sc.name, seed=seed)
     table = PerformanceTable()
-    mission = build_mission(sc)
+    mission = build_mission(sc, table)
     state = initial_state(sc)
     found = search(mission, state, table, sc.algorithm, budget_nodes=sc.budget_nodes)
     plan = found.plan

@@ -50,12 +50,19 @@ class Envelope(Protocol):
 
 @dataclass(frozen=True)
 class FlightPlan:
-    """Waypoints 0..n and legs 0..n-1 (leg i goes from waypoint i to waypoint i+1)."""
+    """Waypoints 0..n and legs 0..n-1 (leg i goes from waypoint i to waypoint i+1), and the
+    radius of the fly-by turns the plan was priced with (m; None: guidance chooses it from the
+    plan's speeds and its bank limit; 0: no turns)."""
 
     waypoints: tuple[Waypoint, ...]
     legs: tuple[LegTarget, ...]
+    turn_radius_m: float | None = None
 
     def __post_init__(self) -> None:
+        if self.turn_radius_m is not None and not (
+                math.isfinite(self.turn_radius_m) and self.turn_radius_m >= 0):
+            raise FlightPlanError(f"turn_radius_m must be a finite number >= 0, got "
+                                  f"{self.turn_radius_m}")
         if len(self.waypoints) < 2:
             raise FlightPlanError("a flight plan needs at least two waypoints")
         if len(self.legs) != len(self.waypoints) - 1:

@@ -1,12 +1,14 @@
-"""Guidance for a whole flight plan: which leg is active, and the autopilot set-points.
+"""Guidance for a whole flight plan: where the aircraft is on the plan's path, and the
+autopilot set-points.
 
 `Guidance.update` is called at the guidance rate with the aircraft state (read by the bench
 through the wrapper; guidance never touches JSBSim) and returns bank, altitude, climb/descent
-limits and TAS set-points, plus where the aircraft is on its leg. Its state is the active
-leg, whether a fly-by turn is under way, and the filtered TAS command. Fly-by turns start where
-the wind-drifted constant-bank arc (guidance.turns) ends on the next leg, are flown at that
-bank until the ground track is within a few degrees of the leg (`TurnSettings`), and the L1 law
-then holds the leg.
+limits and TAS set-points, plus where the aircraft is on its leg. The path is the planner's
+(`guidance.path`, from `planner.flight_path`): straight legs joined by circular fly-by turns.
+The L1 law follows the straight lines and, with the turn's centripetal acceleration fed
+forward, the circles. A waypoint is reached at the middle of its turn: the active leg, its
+TAS, altitude and arrival time change there. Guidance's state is the piece of path flown
+(a line or a turn), the active leg and the filtered TAS command.
 """
 
 from __future__ import annotations
@@ -17,12 +19,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from guidance.flight_plan import Envelope, FlightPlan
-from guidance.frames import LocalFrame
-from guidance.lateral import L1Settings, l1_command
+from guidance.lateral import L1Settings, LateralCommand, l1_command
+from guidance.path import plan_path
 from guidance.settings import NoEnvelopeBand, TurnSettings
 from guidance.speed import RtaSettings, rta_tas_command
-from guidance.turns import fly_by_turn, plan_wind_en_mps
+from guidance.turns import plan_wind_en_mps
 from guidance.vertical import vertical_command
+from planner.flight_path import arc_position, turn_radius_m
 
 
 @dataclass(frozen=True)
@@ -58,27 +61,16 @@ class Setpoints:
     finished: bool
 
 
-@dataclass(frozen=True)
-class _Leg:
-    frame: LocalFrame
-    end_en: np.ndarray
-    lead_m: float  # along-track distance before the end at which to turn onto the next leg
-    lead_in_m: float  # the same for the turn onto this leg, at its start
-    half_arc_m: float  # ground path from the turn start to the closest approach (the arrival)
-    turn_in: float = 0.0  # the turn onto this leg: +1 right, -1 left, 0 none
-    turn_in_s: float = 0.0  # its planned duration
-
-
 class Guidance:
     """Flies `plan` leg by leg; one instance per flight.
 
-    Turns are anticipated for the wind: `wind_en_mps` (east, north air-mass velocity, m/s) when
-    the caller knows it, else the wind the plan's arrival times imply (`plan_wind_en_mps`), calm
-    when they imply none. `turn_speed_mps` overrides the TAS used for the turn geometry."""
+    The turn radius is the plan's (`FlightPlan.turn_radius_m`, the one the planner priced);
+    a plan without one is flown at the radius of its fastest TAS plus the wind at the fly-by
+    bank: `wind_en_mps` (east, north air-mass velocity, m/s) when the caller knows it, else the
+    wind the plan's arrival times imply (`plan_wind_en_mps`), calm when they imply none."""
 
     def __init__(self, plan: FlightPlan, *, l1: L1Settings | None = None,
                  rta: RtaSettings | None = None, envelope: Envelope | None = None,
-                 turn_speed_mps: float | None = None,
                  wind_en_mps: tuple[float, float] | None = None,
                  turns: TurnSettings | None = None, no_envelope: NoEnvelopeBand | None = None):
         self.plan = plan
@@ -87,90 +79,29 @@ class Guidance:
         self.turns = turns or TurnSettings()
         self.no_envelope = no_envelope or NoEnvelopeBand()
         self.envelope = envelope
-        wps = plan.waypoints
-        frames = [LocalFrame(w.lat_deg, w.lon_deg, 0.0) for w in wps[:-1]]
-        ends = [f.to_enu(wps[i + 1].lat_deg, wps[i + 1].lon_deg, 0.0) for i, f in
-                enumerate(frames)]
-        courses_out = [math.atan2(e[0], e[1]) for e in ends]
-        # course of leg i at its end, seen in the frame of leg i+1
-        courses_in = []
-        for i in range(len(frames) - 1):
-            start_i = frames[i + 1].to_enu(wps[i].lat_deg, wps[i].lon_deg, 0.0)
-            courses_in.append(math.atan2(-start_i[0], -start_i[1]))
-        self.wind_en_mps = (wind_en_mps if wind_en_mps is not None
-                            else _implied_wind(plan, ends, courses_out, courses_in))
-        self.turn_bank_rad = self.l1.bank_limit_rad * self.turns.bank_fraction  # fly-by bank
-        legs, turn_in, turn_in_s = [], 0.0, 0.0
-        for i, (frame, end) in enumerate(zip(frames, ends, strict=True)):
-            lead = half_arc = turn_s = 0.0
-            if i + 1 < len(frames):
-                speed = turn_speed_mps or max(plan.legs[i].tas_mps, plan.legs[i + 1].tas_mps)
-                turn = fly_by_turn(speed, courses_in[i], courses_out[i + 1], self.wind_en_mps,
-                                   self.turn_bank_rad)
-                lead, half_arc, turn_s = turn.lead_m, turn.half_arc_m, turn.duration_s
-            lead_in = legs[-1].lead_m if legs else 0.0
-            legs.append(_Leg(frame, end, lead, lead_in, half_arc, turn_in, turn_in_s))
-            if i + 1 < len(frames):
-                dchi = courses_out[i + 1] - courses_in[i]
-                turn_in = math.copysign(1.0, math.sin(dchi)) if lead > 0 else 0.0
-                turn_in_s = turn_s
-        self._legs = tuple(legs)
-        self.leg = 0
+        self.turn_bank_rad = self.l1.bank_limit_rad * self.turns.bank_fraction
+        radius = plan.turn_radius_m
+        if radius is None:
+            wind = (wind_en_mps if wind_en_mps is not None
+                    else _implied_wind(plan, self.turn_bank_rad))
+            fastest = max(leg.tas_mps for leg in plan.legs) + math.hypot(*wind)
+            radius = turn_radius_m(fastest, self.turn_bank_rad)
+        self.turn_radius_m = radius
+        self.path = plan_path(plan, radius)
+        self.leg = 0  # the leg whose arrival comes next
+        self._line = 0  # the line flown, or the leg before the turn flown
+        self._in_arc = False
+        self._past_middle = False
         self.finished = False
         self._tas_cmd = plan.legs[0].tas_mps
         self._last_time: float | None = None
-        self._passing: int | None = None  # waypoint just turned at, until closest approach
-        self._passing_d = math.inf
-        self._last_remaining = math.inf
+        self._last_to_go = math.inf
         self.arrivals: list[tuple[int, float]] = []  # (waypoint index, time of arrival)
         self._captured_leg = (-1, False)  # (leg, its altitude reached)
-        self._turn_until_s: float | None = None  # in a fly-by turn, at the latest until then
 
     def update(self, s: GuidanceInput) -> Setpoints:
-        """Set-points for the state `s`; switches legs at the turn-anticipation point."""
-        reached = None
-        cmd, leg, track = self._track(s)
-        if self._passing is not None:
-            # closest approach to the waypoint just turned at: the origin of this leg's frame
-            d = math.hypot(cmd.along_m, cmd.xtrack_m)
-            if d > self._passing_d:
-                reached = self._passing
-                self.arrivals.append((reached, self._last_time))
-                self._passing = None
-            else:
-                self._passing_d = d
-        if not self.finished and self.leg + 1 < len(self._legs) and cmd.remaining_m <= leg.lead_m:
-            if self._passing is not None:  # a very short leg: close the pending arrival now
-                self.arrivals.append((self._passing, s.time_s))
-            self.leg += 1
-            self._passing, self._passing_d = self.leg, math.inf
-            cmd, leg, track = self._track(s)
-            if leg.turn_in:
-                ts = self.turns
-                self._turn_until_s = s.time_s + ts.timeout_factor * leg.turn_in_s \
-                    + ts.timeout_margin_s
-            self._last_remaining = cmd.remaining_m
-        elif not self.finished and self.leg + 1 == len(self._legs) and cmd.remaining_m <= 0.0:
-            # last waypoint: interpolate the instant the along-track distance reached zero
-            t0 = self._last_time if self._last_time is not None else s.time_s
-            frac = self._last_remaining / max(self._last_remaining - cmd.remaining_m, 1e-9)
-            reached = self.leg + 1
-            self.arrivals.append((reached, t0 + frac * (s.time_s - t0)))
-            self.finished = True
-        self._last_remaining = cmd.remaining_m
-        bank = cmd.bank_rad
-        if self._turn_until_s is not None:
-            # the fly-by turn is flown at the bank its lead was computed for, until the ground
-            # track is within a few degrees of the leg: the L1 law then takes a small offset
-            # (left to the L1 law from the turn start, a capture from lead * sin(dchi) off the
-            # leg overshoots by about the bank-limit radius less the L1 distance)
-            course = math.atan2(leg.end_en[0], leg.end_en[1])
-            to_turn = leg.turn_in * math.atan2(math.sin(course - track), math.cos(course - track))
-            if to_turn < math.radians(self.turns.end_within_deg) \
-                    or s.time_s > self._turn_until_s:
-                self._turn_until_s = None
-            else:
-                bank = leg.turn_in * self.turn_bank_rad
+        """Set-points for the state `s`; moves along the path and switches legs at arrivals."""
+        cmd, to_go = self._follow(s)
         target = self.plan.legs[self.leg]
         end_wp = self.plan.waypoints[self.leg + 1]
         if self.leg != self._captured_leg[0]:
@@ -183,45 +114,124 @@ class Guidance:
                   else (self.no_envelope.low_frac * target.tas_mps,
                         self.no_envelope.high_frac * target.tas_mps))
         gs = math.hypot(s.v_north_mps, s.v_east_mps)
-        # a fly-by waypoint is passed at the middle of its turn: the distance to go is along
-        # the leg to the turn start, then half the arc
-        to_go = max(cmd.remaining_m - leg.lead_m, 0.0) + leg.half_arc_m
         self._tas_cmd = rta_tas_command(
             planned_tas_mps=target.tas_mps, arrival_time_s=target.arrival_time_s,
             now_s=s.time_s, remaining_m=to_go, tas_mps=s.tas_mps,
             ground_speed_mps=gs, previous_cmd_mps=self._tas_cmd, dt_s=dt, limits_mps=limits,
             settings=self.rta)
-        in_turn = (cmd.remaining_m < leg.lead_m
-                   or cmd.along_m < self.turns.in_turn_lead_factor * leg.lead_in_m)
+        leg = self.path[self.leg]
         return Setpoints(
-            bank_rad=bank, altitude_m=vert.altitude_m,
+            bank_rad=cmd.bank_rad, altitude_m=vert.altitude_m,
             climb_rate_max_mps=vert.climb_rate_max_mps,
             descent_rate_max_mps=vert.descent_rate_max_mps, tas_mps=self._tas_cmd,
-            leg=self.leg, course_rad=math.atan2(leg.end_en[0], leg.end_en[1]),
-            xtrack_m=cmd.xtrack_m, along_m=cmd.along_m,
-            remaining_m=cmd.remaining_m, in_turn=in_turn, level=vert.captured,
+            leg=self.leg, course_rad=leg.course_rad,
+            xtrack_m=cmd.xtrack_m, along_m=leg.length_m - to_go,
+            remaining_m=to_go, in_turn=self._in_arc, level=vert.captured,
             finished=self.finished)
 
-    def _track(self, s: GuidanceInput):
-        leg = self._legs[self.leg]
+    def _arrive(self, waypoint: int, time_s: float) -> None:
+        self.arrivals.append((waypoint, time_s))
+        if waypoint + 1 < len(self.plan.waypoints):
+            self.leg = waypoint
+        else:
+            self.finished = True
+
+    def _follow(self, s: GuidanceInput) -> tuple[LateralCommand, float]:
+        """Lateral command on the piece of path flown (a line or a turn, switching pieces as
+        they end) and the path distance left to the active leg's arrival (m)."""
+        while True:  # a piece can end within one step: go on to the next one
+            done, out = self._on_arc(s) if self._in_arc else self._on_line(s)
+            if not done:
+                return out
+
+    def _on_line(self, s: GuidanceInput) -> tuple[bool, tuple[LateralCommand, float]]:
+        i = self._line
+        leg = self.path[i]
+        pos, vel = self._local(leg, s)
+        cmd = l1_command(pos, vel, np.zeros(3), leg.end_en, self.l1)
+        last = i + 1 == len(self.path)
+        if self.finished:
+            return False, (cmd, 0.0)
+        to_turn = cmd.remaining_m - leg.turn_out.lead_m  # to the turn's start (m)
+        if leg.arc_out is not None and to_turn <= 0.0:
+            self._in_arc, self._past_middle = True, False
+            self._last_to_go = math.inf
+            return True, (cmd, 0.0)
+        to_go = to_turn + 0.5 * leg.turn_out.arc_m
+        if leg.arc_out is None and cmd.remaining_m <= 0.0:
+            # straight through (or the last waypoint): reached where the along-track distance
+            # is zero, interpolated between guidance steps
+            self._arrive(i + 1, self._crossing_time(s.time_s, -cmd.remaining_m))
+            if last:
+                return False, (cmd, 0.0)
+            self._line = i + 1
+            self._last_to_go = math.inf
+            return True, (cmd, 0.0)
+        self._last_to_go = cmd.remaining_m
+        return False, (cmd, to_go)
+
+    def _on_arc(self, s: GuidanceInput) -> tuple[bool, tuple[LateralCommand, float]]:
+        i = self._line  # the turn at waypoint i+1, in the frame of leg i+1
+        nxt = self.path[i + 1]
+        arc = self.path[i].arc_out
+        pos, vel = self._local(nxt, s)
+        where = arc_position(arc, float(pos[0]), float(pos[1]))
+        half = 0.5 * arc.length_m
+        if not self._past_middle and where.along_m >= half:
+            self._past_middle = True
+            self._arrive(i + 1, self._crossing_time(s.time_s, where.along_m - half))
+        if where.along_m >= arc.length_m:
+            self._in_arc = False
+            self._line = i + 1
+            return True, (None, 0.0)
+        self._last_to_go = half - where.along_m
+        # the L1 law on the turn's tangent at the closest point, plus the turn's centripetal
+        # acceleration over the ground
+        foot = np.array([float(pos[0]) - where.xtrack_m * math.cos(where.course_rad),
+                         float(pos[1]) + where.xtrack_m * math.sin(where.course_rad), 0.0])
+        ahead = foot + 1000.0 * np.array([math.sin(where.course_rad),
+                                          math.cos(where.course_rad), 0.0])
+        gs = math.hypot(float(vel[0]), float(vel[1]))
+        cmd = l1_command(pos, vel, foot, ahead, self.l1,
+                         right_accel_mps2=arc.direction * gs * gs / arc.radius_m)
+        cmd = LateralCommand(cmd.bank_rad, where.xtrack_m, where.along_m,
+                             arc.length_m - where.along_m)
+        if self._past_middle:
+            to_go = (arc.length_m - where.along_m) + nxt.line_m + 0.5 * nxt.turn_out.arc_m
+        else:
+            to_go = half - where.along_m
+        return False, (cmd, to_go)
+
+    def _crossing_time(self, now_s: float, beyond_m: float) -> float:
+        """When the point now `beyond_m` behind was passed, interpolated from the last step."""
+        if self._last_time is None or not math.isfinite(self._last_to_go):
+            return now_s
+        step = self._last_to_go + beyond_m
+        frac = self._last_to_go / step if step > 1e-9 else 1.0
+        return self._last_time + min(max(frac, 0.0), 1.0) * (now_s - self._last_time)
+
+    def _local(self, leg, s: GuidanceInput) -> tuple[np.ndarray, np.ndarray]:
         pos = leg.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
         vel = leg.frame.vector_to_enu(s.v_east_mps, s.v_north_mps, 0.0, at_lat_deg=s.lat_deg,
                                       at_lon_deg=s.lon_deg)
-        track = math.atan2(float(vel[0]), float(vel[1]))  # ground track in the leg frame
-        return l1_command(pos, vel, np.zeros(3), leg.end_en, self.l1), leg, track
+        return pos, vel
 
 
-def _implied_wind(plan: FlightPlan, ends, courses_out, courses_in) -> tuple[float, float]:
-    """The wind of the plan's timed legs (those with both end times), from their ground speeds,
-    mean courses and TAS."""
-    courses, speeds, tas = [], [], []
-    for i in range(1, len(plan.legs)):
-        t0, t1 = plan.legs[i - 1].arrival_time_s, plan.legs[i].arrival_time_s
-        if t0 is None or t1 is None:
-            continue
-        c_end = courses_in[i] if i < len(courses_in) else courses_out[i]
-        courses.append(math.atan2(math.sin(courses_out[i]) + math.sin(c_end),
-                                  math.cos(courses_out[i]) + math.cos(c_end)))
-        speeds.append(float(np.hypot(ends[i][0], ends[i][1])) / (t1 - t0))
-        tas.append(plan.legs[i].tas_mps)
-    return plan_wind_en_mps(courses, speeds, tas)
+def _implied_wind(plan: FlightPlan, bank_rad: float) -> tuple[float, float]:
+    """The wind of the plan's timed legs (those with both end times), from their ground speeds
+    along the fly-by path, courses and TAS. The path depends on the radius and so on the wind:
+    a few fixed-point passes from calm air."""
+    fastest = max(leg.tas_mps for leg in plan.legs)
+    wind = (0.0, 0.0)
+    for _ in range(3):
+        legs = plan_path(plan, turn_radius_m(fastest + math.hypot(*wind), bank_rad))
+        courses, speeds, tas = [], [], []
+        for i in range(1, len(plan.legs)):
+            t0, t1 = plan.legs[i - 1].arrival_time_s, plan.legs[i].arrival_time_s
+            if t0 is None or t1 is None:
+                continue
+            courses.append(legs[i].course_rad)
+            speeds.append(legs[i].length_m / (t1 - t0))
+            tas.append(plan.legs[i].tas_mps)
+        wind = plan_wind_en_mps(courses, speeds, tas)
+    return wind

@@ -16,9 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from guidance.settings import MAX_FILLET_RAD, MIN_LEG_M
-
-G0_MPS2 = 9.80665
+from guidance.settings import MIN_LEG_M
+from planner.flight_path import G0_MPS2
 
 
 @dataclass(frozen=True)
@@ -63,10 +62,13 @@ def l1_command(
     start_en: np.ndarray,
     end_en: np.ndarray,
     settings: L1Settings,
+    *,
+    right_accel_mps2: float = 0.0,
 ) -> LateralCommand:
     """Bank set-point to follow the leg start->end from position pos_en with ground velocity
-    vel_en (both horizontal east/north, m and m/s). Scalar arithmetic: it runs every
-    guidance step."""
+    vel_en (both horizontal east/north, m and m/s). `right_accel_mps2` is a feed-forward
+    lateral acceleration (to the right) added to the L1 one: the centripetal acceleration of a
+    turn whose tangent start->end is. Scalar arithmetic: it runs every guidance step."""
     sx, sy = float(start_en[0]), float(start_en[1])
     dx, dy = float(end_en[0]) - sx, float(end_en[1]) - sy
     length = math.hypot(dx, dy)
@@ -91,19 +93,7 @@ def l1_command(
     eta = math.atan2(vx * ly - vy * lx, vx * lx + vy * ly)  # positive: target to the left
     eta = max(-math.pi / 2, min(math.pi / 2, eta))
     gain = 4.0 * settings.damping * settings.damping
-    accel = gain * speed * speed * math.sin(eta) / l1
+    accel = gain * speed * speed * math.sin(eta) / l1 - right_accel_mps2
     bank = -math.atan(accel / G0_MPS2)  # a turn to the left is a negative bank
     bank = max(-settings.bank_limit_rad, min(settings.bank_limit_rad, bank))
     return LateralCommand(bank, xtrack, along, length - along)
-
-
-def turn_radius_m(ground_speed_mps: float, bank_rad: float) -> float:
-    """Radius of a coordinated level turn."""
-    return ground_speed_mps**2 / (G0_MPS2 * math.tan(bank_rad))
-
-
-def turn_lead_m(ground_speed_mps: float, course_change_rad: float, bank_rad: float) -> float:
-    """Along-track distance before a waypoint at which to start turning onto the next leg so
-    that the turn arc is tangent to both legs: R tan(dpsi / 2) (fly-by waypoint)."""
-    dpsi = abs(math.atan2(math.sin(course_change_rad), math.cos(course_change_rad)))
-    return turn_radius_m(ground_speed_mps, bank_rad) * math.tan(min(dpsi, MAX_FILLET_RAD) / 2)

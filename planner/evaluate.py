@@ -15,6 +15,7 @@ from itertools import pairwise
 import numpy as np
 from scipy.optimize import brentq
 
+from planner.flight_path import leg_lengths_m
 from planner.mission import Mission, NodeType
 from planner.observations import Ledger, visit
 from planner.performance import PerformanceModel
@@ -130,6 +131,11 @@ def evaluate(
     arrivals = [t]
     leg_fuel, leg_tas, leg_vs = [], [], []
     entered: list[str] = []
+    # the fly-by turns at interior waypoints shorten both legs they join
+    pts = np.array([mission.nodes[i].pos_m[:2] for i in idx], dtype=float)
+    straight = np.hypot(*np.diff(pts, axis=0).T)
+    turn_cut = (straight - leg_lengths_m(pts, mission.turn_radius_m) if len(idx) > 1
+                else np.zeros(0))
     for k, (i, j) in enumerate(pairwise(idx)):
         a_id, b_id = mission.nodes[i].id, mission.nodes[j].id
         s_i = sub_of[a_id]
@@ -139,6 +145,7 @@ def evaluate(
         dur = float(plan.durations_s[k])
         ground, expo_rate, p, q = _ground_length_and_exposure(
             mission, i, j, plan.bypass[k], samples)
+        ground -= float(turn_cut[k])
         u = (q[:2] - p[:2]) / math.hypot(*(q[:2] - p[:2]))
         air = (ground / dur) * u - wind
         tas = float(np.hypot(*air))

@@ -9,6 +9,7 @@ from enum import Enum
 
 import numpy as np
 
+from planner.flight_path import turn_radius_m
 from planner.geometry import course_unit, leg_zone_fractions
 
 
@@ -162,6 +163,10 @@ class Mission:
     wind_mps: tuple[float, float] = (0.0, 0.0)  # (east, north) air-mass velocity
     costs: Costs = field(default_factory=Costs)
     reserve_fuel_kg: float = 0.0
+    #: Fly-by turns (`planner.flight_path`): flown at this bank (rad) at up to `turn_tas_mps`
+    #: plus the wind; a bank of 0 prices sharp corners (legs as straight lines).
+    turn_bank_rad: float = 0.0
+    turn_tas_mps: float = 0.0
     index: dict = field(init=False, repr=False, compare=False)
     subset_of: np.ndarray = field(init=False, repr=False, compare=False)
     succ_nodes: tuple = field(init=False, repr=False, compare=False)
@@ -208,6 +213,9 @@ class Mission:
                 raise ValueError(f"objective {ob.id}: exit subset is not a successor of entry")
         if self.reserve_fuel_kg < 0:
             raise ValueError("reserve_fuel_kg must be >= 0")
+        if not (0.0 <= self.turn_bank_rad < math.pi / 2 and self.turn_tas_mps >= 0.0):
+            raise ValueError(f"turn bank {self.turn_bank_rad} rad / TAS {self.turn_tas_mps} m/s "
+                             "out of range")
         succ = []
         for i in range(len(ids)):
             s = self.subsets[subset_of[i]]
@@ -217,6 +225,14 @@ class Mission:
         object.__setattr__(self, "subset_of", subset_of)
         object.__setattr__(self, "succ_nodes", tuple(succ))
         object.__setattr__(self, "windows_s", windows)
+
+    @property
+    def turn_radius_m(self) -> float:
+        """Radius of the fly-by turns (m): the turn TAS plus the wind speed, at the turn bank
+        (0: no turns)."""
+        if self.turn_bank_rad <= 0.0 or self.turn_tas_mps <= 0.0:
+            return 0.0
+        return turn_radius_m(self.turn_tas_mps + math.hypot(*self.wind_mps), self.turn_bank_rad)
 
     @property
     def arcs(self) -> ArcTable:

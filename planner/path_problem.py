@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from planner.flight_path import fillet
 from planner.leg_fuel import leg_fuel_kg, tas_from_duration
 from planner.mission import Mission
 from planner.observations import Ledger, advance, observation
@@ -85,10 +86,33 @@ def path_data(
         if sent:
             tx[k] = sum(profit[o] for o in sent)
     cols = np.array(rows, dtype=float).reshape(n, 6).T
+    if mission.turn_radius_m > 0.0:
+        cols[0] = cols[0] - _turn_shortening_m(mission, nodes, cache)
     z = np.array([mission.nodes[x].pos_m[2] for x in nodes])
     return PathData(nodes, tuple(lg.bypass for lg in legs), cols[0], cols[1], cols[2], z[:-1],
                     z[1:], cols[3], cols[4], cols[5], np.array(tx), frozenset(ledger.pending),
                     ledger.observed, mission.nodes[nodes[-1]].type.value == "LW")
+
+
+def _turn_shortening_m(mission: Mission, nodes: tuple[int, ...], cache: dict | None
+                       ) -> np.ndarray:
+    """How much shorter each leg of the path is than its straight distance: the fly-by turns
+    at its interior nodes cut both adjacent legs (`planner.flight_path`)."""
+    arcs = mission.arcs
+    radius = mission.turn_radius_m
+    cut = np.zeros(len(nodes) - 1)
+    for k in range(1, len(nodes) - 1):
+        a, b, c = nodes[k - 1], nodes[k], nodes[k + 1]
+        key = ("turn", a, b, c)
+        sh = cache.get(key) if cache is not None else None
+        if sh is None:
+            sh = fillet(arcs.course[a, b], arcs.course[b, c], float(arcs.ground_m[a, b]),
+                        float(arcs.ground_m[b, c]), radius).shortening_m
+            if cache is not None:
+                cache[key] = sh
+        cut[k - 1] += sh
+        cut[k] += sh
+    return cut
 
 
 @dataclass(frozen=True)
@@ -192,7 +216,8 @@ def freeze(
     masses = (state.mass_kg, state.mass_kg - max(state.fuel_kg - mission.reserve_fuel_kg, 0.0))
     lo, hi = np.empty(n), np.empty(n)
     for k in range(n):
-        key = ("band", data.nodes[k], data.nodes[k + 1], data.bypass[k])
+        # the band scales with the leg's length, which the turns at its ends set
+        key = ("band", data.nodes[k], data.nodes[k + 1], data.bypass[k], float(data.ground_m[k]))
         b = cache.get(key) if cache is not None else None
         if b is None:
             b = _band(data, k, perf, masses, band_margin)

@@ -48,6 +48,17 @@ def test_lower_layers_do_not_import_higher_ones(folder, forbidden):
     assert _offenders(folder, forbidden) == []
 
 
+def test_the_shared_path_geometry_is_a_leaf():
+    """planner/flight_path.py is below both the planner and guidance: it imports neither."""
+    path = ROOT / "planner" / "flight_path.py"
+    own = [m for m in _imports(path)
+           if m.split(".")[0] in ("planner", "guidance", "bench", "aircraft", "jsbsim")]
+    assert own == []
+    users = {p.relative_to(ROOT).parts[0] for folder in ("planner", "guidance")
+             for p in _files(folder) if "planner.flight_path" in _imports(p)}
+    assert users == {"planner", "guidance"}
+
+
 def test_only_the_recorder_writes_the_run_log():
     writers = []
     for p in _files("bench"):

@@ -11,7 +11,10 @@ import numpy as np
 from aircraft.performance import PerformanceTable
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint, check_flyable
 from guidance.frames import LocalFrame
-from guidance.lateral import leg_geometry
+from guidance.lateral import L1Settings, leg_geometry
+from guidance.path import path_leg_lengths_m
+from guidance.settings import TurnSettings
+from planner.flight_path import turn_radius_m
 from planner.leg_fuel import ground_speed_mps
 
 # ENU offsets (km) and altitudes (m) of the ten-waypoint plan: turns of 31-120 deg, altitude
@@ -45,13 +48,17 @@ def reference_plan(table: PerformanceTable, *, tas_mps: float = 46.0, mass_kg: f
                    origin=(43.0, 1.0), points_km=TEN_WAYPOINTS_KM, scale: float = 1.0,
                    timed: bool = True, wind_mps: float = 0.0,
                    wind_from_rad: float = 0.0) -> FlightPlan:
-    """Plan through `points_km` (scaled) at constant TAS; when `timed`, arrival times are the
-    planner's in the known wind (ground speed from the wind triangle); climb rates from the
-    table's climb policy. Checked flyable in that wind."""
+    """Plan through `points_km` (scaled) at constant TAS, with fly-by turns of the radius of that
+    TAS plus the wind at guidance's fly-by bank; when `timed`, arrival times are the planner's
+    along that path in the known wind (ground speed from the wind triangle); climb rates from
+    the table's climb policy. Checked flyable in that wind."""
     frame = LocalFrame(*origin)
     wps = tuple(Waypoint(f"WP{i}", *frame.to_geodetic(1e3 * scale * e, 1e3 * scale * n, 0.0)[:2],
                          h) for i, (e, n, h) in enumerate(points_km))
-    lengths = leg_lengths_m(wps)
+    radius = turn_radius_m(tas_mps + wind_mps,
+                           L1Settings().bank_limit_rad * TurnSettings().bank_fraction)
+    lengths = path_leg_lengths_m(FlightPlan(wps, tuple(LegTarget(tas_mps) for _ in wps[1:])),
+                                 radius)
     speeds = []
     for a, b in itertools.pairwise(wps):
         end = LocalFrame(a.lat_deg, a.lon_deg).to_enu(b.lat_deg, b.lon_deg, 0.0)
@@ -63,6 +70,6 @@ def reference_plan(table: PerformanceTable, *, tas_mps: float = 46.0, mass_kg: f
         climb = table.climb_rate_mps(tas_mps, max(wps[i].alt_m, wps[i + 1].alt_m), mass_kg)
         legs.append(LegTarget(tas_mps=tas_mps, arrival_time_s=t if timed else None,
                               climb_rate_mps=climb))
-    plan = FlightPlan(wps, tuple(legs))
+    plan = FlightPlan(wps, tuple(legs), turn_radius_m=radius)
     check_flyable(plan, table, mass_kg=mass_kg, leg_lengths_m=lengths, ground_speeds_mps=speeds)
     return plan

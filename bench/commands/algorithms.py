@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     budget = ({"budget_s": args.budget_s} if args.budget_s is not None
               else {"budget_nodes": sc.budget_nodes if args.budget_nodes is None
                     else args.budget_nodes})
-    rows = compare_variants(build_mission(sc), initial_state(sc), perf, names, **budget)
+    rows = compare_variants(build_mission(sc, perf), initial_state(sc), perf, names, **budget)
     if args.json:
         print(dumps_json({"scenario": sc.name, "performance": args.performance,
                           "budget": budget, "rows": rows}))

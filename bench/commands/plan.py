@@ -64,7 +64,8 @@ def run(args: argparse.Namespace) -> int:
     budget = ({"budget_s": args.budget_s} if args.budget_s is not None
               else {"budget_nodes": sc.budget_nodes if args.budget_nodes is None
                     else args.budget_nodes})
-    result = search(build_mission(sc), initial_state(sc), PerformanceTable(), name, **budget)
+    table = PerformanceTable()
+    result = search(build_mission(sc, table), initial_state(sc), table, name, **budget)
     out = result_to_dict(result)
     if args.json:
         print(dumps_json(out))

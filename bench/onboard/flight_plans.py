@@ -17,7 +17,8 @@ def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluati
                    mission_start_sim_s: float, first: tuple[float, float, float] | None = None
                    ) -> tuple[FlightPlan, tuple[int, ...]]:
     """Guidance's flight plan of `plan` in `mission` (geodetic waypoints from the mission's ENU
-    positions; a bypassed leg becomes fly-by vertices round its zones) and, for each of its legs,
+    positions; a bypassed leg becomes fly-by vertices round its zones; the fly-by turns at the
+    mission's radius, the one the planner priced) and, for each of its legs,
     the plan leg it belongs to. `first` (lat deg, lon deg, alt m) replaces waypoint 0 (the
     aircraft's actual position when a replan takes over). Arrival times on the simulation
     clock; a bypassed leg's time is shared among its pieces in proportion to their lengths."""
@@ -51,4 +52,4 @@ def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluati
                                   arrival_time_s=t_from + (t_to - t_from) * elapsed / total,
                                   climb_rate_mps=climb, descent_rate_mps=descent))
             leg_of.append(k)
-    return FlightPlan(tuple(wps), tuple(legs)), tuple(leg_of)
+    return FlightPlan(tuple(wps), tuple(legs), turn_radius_m=mission.turn_radius_m), tuple(leg_of)

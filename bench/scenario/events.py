@@ -168,16 +168,22 @@ class TimeWindowEvent(_EventBase):
 
 @dataclass(frozen=True)
 class WindEvent(_EventBase):
-    """The wind changes (simulation and planner): from `wind_from_deg`, at `wind_mps`."""
+    """The wind changes: from `wind_from_deg`, at `wind_mps`. A forecast change reaches the
+    planner too (weather data, replan); an unforecast one only the simulated world, which the
+    on-board system meets as unexplained ground speed."""
 
     kind: ClassVar[EventKind] = EventKind.WIND
     id: str
     trigger: Trigger
     wind_from_deg: float
     wind_mps: float
+    forecast: bool = True
 
     def _fields(self) -> dict[str, Any]:
-        return {"wind_from_deg": self.wind_from_deg, "wind_mps": self.wind_mps}
+        out: dict[str, Any] = {"wind_from_deg": self.wind_from_deg, "wind_mps": self.wind_mps}
+        if not self.forecast:  # logs of forecast winds stay as they were
+            out["forecast"] = False
+        return out
 
 
 @dataclass(frozen=True)
@@ -331,7 +337,8 @@ def _time_window(t: Table, eid: str, trigger: Trigger, cx: _Context) -> TimeWind
 def _wind(t: Table, eid: str, trigger: Trigger, cx: _Context) -> WindEvent:
     return WindEvent(eid, trigger, wind_from_deg=t.get("wind_from_deg", float),
                      wind_mps=MPS_PER_KT * t.get("wind_kt", float, check=lambda v: 0 <= v < 60,
-                                                 why="outside 0..60 kt"))
+                                                 why="outside 0..60 kt"),
+                     forecast=t.get("forecast", bool, default=True))
 
 
 def _fuel_leak(t: Table, eid: str, trigger: Trigger, cx: _Context) -> FuelLeakEvent:

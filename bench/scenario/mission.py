@@ -9,7 +9,10 @@ from aircraft.calibrate import EMPTY_MASS_KG
 from bench.scenario.events import ThreatEvent
 from bench.scenario.spec import Scenario
 from guidance.frames import LocalFrame
+from guidance.lateral import L1Settings
+from guidance.settings import TurnSettings
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Objective, Subset
+from planner.performance import PerformanceModel
 from planner.plan import PlanState
 
 
@@ -29,8 +32,15 @@ def wind_east_north_mps(sc: Scenario) -> tuple[float, float]:
     return wind_from_to_en_mps(sc.wind_from_deg, sc.wind_mps)
 
 
-def build_mission(sc: Scenario) -> Mission:
-    """The planner's mission: node positions in the origin's ENU frame (up = altitude)."""
+def turn_bank_rad() -> float:
+    """The bank of guidance's fly-by turns (rad), at which the planner prices them."""
+    return L1Settings().bank_limit_rad * TurnSettings().bank_fraction
+
+
+def build_mission(sc: Scenario, performance: PerformanceModel) -> Mission:
+    """The planner's mission: node positions in the origin's ENU frame (up = altitude); its
+    fly-by turns at guidance's bank and the top of the aircraft's speed band over the mission's
+    altitudes (at take-off mass), so that every planned speed can fly them."""
     frame = origin_frame(sc)
     nodes = []
     for w in sc.waypoints:
@@ -47,7 +57,13 @@ def build_mission(sc: Scenario) -> Mission:
         tuple(Objective(o.id, o.profit, o.entry, o.exit, o.window_s) for o in sc.objectives),
         tuple(zones), wind_east_north_mps(sc),
         Costs(price=sc.price, fuel_per_kg=sc.fuel_cost_per_kg, time_per_s=sc.time_cost_per_s),
-        reserve_fuel_kg=sc.reserve_kg)
+        reserve_fuel_kg=sc.reserve_kg, turn_bank_rad=turn_bank_rad(),
+        turn_tas_mps=_fastest_tas_mps(sc, performance))
+
+
+def _fastest_tas_mps(sc: Scenario, performance: PerformanceModel) -> float:
+    mass = initial_state(sc).mass_kg
+    return max(performance.tas_limits_mps(w.alt_m, mass)[1] for w in sc.waypoints)
 
 
 def initial_state(sc: Scenario) -> PlanState:

@@ -85,6 +85,8 @@ class Flight:
                 continue
             if isinstance(event, WindEvent):
                 self.world.set_wind(event.wind_from_deg, event.wind_mps)
+                if not event.forecast:
+                    continue  # the truth changes; nobody on board is told
             elif isinstance(event, ThreatEvent):
                 self.world.add_zone(threat_zone(event, self.world.frame))
             self.onboard.operator_event(t, event, e, n)

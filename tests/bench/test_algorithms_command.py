@@ -28,7 +28,8 @@ def test_json_rows_for_the_requested_variants_and_verified_plans():
     out = json.loads(proc.stdout)
     assert [r["algorithm"] for r in out["rows"]] == names
     sc = load_scenario(SMOKE)
-    mission, state, perf = build_mission(sc), initial_state(sc), PerformanceTable()
+    perf = PerformanceTable()
+    mission, state = build_mission(sc, perf), initial_state(sc)
     for r in out["rows"]:
         ids = tuple(p.rstrip("'") for p in r["path"])
         bypass = tuple(p.endswith("'") for p in r["path"][1:])

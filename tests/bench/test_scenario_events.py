@@ -108,6 +108,10 @@ def test_every_event_type_parses_with_si_units(tmp_path):
     assert o3.exit[0].in_station_range and o3.window_s == (0.0, 7200.0)
     assert by_id["LATE"].trigger.after == "ENO31"  # a waypoint that an earlier event adds
     assert by_id["WX"].wind_mps == pytest.approx(20 * 1852 / 3600)
+    assert by_id["WX"].forecast is True  # the default: weather data the planner gets
+    quiet = load_scenario(_with(tmp_path, EVENTS.replace("wind_kt = 20.0",
+                                                         "wind_kt = 20.0\nforecast = false")))
+    assert next(e for e in quiet.events if e.id == "WX").forecast is False
     leak = by_id["LEAK"]
     assert leak.rate_kg_s == pytest.approx(0.01) and leak.tank == 1
     assert leak.trigger.at_s == 900.0 and leak.trigger.delay_s == 30.0 and leak.is_failure
@@ -133,6 +137,8 @@ def test_no_events_is_an_empty_timeline():
         ("window_s = [0.0, 5000.0]", "window_s = [5000.0, 10.0]", "events[2].window_s",
          "closes"),
         ("wind_kt = 20.0", "wind_kt = 80.0", "events[3].wind_kt", "outside 0..60 kt"),
+        ("wind_kt = 20.0", 'wind_kt = 20.0\nforecast = "no"', "events[3].forecast",
+         "expected"),
         ("rate_kg_h = 36.0", "rate_kg_h = -1.0", "events[4].rate_kg_h", "must be positive"),
         ("tank = 1", "tank = 2", "events[4].tank", "tank is 0 or 1"),
         ("power_fraction = 0.5", "power_fraction = 1.5", "events[5].power_fraction",

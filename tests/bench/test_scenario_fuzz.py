@@ -124,8 +124,8 @@ VALUES = st.recursive(SCALARS, lambda inner: st.lists(inner, max_size=3)
 
 EVENT_KEYS = ["id", "type", "at_s", "after", "detect_km", "delay_s", "lat_deg", "lon_deg",
               "radius_km", "kill_rate_per_h", "profit", "entry", "exit", "reachable_from",
-              "leads_to", "window_s", "waypoint", "wind_from_deg", "wind_kt", "rate_kg_h",
-              "tank", "power_fraction"]
+              "leads_to", "window_s", "waypoint", "wind_from_deg", "wind_kt", "forecast",
+              "rate_kg_h", "tank", "power_fraction"]
 
 
 @st.composite

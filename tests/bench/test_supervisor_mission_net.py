@@ -48,7 +48,7 @@ MODE_OF = {"threat_far": "best", "objective": "best", "time_window": "best", "we
 def nominal_types() -> list[str]:
     """Node types along the plan the planner finds for scenarios/nominal.toml."""
     sc = load_scenario(NOMINAL)
-    mission = build_mission(sc)
+    mission = build_mission(sc, PerformanceTable())
     result = search(mission, initial_state(sc), PerformanceTable(), sc.algorithm,
                     budget_nodes=sc.budget_nodes)
     assert result.plan is not None

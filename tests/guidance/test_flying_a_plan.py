@@ -10,7 +10,8 @@ from aircraft.performance import PerformanceTable
 from bench.benchmarks.guidance_tracking import fly_case
 from bench.benchmarks.plans import leg_lengths_m, reference_plan
 from guidance.flight_plan import FlightPlan, FlightPlanError, LegTarget, check_flyable
-from guidance.lateral import L1Settings, turn_radius_m
+from guidance.lateral import L1Settings
+from planner.flight_path import turn_radius_m
 from planner.leg_fuel import leg_fuel_kg
 
 # five waypoints: turns of 45-113 deg, +-500 m, legs of 15-20 km

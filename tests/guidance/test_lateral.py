@@ -1,12 +1,13 @@
-"""The L1 law converges onto a straight leg, is mirror-symmetric, and anticipates turns as
-the fly-by geometry says; checked on an independent point-mass model (no JSBSim)."""
+"""The L1 law converges onto a straight leg, is mirror-symmetric, and with the centripetal
+feed-forward holds a circle; checked on an independent point-mass model (no JSBSim)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from guidance.lateral import L1Settings, l1_command, turn_lead_m, turn_radius_m
+from guidance.lateral import L1Settings, l1_command
+from planner.flight_path import turn_radius_m
 
 G = 9.80665
 
@@ -72,12 +73,36 @@ def test_bank_is_limited():
     assert abs(cmd.bank_rad) == pytest.approx(math.radians(20))
 
 
-def test_turn_lead_is_tangent_point_of_the_fillet():
-    r = turn_radius_m(40.0, math.radians(25))
-    assert r == pytest.approx(40.0**2 / (G * math.tan(math.radians(25))))
-    assert turn_lead_m(40.0, math.radians(90), math.radians(25)) == pytest.approx(r)
-    assert turn_lead_m(40.0, math.radians(-60), math.radians(25)) == pytest.approx(
-        r * math.tan(math.radians(30)))
+def fly_circle(feed_forward: bool, *, speed=40.0, radius=800.0, dt=0.05, lag=1.0,
+               seconds=400.0):
+    """Point mass on a clockwise circle of `radius` round the origin, started 60 m outside
+    heading north, guided by the L1 law on the tangent at the closest point (plus v^2 / R to
+    the right when `feed_forward`); the radial error history (m, positive outside)."""
+    settings = L1Settings()
+    pos = np.array([-radius - 60.0, 0.0])
+    heading, bank = 0.0, 0.0
+    errors = []
+    for _ in range(int(seconds / dt)):
+        vel = speed * np.array([math.sin(heading), math.cos(heading)])
+        bearing = math.atan2(pos[0], pos[1])
+        course = bearing + math.pi / 2  # clockwise round the centre
+        foot = radius * np.array([math.sin(bearing), math.cos(bearing)])
+        ahead = foot + 1000.0 * np.array([math.sin(course), math.cos(course)])
+        cmd = l1_command(pos, vel, foot, ahead, settings,
+                         right_accel_mps2=speed**2 / radius if feed_forward else 0.0)
+        bank += (cmd.bank_rad - bank) * dt / lag
+        heading += G * math.tan(bank) / speed * dt
+        pos = pos + vel * dt
+        errors.append(float(np.hypot(*pos)) - radius)
+    return np.array(errors)
+
+
+def test_feed_forward_holds_a_circle():
+    held = fly_circle(True)
+    assert np.max(np.abs(held[-2000:])) < 1.0  # the last 100 s: on the circle
+    # without it the law needs a standing offset outside the circle to make the turn
+    drifting = fly_circle(False)
+    assert np.min(drifting[-2000:]) > 10.0
 
 
 def test_bad_settings_are_refused():

@@ -1,6 +1,6 @@
-"""Fly-by turns in wind against the calm-air fillet and a brute-force integration of a
-constant-bank turn drifting with the air mass; the wind a timed plan implies against the wind
-the plan was built with."""
+"""Guidance flies the planner's fly-by path: a point mass guided through a plan covers, between
+arrivals, the leg lengths `planner.flight_path` prices, and stays on the turn circles; a plan
+without a radius gets the one of its fastest TAS and the wind its times imply."""
 
 import math
 
@@ -9,76 +9,60 @@ import pytest
 
 from aircraft.performance import PerformanceTable
 from bench.benchmarks.plans import reference_plan
-from guidance.guide import Guidance
-from guidance.lateral import turn_radius_m
-from guidance.turns import crab_heading_rad, fly_by_turn, plan_wind_en_mps
+from guidance.flight_plan import FlightPlan
+from guidance.frames import LocalFrame
+from guidance.guide import Guidance, GuidanceInput
+from guidance.path import path_leg_lengths_m
+from guidance.turns import plan_wind_en_mps
+from planner.flight_path import turn_radius_m
 
 G = 9.80665
-BANK = math.radians(20.0)
+SHORT_KM = ((0.0, 0.0, 3000.0), (20.0, 0.0, 3000.0), (34.0, 14.0, 3000.0),
+            (34.0, 34.0, 3000.0), (20.0, 28.0, 3000.0), (8.0, 36.0, 3000.0))
 
 
 def unit(course):
     return np.array([math.sin(course), math.cos(course)])
 
 
-@pytest.mark.parametrize("dchi_deg", [-120.0, -45.0, 30.0, 90.0, 140.0])
-def test_calm_turn_is_the_fillet(dchi_deg):
-    dchi = math.radians(dchi_deg)
-    turn = fly_by_turn(50.0, 0.3, 0.3 + dchi, (0.0, 0.0), BANK)
-    r = turn_radius_m(50.0, BANK)
-    assert turn.lead_m == pytest.approx(r * math.tan(abs(dchi) / 2), rel=1e-9)
-    assert turn.arc_m == pytest.approx(r * abs(dchi), rel=1e-4)
-    assert turn.half_arc_m == pytest.approx(r * abs(dchi) / 2, rel=0.02)
-    assert turn.duration_s == pytest.approx(r * abs(dchi) / 50.0, rel=1e-9)
-
-
-@pytest.mark.parametrize("course_in, course_out", [(0.0, 1.5), (1.6, 0.2), (3.0, 4.9),
-                                                   (-0.5, 1.8)])
-@pytest.mark.parametrize("wind_from_deg", [0.0, 100.0, 225.0])
-def test_wind_turn_ends_on_the_outbound_leg(course_in, course_out, wind_from_deg):
-    tas, speed = 45.0, 15.0
-    frm = math.radians(wind_from_deg)
-    wind = np.array([-speed * math.sin(frm), -speed * math.cos(frm)])
-    turn = fly_by_turn(tas, course_in, course_out, wind, BANK)
-    # integrate the turn: start `lead` before the waypoint (at the origin), crabbed onto the
-    # inbound course, heading swept at g tan(bank) / V until the outbound crab heading
-    psi = crab_heading_rad(course_in, tas, wind)
-    psi_end = crab_heading_rad(course_out, tas, wind)
-    sign = math.copysign(1.0, math.atan2(math.sin(course_out - course_in),
-                                         math.cos(course_out - course_in)))
-    pos = -turn.lead_m * unit(course_in)
-    dt, travelled, closest = 0.01, 0.0, (math.inf, 0.0)
-    rate = G * math.tan(BANK) / tas
-    while sign * math.atan2(math.sin(psi_end - psi), math.cos(psi_end - psi)) > 0:
-        vel = tas * unit(psi) + wind
+def fly_point_mass(plan: FlightPlan, *, tas=45.0, dt=0.1, lag_s=1.0):
+    """A coordinated-turn point mass at constant TAS in calm air, its bank following guidance's
+    with a first-order lag; returns (path distance at each arrival, worst |xtrack| in turns)."""
+    w0 = plan.waypoints[0]
+    frame = LocalFrame(w0.lat_deg, w0.lon_deg)
+    g = Guidance(plan)
+    first = LocalFrame(w0.lat_deg, w0.lon_deg).to_enu(plan.waypoints[1].lat_deg,
+                                                       plan.waypoints[1].lon_deg, 0.0)
+    pos, heading, bank, flown, t = np.zeros(2), math.atan2(first[0], first[1]), 0.0, 0.0, 0.0
+    at_arrival, worst_turn = [], 0.0
+    while not g.finished and t < 5000.0:
+        lat, lon, _ = frame.to_geodetic(pos[0], pos[1], 0.0)
+        vel = tas * unit(heading)
+        sp = g.update(GuidanceInput(t, lat, lon, 3000.0, vel[1], vel[0], tas, 900.0))
+        while len(at_arrival) < len(g.arrivals):
+            at_arrival.append(flown - tas * (t - g.arrivals[len(at_arrival)][1]))
+        if sp.in_turn:
+            worst_turn = max(worst_turn, abs(sp.xtrack_m))
+        bank += (sp.bank_rad - bank) * dt / lag_s
+        heading += G * math.tan(bank) / tas * dt
         pos = pos + vel * dt
-        travelled += float(np.hypot(*vel)) * dt
-        closest = min(closest, (float(np.hypot(*pos)), travelled))
-        psi += sign * rate * dt
-    u_out = unit(course_out)
-    xtrack = float(u_out[0] * pos[1] - u_out[1] * pos[0])
-    assert abs(xtrack) < 2.0  # ended on the outbound leg through the waypoint
-    assert float(pos @ u_out) > -1.0  # past the waypoint's abeam point, not short of it
-    assert closest[1] == pytest.approx(turn.half_arc_m, abs=0.02 * turn.arc_m)
-    assert travelled == pytest.approx(turn.arc_m, rel=0.01)
+        flown += tas * dt
+        t += dt
+    return np.array(at_arrival), worst_turn
 
 
-def test_crab_heading_makes_good_the_course():
-    wind = np.array([8.0, -11.0])
-    for course in np.linspace(-3.0, 3.0, 13):
-        psi = crab_heading_rad(course, 40.0, wind)
-        ground = 40.0 * unit(psi) + wind
-        u = unit(course)
-        assert abs(u[0] * ground[1] - u[1] * ground[0]) < 1e-9
-        assert ground @ u > 0
-
-
-def test_tailwind_turn_needs_a_longer_lead_than_a_headwind_turn():
-    wind = (0.0, -15.0)  # from the north
-    downwind = fly_by_turn(45.0, math.pi, math.pi / 2, wind, BANK)  # southbound, turn east
-    upwind = fly_by_turn(45.0, 0.0, math.pi / 2, wind, BANK)  # northbound, turn east
-    calm = fly_by_turn(45.0, 0.0, math.pi / 2, (0.0, 0.0), BANK)
-    assert downwind.lead_m > calm.lead_m > upwind.lead_m
+def test_point_mass_flies_the_priced_leg_lengths():
+    table = PerformanceTable()
+    plan = reference_plan(table, points_km=SHORT_KM, tas_mps=45.0, timed=False)
+    assert plan.turn_radius_m == pytest.approx(turn_radius_m(45.0, math.radians(20.0)))
+    at_arrival, worst_turn = fly_point_mass(plan)
+    priced = path_leg_lengths_m(plan, plan.turn_radius_m)
+    assert len(at_arrival) == len(priced)
+    flown = np.diff(np.concatenate([[0.0], at_arrival]))
+    assert flown == pytest.approx(priced, rel=2e-3)  # bank lag: metres per turn
+    assert worst_turn < 15.0
+    straight = path_leg_lengths_m(plan, 0.0)
+    assert sum(priced) < sum(straight) - 500.0  # the turns cut the corners
 
 
 def test_implied_wind_recovers_the_wind_of_the_triangle():
@@ -98,11 +82,15 @@ def test_implied_wind_recovers_the_wind_of_the_triangle():
     assert plan_wind_en_mps(courses, noisy, tas) == (0.0, 0.0)  # not one wind
 
 
-def test_guidance_reads_the_wind_from_a_timed_plan():
+def test_a_plan_without_radius_gets_its_speed_and_implied_wind():
     table = PerformanceTable()
     frm = math.radians(250.0)
-    plan = reference_plan(table, scale=1.4, wind_mps=15.0, wind_from_rad=frm)
-    wind = Guidance(plan).wind_en_mps
-    assert wind == pytest.approx((-15.0 * math.sin(frm), -15.0 * math.cos(frm)), abs=0.3)
-    untimed = reference_plan(table, scale=1.4, timed=False)
-    assert Guidance(untimed).wind_en_mps == (0.0, 0.0)
+    timed = reference_plan(table, scale=1.4, wind_mps=15.0, wind_from_rad=frm)
+    bare = FlightPlan(timed.waypoints, timed.legs)  # the same plan, radius not given
+    bank = math.radians(25.0) * 0.8
+    fastest = max(leg.tas_mps for leg in timed.legs)
+    assert Guidance(bare).turn_radius_m == pytest.approx(
+        turn_radius_m(fastest + 15.0, bank), rel=0.02)
+    untimed = FlightPlan(bare.waypoints, tuple(type(leg)(leg.tas_mps) for leg in bare.legs))
+    assert Guidance(untimed).turn_radius_m == pytest.approx(turn_radius_m(fastest, bank))
+    assert Guidance(timed).turn_radius_m == timed.turn_radius_m

@@ -11,6 +11,7 @@ from planner_fixtures import random_chain_mission
 
 from planner.analytic_performance import AnalyticPerformance
 from planner.evaluate import evaluate
+from planner.flight_path import leg_lengths_m
 from planner.plan import Leg, Plan, PlanState, Status
 from planner.speed import optimise_speeds
 
@@ -72,3 +73,26 @@ def test_evaluator_reports_speed_window_and_fuel_violations():
     cut = dataclasses.replace(plan, node_ids=plan.node_ids[:-1], bypass=plan.bypass[:-1],
                               durations_s=plan.durations_s[:-1])
     assert any("landing" in s for s in evaluate(m, PERF, STATE, cut).violations)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_optimiser_and_evaluator_agree_with_fly_by_turns(seed):
+    m, _ = _draw(seed)
+    turning = dataclasses.replace(m, turn_bank_rad=math.radians(20.0), turn_tas_mps=60.0,
+                                  nodes=tuple(dataclasses.replace(n, window_s=(-math.inf, math.inf))
+                                              for n in m.nodes))
+    tm, sol, plan = chain_plan(turning)  # calm air: ground speed is the TAS
+    assert sol.status is Status.OPTIMAL
+    assert tm.turn_radius_m > 1000.0
+    ev = evaluate(tm, PERF, STATE, plan)
+    assert ev.feasible, ev.violations
+    assert abs(ev.g - sol.g) <= 1e-5 * abs(ev.g)
+    assert abs(ev.fuel_kg - sol.terms.fuel_kg) <= 1e-4 * ev.fuel_kg
+    # each leg is flown along the fly-by path: TAS x duration is its length between turn
+    # middles, shorter than the straight distance wherever a turn cuts a corner
+    pts = np.array([n.pos_m[:2] for n in tm.nodes])
+    path = leg_lengths_m(pts, tm.turn_radius_m)
+    flown = np.array(ev.leg_tas_mps) * np.array(plan.durations_s)
+    assert flown == pytest.approx(path, rel=1e-9)
+    straight = np.hypot(*np.diff(pts, axis=0).T)
+    assert np.all(path[1:-1] < straight[1:-1])
