@@ -52,13 +52,17 @@ class Envelope(Protocol):
 class FlightPlan:
     """Waypoints 0..n and legs 0..n-1 (leg i goes from waypoint i to waypoint i+1), and the
     radius of the fly-by turns the plan was priced with (m; None: guidance chooses it from the
-    plan's speeds and its bank limit; 0: no turns)."""
+    plan's speeds and its bank limit; 0: no turns), and the ground track at waypoint 0 when
+    the plan begins with a turn onto its first leg (rad from north; None: on its course)."""
 
     waypoints: tuple[Waypoint, ...]
     legs: tuple[LegTarget, ...]
     turn_radius_m: float | None = None
+    start_course_rad: float | None = None
 
     def __post_init__(self) -> None:
+        if self.start_course_rad is not None and not math.isfinite(self.start_course_rad):
+            raise FlightPlanError(f"start_course_rad must be finite, got {self.start_course_rad}")
         if self.turn_radius_m is not None and not (
                 math.isfinite(self.turn_radius_m) and self.turn_radius_m >= 0):
             raise FlightPlanError(f"turn_radius_m must be a finite number >= 0, got "

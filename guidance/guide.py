@@ -55,7 +55,8 @@ class Setpoints:
     course_rad: float  # course of the active leg at its start, from true north
     xtrack_m: float
     along_m: float
-    remaining_m: float
+    remaining_m: float  # path distance left to the active leg's arrival (its turn's middle)
+    straight_ahead_m: float  # straight flight left before the next turn starts (0 in a turn)
     in_turn: bool
     level: bool
     finished: bool
@@ -92,6 +93,8 @@ class Guidance:
         self._line = 0  # the line flown, or the leg before the turn flown
         self._in_arc = False
         self._past_middle = False
+        self._entering = self.path[0].entry is not None  # the plan's start turn
+        self._straight_ahead_m = 0.0
         self.finished = False
         self._tas_cmd = plan.legs[0].tas_mps
         self._last_time: float | None = None
@@ -101,6 +104,7 @@ class Guidance:
 
     def update(self, s: GuidanceInput) -> Setpoints:
         """Set-points for the state `s`; moves along the path and switches legs at arrivals."""
+        self._straight_ahead_m = 0.0  # set by the line piece when one is flown
         cmd, to_go = self._follow(s)
         target = self.plan.legs[self.leg]
         end_wp = self.plan.waypoints[self.leg + 1]
@@ -126,7 +130,8 @@ class Guidance:
             descent_rate_max_mps=vert.descent_rate_max_mps, tas_mps=self._tas_cmd,
             leg=self.leg, course_rad=leg.course_rad,
             xtrack_m=cmd.xtrack_m, along_m=leg.length_m - to_go,
-            remaining_m=to_go, in_turn=self._in_arc, level=vert.captured,
+            remaining_m=to_go, straight_ahead_m=self._straight_ahead_m,
+            in_turn=self._in_arc or self._entering, level=vert.captured,
             finished=self.finished)
 
     def _arrive(self, waypoint: int, time_s: float) -> None:
@@ -140,7 +145,10 @@ class Guidance:
         """Lateral command on the piece of path flown (a line or a turn, switching pieces as
         they end) and the path distance left to the active leg's arrival (m)."""
         while True:  # a piece can end within one step: go on to the next one
-            done, out = self._on_arc(s) if self._in_arc else self._on_line(s)
+            if self._entering:
+                done, out = self._on_entry(s)
+            else:
+                done, out = self._on_arc(s) if self._in_arc else self._on_line(s)
             if not done:
                 return out
 
@@ -148,7 +156,7 @@ class Guidance:
         i = self._line
         leg = self.path[i]
         pos, vel = self._local(leg, s)
-        cmd = l1_command(pos, vel, np.zeros(3), leg.end_en, self.l1)
+        cmd = l1_command(pos, vel, leg.line_start_en, leg.end_en, self.l1)
         last = i + 1 == len(self.path)
         if self.finished:
             return False, (cmd, 0.0)
@@ -157,6 +165,8 @@ class Guidance:
             self._in_arc, self._past_middle = True, False
             self._last_to_go = math.inf
             return True, (cmd, 0.0)
+        self._straight_ahead_m = max(to_turn if leg.arc_out is not None
+                                     else cmd.remaining_m, 0.0)
         to_go = to_turn + 0.5 * leg.turn_out.arc_m
         if leg.arc_out is None and cmd.remaining_m <= 0.0:
             # straight through (or the last waypoint): reached where the along-track distance
@@ -169,6 +179,31 @@ class Guidance:
             return True, (cmd, 0.0)
         self._last_to_go = cmd.remaining_m
         return False, (cmd, to_go)
+
+    def _on_entry(self, s: GuidanceInput) -> tuple[bool, tuple[LateralCommand, float]]:
+        leg = self.path[0]
+        arc = leg.entry.arc
+        pos, vel = self._local(leg, s)
+        where = arc_position(arc, float(pos[0]), float(pos[1]))
+        if where.along_m >= arc.length_m:
+            self._entering = False
+            return True, (None, 0.0)
+        cmd = self._on_circle(arc, where, pos, vel)
+        to_go = (arc.length_m - where.along_m) + leg.line_m + 0.5 * leg.turn_out.arc_m
+        return False, (cmd, to_go)
+
+    def _on_circle(self, arc, where, pos: np.ndarray, vel: np.ndarray) -> LateralCommand:
+        """The L1 law on the circle's tangent at the closest point, plus the turn's
+        centripetal acceleration over the ground."""
+        foot = np.array([float(pos[0]) - where.xtrack_m * math.cos(where.course_rad),
+                         float(pos[1]) + where.xtrack_m * math.sin(where.course_rad), 0.0])
+        ahead = foot + 1000.0 * np.array([math.sin(where.course_rad),
+                                          math.cos(where.course_rad), 0.0])
+        gs = math.hypot(float(vel[0]), float(vel[1]))
+        cmd = l1_command(pos, vel, foot, ahead, self.l1,
+                         right_accel_mps2=arc.direction * gs * gs / arc.radius_m)
+        return LateralCommand(cmd.bank_rad, where.xtrack_m, where.along_m,
+                              arc.length_m - where.along_m)
 
     def _on_arc(self, s: GuidanceInput) -> tuple[bool, tuple[LateralCommand, float]]:
         i = self._line  # the turn at waypoint i+1, in the frame of leg i+1
@@ -185,17 +220,7 @@ class Guidance:
             self._line = i + 1
             return True, (None, 0.0)
         self._last_to_go = half - where.along_m
-        # the L1 law on the turn's tangent at the closest point, plus the turn's centripetal
-        # acceleration over the ground
-        foot = np.array([float(pos[0]) - where.xtrack_m * math.cos(where.course_rad),
-                         float(pos[1]) + where.xtrack_m * math.sin(where.course_rad), 0.0])
-        ahead = foot + 1000.0 * np.array([math.sin(where.course_rad),
-                                          math.cos(where.course_rad), 0.0])
-        gs = math.hypot(float(vel[0]), float(vel[1]))
-        cmd = l1_command(pos, vel, foot, ahead, self.l1,
-                         right_accel_mps2=arc.direction * gs * gs / arc.radius_m)
-        cmd = LateralCommand(cmd.bank_rad, where.xtrack_m, where.along_m,
-                             arc.length_m - where.along_m)
+        cmd = self._on_circle(arc, where, pos, vel)
         if self._past_middle:
             to_go = (arc.length_m - where.along_m) + nxt.line_m + 0.5 * nxt.turn_out.arc_m
         else:

@@ -15,7 +15,7 @@ from itertools import pairwise
 import numpy as np
 from scipy.optimize import brentq
 
-from planner.flight_path import leg_lengths_m
+from planner.flight_path import leg_lengths_m, start_turn
 from planner.mission import Mission, NodeType
 from planner.observations import Ledger, visit
 from planner.performance import PerformanceModel
@@ -131,11 +131,21 @@ def evaluate(
     arrivals = [t]
     leg_fuel, leg_tas, leg_vs = [], [], []
     entered: list[str] = []
-    # the fly-by turns at interior waypoints shorten both legs they join
+    # the fly-by turns at interior waypoints shorten both legs they join; a plan that starts
+    # off its first leg's course begins with a turn onto it (the leg then runs from the exit
+    # of that turn, which the polyline's first point stands for, plus the turn itself)
     pts = np.array([mission.nodes[i].pos_m[:2] for i in idx], dtype=float)
+    start_extra = 0.0
+    if len(idx) > 1 and state.course_rad is not None and mission.turn_radius_m > 0.0:
+        st = start_turn(state.course_rad, pts[1] - pts[0], mission.turn_radius_m)
+        start_extra = st.length_m - st.straight_m
+        pts[0] = pts[0] + np.asarray(st.exit_en)
     straight = np.hypot(*np.diff(pts, axis=0).T)
     turn_cut = (straight - leg_lengths_m(pts, mission.turn_radius_m) if len(idx) > 1
                 else np.zeros(0))
+    if len(turn_cut):
+        turn_cut[0] -= start_extra + straight[0] - math.dist(
+            mission.nodes[idx[0]].pos_m[:2], mission.nodes[idx[1]].pos_m[:2])
     for k, (i, j) in enumerate(pairwise(idx)):
         a_id, b_id = mission.nodes[i].id, mission.nodes[j].id
         s_i = sub_of[a_id]

@@ -156,3 +156,57 @@ def arc_position(arc: TurnArc, east_m: float, north_m: float) -> ArcPosition:
     # clockwise round the centre is course = bearing + 90 deg; outside a right turn is left
     course = bearing + arc.direction * 0.5 * math.pi
     return ArcPosition(arc.radius_m * swept, -arc.direction * (r - arc.radius_m), course)
+
+
+#: A start turn's radius shrinks until the first waypoint lies at least this factor outside
+#: the turn circle's chord reach (the tangent from the circle then exists with room to spare).
+START_REACH_FACTOR = 2.0
+
+
+@dataclass(frozen=True)
+class StartTurn:
+    """The turn a new plan begins with: from the aircraft's course at the start point (the
+    origin) onto the straight line to the first waypoint (m, rad). `arc` is in the start
+    point's frame; `exit_en` is where the straight part begins."""
+
+    arc: TurnArc | None
+    exit_en: tuple[float, float]
+    straight_m: float
+    course_out_rad: float  # of the straight part
+
+    @property
+    def length_m(self) -> float:
+        """Arc plus straight part (m)."""
+        return (self.arc.length_m if self.arc is not None else 0.0) + self.straight_m
+
+    @property
+    def change_rad(self) -> float:
+        """Signed course change of the turn (positive right)."""
+        return 0.0 if self.arc is None else self.arc.direction * self.arc.sweep_rad
+
+
+def start_turn(course_rad: float, target_en: Sequence[float], radius_m: float) -> StartTurn:
+    """Turn at the mission's radius from `course_rad` (the ground track at the start point, the
+    origin) towards the side of the first waypoint `target_en` until the track points at it,
+    then straight to it; the radius shrinks when the waypoint is too close to be reached
+    (`START_REACH_FACTOR`)."""
+    tx, ty = float(target_en[0]), float(target_en[1])
+    d = math.hypot(tx, ty)
+    u0 = (math.sin(course_rad), math.cos(course_rad))
+    change = course_change_rad(u0, (tx / d, ty / d)) if d > 0 else 0.0
+    if radius_m <= 0.0 or abs(change) < STRAIGHT_THROUGH_RAD or d == 0.0:
+        return StartTurn(None, (0.0, 0.0), d, math.atan2(tx, ty))
+    side = math.copysign(1.0, change)
+    # the waypoint must lie outside the circle: its chord from the start is 2 R sin|change|
+    radius = min(radius_m, d / (START_REACH_FACTOR * 2.0 * max(math.sin(abs(change)), 1e-9)))
+    centre = (side * radius * u0[1], -side * radius * u0[0])  # right normal of u0, times side
+    qx, qy = tx - centre[0], ty - centre[1]
+    dist = math.hypot(qx, qy)
+    alpha = math.acos(min(1.0, radius / dist))
+    b_exit = math.atan2(qx, qy) - side * alpha
+    b_start = math.atan2(-centre[0], -centre[1])
+    sweep = (side * (b_exit - b_start)) % (2.0 * math.pi)
+    exit_en = (centre[0] + radius * math.sin(b_exit), centre[1] + radius * math.cos(b_exit))
+    straight = math.sqrt(max(dist * dist - radius * radius, 0.0))
+    course_out = math.atan2(tx - exit_en[0], ty - exit_en[1])
+    return StartTurn(TurnArc(centre, radius, side, b_start, sweep), exit_en, straight, course_out)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.flight_path import fillet
+from planner.flight_path import StartTurn, fillet, start_turn
 from planner.leg_fuel import leg_fuel_kg, tas_from_duration
 from planner.mission import Mission
 from planner.observations import Ledger, advance, observation
@@ -87,17 +87,34 @@ def path_data(
             tx[k] = sum(profit[o] for o in sent)
     cols = np.array(rows, dtype=float).reshape(n, 6).T
     if mission.turn_radius_m > 0.0:
-        cols[0] = cols[0] - _turn_shortening_m(mission, nodes, cache)
+        cols[0] = cols[0] - _turn_shortening_m(mission, state, nodes, cache)
+        if state.course_rad is not None:  # the plan begins with a turn onto its first leg
+            cols[0][0] += _start(mission, state, nodes[1], cache).length_m - float(
+                mission.arcs.ground_m[nodes[0], nodes[1]])
     z = np.array([mission.nodes[x].pos_m[2] for x in nodes])
     return PathData(nodes, tuple(lg.bypass for lg in legs), cols[0], cols[1], cols[2], z[:-1],
                     z[1:], cols[3], cols[4], cols[5], np.array(tx), frozenset(ledger.pending),
                     ledger.observed, mission.nodes[nodes[-1]].type.value == "LW")
 
 
-def _turn_shortening_m(mission: Mission, nodes: tuple[int, ...], cache: dict | None
-                       ) -> np.ndarray:
+def _start(mission: Mission, state: PlanState, first: int, cache: dict | None) -> StartTurn:
+    """The turn from the state's course onto the leg to node `first` (start node at origin)."""
+    key = ("start", first)
+    st = cache.get(key) if cache is not None else None
+    if st is None:
+        p = mission.nodes[mission.index[state.node_id]].pos_m
+        q = mission.nodes[first].pos_m
+        st = start_turn(state.course_rad, (q[0] - p[0], q[1] - p[1]), mission.turn_radius_m)
+        if cache is not None:
+            cache[key] = st
+    return st
+
+
+def _turn_shortening_m(mission: Mission, state: PlanState, nodes: tuple[int, ...],
+                       cache: dict | None) -> np.ndarray:
     """How much shorter each leg of the path is than its straight distance: the fly-by turns
-    at its interior nodes cut both adjacent legs (`planner.flight_path`)."""
+    at its interior nodes cut both adjacent legs (`planner.flight_path`); after a start turn
+    the first leg arrives along its straight part."""
     arcs = mission.arcs
     radius = mission.turn_radius_m
     cut = np.zeros(len(nodes) - 1)
@@ -106,8 +123,13 @@ def _turn_shortening_m(mission: Mission, nodes: tuple[int, ...], cache: dict | N
         key = ("turn", a, b, c)
         sh = cache.get(key) if cache is not None else None
         if sh is None:
-            sh = fillet(arcs.course[a, b], arcs.course[b, c], float(arcs.ground_m[a, b]),
-                        float(arcs.ground_m[b, c]), radius).shortening_m
+            u_in, d_in = arcs.course[a, b], float(arcs.ground_m[a, b])
+            if k == 1 and state.course_rad is not None:
+                st = _start(mission, state, b, cache)
+                u_in = (math.sin(st.course_out_rad), math.cos(st.course_out_rad))
+                d_in = st.straight_m
+            sh = fillet(u_in, arcs.course[b, c], d_in, float(arcs.ground_m[b, c]),
+                        radius).shortening_m
             if cache is not None:
                 cache[key] = sh
         cut[k - 1] += sh

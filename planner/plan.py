@@ -33,6 +33,9 @@ class PlanState:
     done: frozenset[str] = frozenset()  # objectives transmitted
     used_subsets: frozenset[str] = frozenset()  # disjunctive subsets already entered and left
     observing: str | None = None  # objective whose observation leg is in progress (mid-leg IW)
+    #: ground track at the start point (rad from north) when the plan must begin with a turn
+    #: onto its first leg (`planner.flight_path.start_turn`); None: already on it
+    course_rad: float | None = None
 
     def __post_init__(self) -> None:
         if not (0.0 <= self.p_alive <= 1.0):
@@ -41,6 +44,8 @@ class PlanState:
             raise ValueError(f"need 0 <= fuel_kg < mass_kg, got {self.fuel_kg}, {self.mass_kg}")
         if not math.isfinite(self.time_s):
             raise ValueError("time_s must be finite")
+        if self.course_rad is not None and not math.isfinite(self.course_rad):
+            raise ValueError("course_rad must be finite or None")
 
 
 @dataclass(frozen=True)

@@ -63,7 +63,7 @@ def state_after(
         fuel_kg=state.fuel_kg - ev.fuel_kg, mass_kg=ev.mass_end_kg, p_alive=ev.p_alive_end,
         banked_profit=state.banked_profit + sum(profit[o] for o in ev.transmitted),
         pending=ev.pending, done=state.done | ev.transmitted, used_subsets=frozenset(used),
-        observing=None)
+        observing=None, course_rad=None)
 
 
 @dataclass(frozen=True)
@@ -75,6 +75,7 @@ class Measured:
     fuel_kg: float
     mass_kg: float
     p_alive: float
+    course_rad: float | None = None  # ground track there (rad from north); None: on the leg
 
 
 def state_mid_leg(
@@ -108,7 +109,8 @@ def state_mid_leg(
         observing = before.observing  # still on the observation leg that an earlier IW split
     new_state = dataclasses.replace(
         before, node_id=iw_id, time_s=now.time_s, fuel_kg=now.fuel_kg, mass_kg=now.mass_kg,
-        p_alive=now.p_alive, used_subsets=frozenset(used), observing=observing)
+        p_alive=now.p_alive, used_subsets=frozenset(used), observing=observing,
+        course_rad=now.course_rad)
     return new_m, new_state
 
 

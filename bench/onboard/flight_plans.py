@@ -14,13 +14,16 @@ from planner.plan import Plan
 
 
 def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluation, *,
-                   mission_start_sim_s: float, first: tuple[float, float, float] | None = None
+                   mission_start_sim_s: float, first: tuple[float, float, float] | None = None,
+                   start_course_rad: float | None = None
                    ) -> tuple[FlightPlan, tuple[int, ...]]:
     """Guidance's flight plan of `plan` in `mission` (geodetic waypoints from the mission's ENU
     positions; a bypassed leg becomes fly-by vertices round its zones; the fly-by turns at the
     mission's radius, the one the planner priced) and, for each of its legs,
     the plan leg it belongs to. `first` (lat deg, lon deg, alt m) replaces waypoint 0 (the
-    aircraft's actual position when a replan takes over). Arrival times on the simulation
+    aircraft's actual position when a replan takes over) and `start_course_rad` its ground
+    track there: the plan then begins with the turn onto its first leg that the planner
+    priced from the predicted state. Arrival times on the simulation
     clock; a bypassed leg's time is shared among its pieces in proportion to their lengths."""
     def geodetic(e: float, n: float) -> tuple[float, float]:
         lat, lon, _ = frame.to_geodetic(e, n, 0.0)
@@ -52,4 +55,5 @@ def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluati
                                   arrival_time_s=t_from + (t_to - t_from) * elapsed / total,
                                   climb_rate_mps=climb, descent_rate_mps=descent))
             leg_of.append(k)
-    return FlightPlan(tuple(wps), tuple(legs), turn_radius_m=mission.turn_radius_m), tuple(leg_of)
+    return FlightPlan(tuple(wps), tuple(legs), turn_radius_m=mission.turn_radius_m,
+                      start_course_rad=start_course_rad), tuple(leg_of)

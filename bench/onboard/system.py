@@ -139,14 +139,15 @@ class OnboardSystem:
 
     # ----- replanning -------------------------------------------------------------------------
     def serve(self, t_s: float, s: GuidanceInput, sp: Setpoints) -> None:
-        """Start the most urgent waiting request if the aircraft stays on its leg until the
-        replan would take over (else it waits for the next leg)."""
+        """Start the most urgent waiting request if the aircraft flies straight on until the
+        replan would take over (else it waits until the next turn is flown): the start point
+        and course are predicted by straight flight."""
         request = self._queue.peek()
         if request is None:
             return
         latency = self.settings.latency_s(ReplanMode(self.supervisor.mode_for(request.reason)))
         gs = max(math.hypot(s.v_north_mps, s.v_east_mps), 1.0)
-        if sp.remaining_m / gs <= latency + self.settings.start_margin_s:
+        if sp.straight_ahead_m / gs <= latency + self.settings.start_margin_s:
             return
         self._request(t_s, self._queue.take(), s, sp)
 
@@ -169,7 +170,8 @@ class OnboardSystem:
             time_s=t_s + latency_s,
             position_m=self._dead_reckoned_m(s, latency_s),
             fuel_kg=fuel, mass_kg=first.mass_kg - (first.fuel_kg - fuel),
-            p_alive=first.p_alive * math.exp(-self.exposure))
+            p_alive=first.p_alive * math.exp(-self.exposure),
+            course_rad=math.atan2(s.v_east_mps, s.v_north_mps))
 
     def _dead_reckoned_m(self, s: GuidanceInput, ahead_s: float) -> tuple[float, float, float]:
         """Mission ENU position `ahead_s` from now at the present ground velocity."""
@@ -208,7 +210,9 @@ class OnboardSystem:
         try:
             fp, leg_of = flight_plan_of(self.frame, replan.mission, replan.plan, replan.ev,
                                         mission_start_sim_s=self.clock.t0_sim_s,
-                                        first=(s.lat_deg, s.lon_deg, s.alt_m))
+                                        first=(s.lat_deg, s.lon_deg, s.alt_m),
+                                        start_course_rad=math.atan2(s.v_east_mps,
+                                                                    s.v_north_mps))
         except FlightPlanError as exc:  # the planner gave a plan guidance rejects
             rec.status = f"unflyable: {exc}"
             fp = None

@@ -2,6 +2,7 @@
 arrivals, the leg lengths `planner.flight_path` prices, and stays on the turn circles; a plan
 without a radius gets the one of its fastest TAS and the wind its times imply."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -25,7 +26,7 @@ def unit(course):
     return np.array([math.sin(course), math.cos(course)])
 
 
-def fly_point_mass(plan: FlightPlan, *, tas=45.0, dt=0.1, lag_s=1.0):
+def fly_point_mass(plan: FlightPlan, *, tas=45.0, dt=0.1, lag_s=1.0, heading_rad=None):
     """A coordinated-turn point mass at constant TAS in calm air, its bank following guidance's
     with a first-order lag; returns (path distance at each arrival, worst |xtrack| in turns)."""
     w0 = plan.waypoints[0]
@@ -33,7 +34,8 @@ def fly_point_mass(plan: FlightPlan, *, tas=45.0, dt=0.1, lag_s=1.0):
     g = Guidance(plan)
     first = LocalFrame(w0.lat_deg, w0.lon_deg).to_enu(plan.waypoints[1].lat_deg,
                                                        plan.waypoints[1].lon_deg, 0.0)
-    pos, heading, bank, flown, t = np.zeros(2), math.atan2(first[0], first[1]), 0.0, 0.0, 0.0
+    heading = math.atan2(first[0], first[1]) if heading_rad is None else heading_rad
+    pos, bank, flown, t = np.zeros(2), 0.0, 0.0, 0.0
     at_arrival, worst_turn = [], 0.0
     while not g.finished and t < 5000.0:
         lat, lon, _ = frame.to_geodetic(pos[0], pos[1], 0.0)
@@ -80,6 +82,19 @@ def test_implied_wind_recovers_the_wind_of_the_triangle():
     assert plan_wind_en_mps([0.2] * 4, gs[:4], tas[:4]) == (0.0, 0.0)  # one course
     noisy = np.array(gs) + np.array([0.0, 3.0, 0.0, -3.0, 0.0, 2.0])
     assert plan_wind_en_mps(courses, noisy, tas) == (0.0, 0.0)  # not one wind
+
+
+@pytest.mark.parametrize("heading_deg", [150.0, -100.0, 260.0])
+def test_a_plan_that_starts_off_course_flies_the_priced_start_turn(heading_deg):
+    table = PerformanceTable()
+    base = reference_plan(table, points_km=SHORT_KM, tas_mps=45.0, timed=False)
+    plan = dataclasses.replace(base, start_course_rad=math.radians(heading_deg))
+    at_arrival, worst_turn = fly_point_mass(plan, heading_rad=math.radians(heading_deg))
+    priced = path_leg_lengths_m(plan, plan.turn_radius_m)
+    assert priced[0] > path_leg_lengths_m(base, base.turn_radius_m)[0]  # the turn costs path
+    flown = np.diff(np.concatenate([[0.0], at_arrival]))
+    assert flown == pytest.approx(priced, rel=2e-3)  # no loop beyond the planned turn
+    assert worst_turn < 15.0
 
 
 def test_a_plan_without_radius_gets_its_speed_and_implied_wind():

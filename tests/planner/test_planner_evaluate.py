@@ -11,7 +11,7 @@ from planner_fixtures import random_chain_mission
 
 from planner.analytic_performance import AnalyticPerformance
 from planner.evaluate import evaluate
-from planner.flight_path import leg_lengths_m
+from planner.flight_path import leg_lengths_m, start_turn
 from planner.plan import Leg, Plan, PlanState, Status
 from planner.speed import optimise_speeds
 
@@ -73,6 +73,33 @@ def test_evaluator_reports_speed_window_and_fuel_violations():
     cut = dataclasses.replace(plan, node_ids=plan.node_ids[:-1], bypass=plan.bypass[:-1],
                               durations_s=plan.durations_s[:-1])
     assert any("landing" in s for s in evaluate(m, PERF, STATE, cut).violations)
+
+
+def test_a_start_course_adds_the_start_turn_to_the_first_leg():
+    m, _ = _draw(0)
+    turning = dataclasses.replace(m, turn_bank_rad=math.radians(20.0), turn_tas_mps=60.0,
+                                  nodes=tuple(dataclasses.replace(n, window_s=(-math.inf, math.inf))
+                                              for n in m.nodes))
+    legs = tuple(Leg(i) for i in range(1, turning.n_nodes))
+    p0, p1 = (np.array(turning.nodes[i].pos_m[:2]) for i in (0, 1))
+    away = math.atan2(*(p0 - p1))  # flying straight away from the first waypoint
+    results = []
+    for course in (None, away):
+        state = dataclasses.replace(STATE, course_rad=course)
+        sol = optimise_speeds(turning, state, PERF, legs, gap_rel_tol=1e-8)
+        assert sol.status is Status.OPTIMAL
+        plan = Plan(tuple(n.id for n in turning.nodes), (False,) * len(legs),
+                    tuple(sol.durations_s), sol.g, 0.0)
+        ev = evaluate(turning, PERF, state, plan)
+        assert ev.feasible and abs(ev.g - sol.g) <= 1e-5 * abs(ev.g)
+        results.append(ev.leg_tas_mps[0] * plan.durations_s[0])
+    st = start_turn(away, p1 - p0, turning.turn_radius_m)
+    assert math.degrees(abs(st.change_rad)) > 180.0  # a reversal, a little more than 180 deg
+    pts = np.array([n.pos_m[:2] for n in turning.nodes])
+    pts[0] = p0 + np.array(st.exit_en)
+    expected = st.length_m - st.straight_m + leg_lengths_m(pts, turning.turn_radius_m)[0]
+    assert results[1] == pytest.approx(expected, rel=1e-9)
+    assert results[1] > results[0] + turning.turn_radius_m  # the reversal costs path
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])

@@ -13,6 +13,7 @@ from planner.flight_path import (
     course_change_rad,
     fillet,
     leg_lengths_m,
+    start_turn,
     turn_arc,
     turn_radius_m,
 )
@@ -114,3 +115,31 @@ def test_arc_position_along_and_cross_track():
     assert outside.xtrack_m == pytest.approx(-50.0)  # outside a right turn is left
     before = arc_position(arc, -5.0, -1200.0)  # not yet on the arc: negative along
     assert before.along_m < 0.0
+
+
+@pytest.mark.parametrize(("course_deg", "target"), [
+    (0.0, (5000.0, 0.0)), (0.0, (-3000.0, 4000.0)), (90.0, (-6000.0, -100.0)),
+    (200.0, (2000.0, 9000.0)), (45.0, (100.0, 150.0))])
+def test_start_turn_is_tangent_to_the_course_and_points_at_the_target(course_deg, target):
+    course = math.radians(course_deg)
+    st = start_turn(course, target, 1000.0)
+    arc = st.arc
+    c = np.array(arc.centre_en)
+    assert np.linalg.norm(c) == pytest.approx(arc.radius_m)  # the start is on the circle
+    assert float(c @ unit(course)) == pytest.approx(0.0, abs=1e-6)  # tangent to the course
+    exit_pt = np.array(st.exit_en)
+    b = arc.start_bearing_rad + arc.direction * arc.sweep_rad
+    assert c + arc.radius_m * np.array([math.sin(b), math.cos(b)]) == pytest.approx(exit_pt)
+    to_target = np.array(target) - exit_pt
+    assert np.linalg.norm(to_target) == pytest.approx(st.straight_m)
+    # leaving the circle tangentially, along the turn's direction of travel, at the target
+    assert float((exit_pt - c) @ to_target) == pytest.approx(0.0, abs=1e-6)
+    assert math.sin(st.course_out_rad - math.atan2(*to_target)) == pytest.approx(0.0, abs=1e-9)
+    assert st.length_m == pytest.approx(arc.radius_m * arc.sweep_rad + st.straight_m)
+    # turning to the side the target is on
+    assert math.copysign(1.0, course_change_rad(unit(course), np.array(target))) == arc.direction
+
+
+def test_start_turn_on_course_is_straight():
+    st = start_turn(math.radians(30.0), 4000.0 * unit(math.radians(30.0)), 1000.0)
+    assert st.arc is None and st.length_m == pytest.approx(4000.0)
