@@ -11,7 +11,7 @@ import numpy as np
 
 from bench.clock import MissionClock
 from bench.onboard.active_plan import ActivePlan
-from guidance.tracking import TrackSample, tracking_report
+from guidance.tracking import TrackSample, partial_leg_figures, tracking_report
 from planner.evaluate import evaluate
 from planner.plan import Plan
 
@@ -103,6 +103,9 @@ def leg_rows(seg: Segment, samples: Sequence[TrackSample],
                                           if math.isfinite(r.xtrack_max_m)), default=math.nan),
                      "alt_err_rms_m": _combine([r.alt_err_rms_m for r in mine_k], dur),
                      "tas_err_rms_kt": _combine([r.tas_err_rms_kt for r in mine_k], dur),
+                     "tas_plan_err_rms_kt": _combine([r.tas_plan_err_rms_kt for r in mine_k],
+                                                     dur),
+                     "turn_excess_deg": mine_k[0].turn_excess_deg,
                      "cut": False, "_end_s": mine_k[-1].arrival_time_s})
     done = len(rows)
     if not seg.finished and done < n_legs:
@@ -112,12 +115,19 @@ def leg_rows(seg: Segment, samples: Sequence[TrackSample],
         flown = float(np.interp(t_from, t, fuel) - np.interp(a1, t, fuel))
         planned = (planned_fuel_at(p, clock.mission_s(a1))
                    - planned_fuel_at(p, clock.mission_s(t_from)))
+        # the tracking figures of the part flown, on the flight-plan leg in progress
+        piece = len(pieces)  # flight-plan legs reached; the next one is in progress
+        fig = partial_leg_figures(p.fp, mine, min(piece, len(p.fp.legs) - 1), from_s=t_from,
+                                  to_s=a1)
         rows.append({"plan": p.index, "from": p.plan.labels[done],
                      "to": p.plan.labels[done + 1], "fuel_planned_kg": planned,
                      "fuel_flown_kg": flown, "time_planned_s": a1 - t_from,
                      "time_flown_s": a1 - t_from, "arrival_error_s": None,
-                     "xtrack_rms_m": math.nan, "xtrack_max_m": math.nan,
-                     "alt_err_rms_m": math.nan, "tas_err_rms_kt": math.nan, "cut": True})
+                     "xtrack_rms_m": fig["xtrack_rms_m"], "xtrack_max_m": fig["xtrack_max_m"],
+                     "alt_err_rms_m": fig["alt_err_rms_m"],
+                     "tas_err_rms_kt": fig["tas_err_rms_kt"],
+                     "tas_plan_err_rms_kt": fig["tas_plan_err_rms_kt"],
+                     "turn_excess_deg": fig["turn_excess_deg"], "cut": True})
     for row in rows:
         row.pop("_end_s", None)
     return rows

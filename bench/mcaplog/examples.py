@@ -71,7 +71,8 @@ def example_messages(t_s: float = 12.5) -> dict[str, dict[str, Any]]:
             "fuel_planned_kg": 9.1, "fuel_flown_kg": 9.25, "time_planned_s": 1520.0,
             "time_flown_s": 1526.4, "arrival_error_s": 6.4, "xtrack_rms_m": 8.2,
             "xtrack_max_m": 31.0, "alt_err_rms_m": 4.4, "tas_err_rms_kt": 0.9,
-            "survival_planned": 1.0, "survival_flown": 1.0,
+            "tas_plan_err_rms_kt": 1.2, "turn_excess_deg": 3.5, "survival_planned": 1.0,
+            "survival_flown": 1.0,
         },
         Topic.CHECKS: {
             "time_s": t_s, "name": "mission_fuel_error", "passed": True, "value": 1.6,

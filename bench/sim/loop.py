@@ -148,7 +148,7 @@ class FlightLoop:
                         level=sp.level, alt_m=s.alt_m, alt_cmd_m=sp.altitude_m,
                         tas_mps=s.tas_mps, tas_cmd_mps=sp.tas_mps,
                         fuel_kg=io.fuel.get_double_value() * KG_PER_LB, lat_deg=s.lat_deg,
-                        lon_deg=s.lon_deg))
+                        lon_deg=s.lon_deg, track_rad=math.atan2(s.v_east_mps, s.v_north_mps)))
                 self._tick += 1
                 for wp, t in guidance.arrivals[seen:]:
                     self.arrivals.append((self.plan_index, wp, t))
