@@ -161,6 +161,7 @@ def evaluate(
         tas = float(np.hypot(*air))
         for alt in (p[2], q[2]):
             vmin, vmax = perf.tas_limits_mps(float(alt), mass)
+            vmax *= 1.0 - mission.speed_reserve_frac
             if tas < vmin * (1 - rel_tol) or tas > vmax * (1 + rel_tol):
                 viol.append(f"leg {a_id}->{b_id}: tas {tas:.3f} m/s outside [{vmin:.3f}, "
                             f"{vmax:.3f}] at {alt:.0f} m")

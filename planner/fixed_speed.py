@@ -65,7 +65,8 @@ def extend(
     if bkey not in cache:
         masses = (state.mass_kg,
                   state.mass_kg - max(state.fuel_kg - mission.reserve_fuel_kg, 0.0))
-        band = cache[bkey] = leg_band(a0, a1, ground, along, cross, perf, masses)
+        band = cache[bkey] = leg_band(a0, a1, ground, along, cross, perf, masses,
+                                      speed_reserve_frac=mission.speed_reserve_frac)
     if band is None:
         return None
     lo, hi = band

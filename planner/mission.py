@@ -167,6 +167,9 @@ class Mission:
     #: plus the wind; a bank of 0 prices sharp corners (legs as straight lines).
     turn_bank_rad: float = 0.0
     turn_tas_mps: float = 0.0
+    #: the plan's speeds stay this fraction below the aircraft's maximum level speed: power in
+    #: hand to accelerate onto a faster leg and to hold the speed in gusts
+    speed_reserve_frac: float = 0.0
     index: dict = field(init=False, repr=False, compare=False)
     subset_of: np.ndarray = field(init=False, repr=False, compare=False)
     succ_nodes: tuple = field(init=False, repr=False, compare=False)
@@ -213,6 +216,8 @@ class Mission:
                 raise ValueError(f"objective {ob.id}: exit subset is not a successor of entry")
         if self.reserve_fuel_kg < 0:
             raise ValueError("reserve_fuel_kg must be >= 0")
+        if not 0.0 <= self.speed_reserve_frac < 0.5:
+            raise ValueError(f"speed_reserve_frac {self.speed_reserve_frac} outside [0, 0.5)")
         if not (0.0 <= self.turn_bank_rad < math.pi / 2 and self.turn_tas_mps >= 0.0):
             raise ValueError(f"turn bank {self.turn_bank_rad} rad / TAS {self.turn_tas_mps} m/s "
                              "out of range")

@@ -172,17 +172,17 @@ class SpeedProblem:
 
 def _band(
     data: PathData, k: int, perf: PerformanceModel, masses_kg: tuple[float, float],
-    band_margin: float,
+    band_margin: float, speed_reserve_frac: float,
 ) -> tuple[float, float] | None:
     """Duration bounds (s) of leg k valid at every mass in masses_kg (heaviest and lightest)."""
     return leg_band(float(data.alt_start_m[k]), float(data.alt_end_m[k]), float(data.ground_m[k]),
                     float(data.along_mps[k]), float(data.cross_mps[k]), perf, masses_kg,
-                    band_margin)
+                    band_margin, speed_reserve_frac)
 
 
 def leg_band(
     a0: float, a1: float, ground: float, along: float, cross: float, perf: PerformanceModel,
-    masses_kg: tuple[float, float], band_margin: float = 1e-4,
+    masses_kg: tuple[float, float], band_margin: float = 1e-4, speed_reserve_frac: float = 0.0,
 ) -> tuple[float, float] | None:
     """Duration bounds (s) of a leg (altitudes m, ground m, wind along/across m/s) at both masses.
 
@@ -191,7 +191,7 @@ def leg_band(
     """
     lims = [perf.tas_limits_mps(a, m) for a in (a0, a1) for m in masses_kg]
     vmin = max(x[0] for x in lims) * (1.0 + band_margin)
-    vmax = min(x[1] for x in lims) * (1.0 - band_margin)
+    vmax = min(x[1] for x in lims) * (1.0 - band_margin) * (1.0 - speed_reserve_frac)
     if not vmax > vmin or not vmax > abs(cross):
         return None
     gmax = along + math.sqrt(max(vmax * vmax - cross * cross, 0.0))
@@ -242,7 +242,7 @@ def freeze(
         key = ("band", data.nodes[k], data.nodes[k + 1], data.bypass[k], float(data.ground_m[k]))
         b = cache.get(key) if cache is not None else None
         if b is None:
-            b = _band(data, k, perf, masses, band_margin)
+            b = _band(data, k, perf, masses, band_margin, mission.speed_reserve_frac)
             if b is None:
                 return None, Status.SPEED_BAND_EMPTY
             if cache is not None:

@@ -32,6 +32,15 @@ def wind_east_north_mps(sc: Scenario) -> tuple[float, float]:
     return wind_from_to_en_mps(sc.wind_from_deg, sc.wind_mps)
 
 
+#: The plan may keep its speeds this fraction below the maximum level speed (power in hand to
+#: accelerate onto a faster leg and to hold the speed in gusts). Off for now, measured on
+#: smoke.toml, whose legs are planned at the top of the band: at 0 the aircraft, accelerating
+#: on the excess power only, reaches ENO11 9 s late and burns 1.4 % over that leg's plan; at
+#: 0.03 the time is kept to 0.001 % but the catch-up burns 4.9 % over that leg, because the
+#: planner does not yet price the kinetic energy of a speed change between legs.
+SPEED_RESERVE_FRAC = 0.0
+
+
 def turn_bank_rad() -> float:
     """The bank of guidance's fly-by turns (rad), at which the planner prices them."""
     return L1Settings().bank_limit_rad * TurnSettings().bank_fraction
@@ -58,7 +67,7 @@ def build_mission(sc: Scenario, performance: PerformanceModel) -> Mission:
         tuple(zones), wind_east_north_mps(sc),
         Costs(price=sc.price, fuel_per_kg=sc.fuel_cost_per_kg, time_per_s=sc.time_cost_per_s),
         reserve_fuel_kg=sc.reserve_kg, turn_bank_rad=turn_bank_rad(),
-        turn_tas_mps=_fastest_tas_mps(sc, performance))
+        turn_tas_mps=_fastest_tas_mps(sc, performance), speed_reserve_frac=SPEED_RESERVE_FRAC)
 
 
 def _fastest_tas_mps(sc: Scenario, performance: PerformanceModel) -> float:
