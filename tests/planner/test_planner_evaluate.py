@@ -123,3 +123,22 @@ def test_optimiser_and_evaluator_agree_with_fly_by_turns(seed):
     assert flown == pytest.approx(path, rel=1e-9)
     straight = np.hypot(*np.diff(pts, axis=0).T)
     assert np.all(path[1:-1] < straight[1:-1])
+
+
+def test_speed_reserve_keeps_the_plan_below_the_band_top():
+    m, _ = _draw(1)
+    free = dataclasses.replace(m, nodes=tuple(
+        dataclasses.replace(n, window_s=(-math.inf, math.inf)) for n in m.nodes),
+        costs=dataclasses.replace(m.costs, time_per_s=50.0))  # time dear: as fast as allowed
+    kept = dataclasses.replace(free, speed_reserve_frac=0.05)
+    _, sol, fast = chain_plan(free)
+    _, sol_kept, slower = chain_plan(kept)
+    assert sol.status is Status.OPTIMAL and sol_kept.status is Status.OPTIMAL
+    ev = evaluate(kept, PERF, STATE, slower)
+    assert ev.feasible, ev.violations
+    tops = [min(PERF.tas_limits_mps(a, STATE.mass_kg)[1] for a in
+                (kept.nodes[k].pos_m[2], kept.nodes[k + 1].pos_m[2]))
+            for k in range(kept.n_nodes - 1)]
+    assert all(v <= 0.95 * top * (1 + 1e-6) for v, top in zip(ev.leg_tas_mps, tops, strict=True))
+    assert max(evaluate(free, PERF, STATE, fast).leg_tas_mps) > 0.96 * min(tops)
+    assert any("tas" in v for v in evaluate(kept, PERF, STATE, fast).violations)
