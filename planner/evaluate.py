@@ -92,6 +92,21 @@ def _ground_length_and_exposure(mission, i, j, bypass, samples):
     return ground, expo, p, q
 
 
+def _profile_exposure_rate(mission: Mission, p: np.ndarray, q: np.ndarray, climb_frac: float,
+                           samples: int) -> float:
+    """Σ λ · (time fraction inside) of a leg flown climb-first: to q's altitude over the first
+    `climb_frac` of the ground track, then level (sampled sign scans, as for straight legs)."""
+    c = p + climb_frac * (q - p)
+    c[2] = q[2]
+    rate = 0.0
+    for z in mission.zones:
+        centre = np.asarray(z.centre_m, dtype=float)
+        inside = (climb_frac * _inside_fraction(p, c, centre, z.radius_m, samples)
+                  + (1.0 - climb_frac) * _inside_fraction(c, q, centre, z.radius_m, samples))
+        rate += z.kill_rate_per_s * inside
+    return rate
+
+
 def _windows(mission: Mission) -> list[tuple[float, float]]:
     sub_of = {nid: s.id for s in mission.subsets for nid in s.node_ids}
     out = []
@@ -178,6 +193,8 @@ def evaluate(
             viol.append(f"leg {a_id}->{b_id}: altitude change needs {climb_s:.1f} s, "
                         f"leg lasts {dur:.1f} s")
             climb_s = dur
+        if dz != 0 and not plan.bypass[k] and mission.zones:  # along the climb-first profile
+            expo_rate = _profile_exposure_rate(mission, p, q, climb_s / dur, samples)
         fuel_before = fuel_used
         for phase_s, alt, rate in ((climb_s, alt_c, vs), (dur - climb_s, float(q[2]), 0.0)):
             h = phase_s / fuel_substeps

@@ -95,3 +95,25 @@ def leg_zone_fractions(
         return frac, math.nan, by_frac
     by_ground = ground + extra
     return frac, by_ground, by_frac * (ground / by_ground)
+
+
+def profile_zone_fractions(p_m: np.ndarray, q_m: np.ndarray, climb_frac: float,
+                           zones: Sequence[DangerZone]) -> np.ndarray:
+    """Fraction of a leg's time inside each zone when it is flown climb-first (the vertical
+    profile guidance flies): from p to the altitude of q over the first `climb_frac` of the
+    ground track (at constant ground speed), then level to q."""
+    p, q = np.asarray(p_m, dtype=float), np.asarray(q_m, dtype=float)
+    w = min(max(float(climb_frac), 0.0), 1.0)
+    c = p + w * (q - p)
+    c[2] = q[2]
+    out = np.zeros(len(zones))
+    for z, zone in enumerate(zones):
+        centre = np.asarray(zone.centre_m, dtype=float)
+        for a, b, share in ((p, c, w), (c, q, 1.0 - w)):
+            if share <= 0.0:
+                continue
+            tt = sphere_chord_params(a, b, centre, zone.radius_m)
+            if tt is not None:
+                out[z] += share * (tt[1] - tt[0])
+    return out
+

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from planner.flight_path import StartTurn, fillet, start_turn
+from planner.geometry import profile_zone_fractions
 from planner.leg_fuel import leg_fuel_kg, tas_from_duration
 from planner.mission import Mission
 from planner.observations import Ledger, advance, observation
@@ -276,10 +278,30 @@ def freeze(
                               vs2_mps=np.concatenate([vs, np.zeros(n)]))
         m_start = state.mass_kg - np.concatenate([[0.0], np.cumsum(fuel)[:-1]])
     mass = m_start - 0.5 * fuel
+    data = _profile_exposure(data, mission, climb, t)
     budget = state.fuel_kg - mission.reserve_fuel_kg
     c = mission.costs
     return SpeedProblem(data, perf, mass, climb, vs, alt_c, lo, hi, state.p_alive, c.price,
                         c.fuel_per_kg, c.time_per_s, budget, leg_fuel_ref_kg=fuel), Status.OPTIMAL
+
+
+def _profile_exposure(data: PathData, mission: Mission, climb_s: np.ndarray,
+                      duration_s: np.ndarray) -> PathData:
+    """The path's exposure rates along the climb-first profile flown (climb times frozen at
+    the reference durations), for the legs that change altitude; bypass variants keep theirs."""
+    if not mission.zones:
+        return data
+    expo = data.exposure_per_s.copy()
+    lam = np.array([z.kill_rate_per_s for z in mission.zones])
+    for k in np.nonzero(data.alt_end_m != data.alt_start_m)[0]:
+        if data.bypass[k]:
+            continue
+        p = mission.nodes[data.nodes[k]].pos_m
+        q = mission.nodes[data.nodes[k + 1]].pos_m
+        frac = profile_zone_fractions(np.asarray(p), np.asarray(q),
+                                      float(climb_s[k] / duration_s[k]), mission.zones)
+        expo[k] = float(lam @ frac)
+    return dataclasses.replace(data, exposure_per_s=expo)
 
 
 def _shortest_leg_with_climb(slack, lo_s: float, hi_s: float, *, iters: int = 30) -> float | None:

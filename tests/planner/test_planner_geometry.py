@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -14,6 +15,7 @@ from planner.geometry import (
     exposure_rate_per_s,
     inside_zone,
     leg_zone_fractions,
+    profile_zone_fractions,
     sphere_chord_params,
 )
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Subset
@@ -130,3 +132,15 @@ def test_leg_fractions_are_the_arc_tables():
     p, q = (np.asarray(nd.pos_m) for nd in inside.nodes)
     frac, by_ground, by_frac = leg_zone_fractions(p, q, 21_000.0, inside.zones)
     assert math.isnan(by_ground) and by_frac[0] == frac[0] > 0  # no bypass from inside
+
+
+def test_profile_fractions_follow_the_climb_first_profile():
+    zone = DangerZone("Z", (10000.0, 0.0, 0.0), 3500.0, 1e-3)
+    p, q = np.array([0.0, 0.0, 4500.0]), np.array([20000.0, 0.0, 3000.0])
+    # the straight 3-D segment passes 250 m above the half-ball: outside
+    assert profile_zone_fractions(p, q, 1.0, [zone])[0] == 0.0
+    # descending over the first quarter, then level at 3,000 m: inside where |x - 10 km| is
+    # below sqrt(3500^2 - 3000^2) (closed form), the descent itself stays outside
+    half_chord = math.sqrt(3500.0**2 - 3000.0**2)
+    assert profile_zone_fractions(p, q, 0.25, [zone])[0] == pytest.approx(
+        2 * half_chord / 20000.0, rel=1e-9)
