@@ -16,6 +16,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from planner.flight_path import leg_lengths_m, start_turn
+from planner.geometry import flown_detour
 from planner.mission import Mission, NodeType
 from planner.observations import Ledger, visit
 from planner.performance import PerformanceModel
@@ -107,6 +108,38 @@ def _profile_exposure_rate(mission: Mission, p: np.ndarray, q: np.ndarray, climb
     return rate
 
 
+def _flown_path_lengths(mission: Mission, state: PlanState, idx: list[int],
+                        bypass: tuple[bool, ...]):
+    """Each plan leg's length along the path flown (m): the polyline of the nodes, with a
+    flown detour's vertices on bypassed legs, fly-by turns at every interior point and the
+    start turn from the state's course; each leg's straight polyline length; its detour."""
+    radius = mission.turn_radius_m
+    pos = [np.asarray(mission.nodes[i].pos_m, dtype=float) for i in idx]
+    full, owner, detours = [pos[0][:2].copy()], [], []
+    for k in range(len(idx) - 1):
+        det = (flown_detour(pos[k], pos[k + 1], mission.zones, radius)
+               if bypass[k] and mission.flown_bypass else None)
+        detours.append(det)
+        for pt in (det.points_en[1:] if det is not None else [pos[k + 1][:2]]):
+            full.append(np.asarray(pt, dtype=float))
+            owner.append(k)
+    full_arr = np.array(full)
+    seg = np.hypot(*np.diff(full_arr, axis=0).T)
+    extra = 0.0
+    if len(idx) > 1 and state.course_rad is not None and radius > 0.0:
+        st = start_turn(state.course_rad, full_arr[1] - full_arr[0], radius)
+        extra = st.length_m - st.straight_m
+        full_arr[0] = full_arr[0] + np.asarray(st.exit_en)
+    lengths = leg_lengths_m(full_arr, radius) if len(full_arr) > 1 else np.zeros(0)
+    if len(lengths):
+        lengths[0] += extra
+    owner_arr = np.array(owner, dtype=int)
+    n = len(idx) - 1
+    flown = np.array([float(lengths[owner_arr == k].sum()) for k in range(n)])
+    geo = np.array([float(seg[owner_arr == k].sum()) for k in range(n)])
+    return flown, geo, detours
+
+
 def _windows(mission: Mission) -> list[tuple[float, float]]:
     sub_of = {nid: s.id for s in mission.subsets for nid in s.node_ids}
     out = []
@@ -146,21 +179,7 @@ def evaluate(
     arrivals = [t]
     leg_fuel, leg_tas, leg_vs = [], [], []
     entered: list[str] = []
-    # the fly-by turns at interior waypoints shorten both legs they join; a plan that starts
-    # off its first leg's course begins with a turn onto it (the leg then runs from the exit
-    # of that turn, which the polyline's first point stands for, plus the turn itself)
-    pts = np.array([mission.nodes[i].pos_m[:2] for i in idx], dtype=float)
-    start_extra = 0.0
-    if len(idx) > 1 and state.course_rad is not None and mission.turn_radius_m > 0.0:
-        st = start_turn(state.course_rad, pts[1] - pts[0], mission.turn_radius_m)
-        start_extra = st.length_m - st.straight_m
-        pts[0] = pts[0] + np.asarray(st.exit_en)
-    straight = np.hypot(*np.diff(pts, axis=0).T)
-    turn_cut = (straight - leg_lengths_m(pts, mission.turn_radius_m) if len(idx) > 1
-                else np.zeros(0))
-    if len(turn_cut):
-        turn_cut[0] -= start_extra + straight[0] - math.dist(
-            mission.nodes[idx[0]].pos_m[:2], mission.nodes[idx[1]].pos_m[:2])
+    flown_len, geo_len, detours = _flown_path_lengths(mission, state, idx, plan.bypass)
     for k, (i, j) in enumerate(pairwise(idx)):
         a_id, b_id = mission.nodes[i].id, mission.nodes[j].id
         s_i = sub_of[a_id]
@@ -170,7 +189,15 @@ def evaluate(
         dur = float(plan.durations_s[k])
         ground, expo_rate, p, q = _ground_length_and_exposure(
             mission, i, j, plan.bypass[k], samples)
-        ground -= float(turn_cut[k])
+        if detours[k] is not None:  # the flown detour: what it leaves of the zones it skirts
+            straight = float(np.hypot(*(q[:2] - p[:2])))
+            ground = flown_len[k]
+            expo_rate = sum(z.kill_rate_per_s * _inside_fraction(
+                p, q, np.asarray(z.centre_m, dtype=float), z.radius_m, samples) * straight / ground
+                for z, skirted in zip(mission.zones, detours[k].detoured, strict=True)
+                if not skirted)
+        else:  # the turns at its ends (and a start turn) change the leg's length
+            ground -= geo_len[k] - flown_len[k]
         u = (q[:2] - p[:2]) / math.hypot(*(q[:2] - p[:2]))
         air = (ground / dur) * u - wind
         tas = float(np.hypot(*air))

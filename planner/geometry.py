@@ -1,14 +1,18 @@
 """Danger-zone geometry, planner's and bench's: zones are half-balls on the ground (centre m,
-radius m); straight legs against them (segment/sphere intersection, the bypass arc of method B)
-and points against them (inside, exposure rate, distance to the edge)."""
+radius m); straight legs against them (segment/sphere intersection, the bypass arc of method B,
+the flown detour round them) and points against them (inside, exposure rate, edge distance)."""
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from planner.flight_path import leg_lengths_m
 
 if TYPE_CHECKING:
     from planner.mission import DangerZone
@@ -117,3 +121,103 @@ def profile_zone_fractions(p_m: np.ndarray, q_m: np.ndarray, climb_frac: float,
                 out[z] += share * (tt[1] - tt[0])
     return out
 
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+# Flying method B's bypass. The paper prices a bypass as the arc on the sphere between the
+# chord's ends (§3.2); the aircraft flies level, so it must stay outside the circle where the
+# half-ball meets its altitude, radius sqrt(R^2 - h^2). The detour is the taut string around
+# that circle (enlarged by a tracking margin): tangent from the leg's start, arc, tangent to the
+# leg's end, with the arc replaced by a polygon whose sides are tangent to the circle, so that
+# no side cuts it. A mission with `flown_bypass` prices exactly this polygon, flown with fly-by
+# turns at its vertices.
+def detour_vertices(p_m: np.ndarray, q_m: np.ndarray, zones: Sequence[DangerZone], *,
+                    margin_rel: float = 0.03, margin_m: float = 300.0,
+                    max_step_rad: float = math.radians(15.0)) -> list[tuple[float, float]]:
+    """Horizontal (east, north) vertices to fly between p and q (3-D, m) around every zone that
+    the straight leg crosses with both ends outside (the zones the planner bypasses); [] if none.
+    Zones are taken in the order the leg meets them."""
+    crossed = []
+    for z in zones:
+        tt = sphere_chord_params(p_m, q_m, np.asarray(z.centre_m, dtype=float), z.radius_m)
+        if tt is not None and tt[0] > 0.0 and tt[1] < 1.0:
+            crossed.append((tt[0], z))
+    crossed.sort(key=lambda item: item[0])
+    h = min(p_m[2], q_m[2])  # the lower end: the wider cross-section (conservative)
+    out: list[tuple[float, float]] = []
+    start = np.asarray(p_m[:2], dtype=float)
+    end = np.asarray(q_m[:2], dtype=float)
+    for _, z in crossed:
+        if h >= z.radius_m:
+            continue
+        c = np.asarray(z.centre_m[:2], dtype=float)
+        r = math.sqrt(z.radius_m ** 2 - h ** 2) * (1.0 + margin_rel) + margin_m
+        ds, de = np.linalg.norm(start - c), np.linalg.norm(end - c)
+        if ds <= r or de <= r:
+            continue  # an end inside the enlarged circle: no taut detour; leave it to guidance
+        # the side of the detour: where the straight line passes relative to the centre
+        d = end - start
+        side = 1.0 if (d[0] * (c[1] - start[1]) - d[1] * (c[0] - start[0])) > 0 else -1.0
+        a_s = math.atan2(start[1] - c[1], start[0] - c[0])
+        a_e = math.atan2(end[1] - c[1], end[0] - c[0])
+        # tangent points: rotate from the direction of the external point by acos(r/d) towards
+        # the detour's side (side = +1: counter-clockwise round the centre)
+        t1 = a_s + side * math.acos(r / ds)
+        t2 = a_e - side * math.acos(r / de)
+        sweep = _wrap(t2 - t1)
+        if sweep * side < 0:
+            sweep += side * 2.0 * math.pi
+        n = max(1, math.ceil(abs(sweep) / max_step_rad))
+        half = sweep / (2 * n)
+        rv = r / math.cos(half)
+        for k in range(n):
+            a = t1 + (2 * k + 1) * half
+            out.append((float(c[0] + rv * math.cos(a)), float(c[1] + rv * math.sin(a))))
+        start = np.array(out[-1])
+    return out
+
+@dataclass(frozen=True)
+class Detour:
+    """A leg's flown bypass: its horizontal polyline from p to q (m), its length along the
+    fly-by path (turns at its vertices, none at its ends), the zones it goes round, and its
+    first and last segments (unit direction, length) for the turns at p and q."""
+
+    points_en: np.ndarray
+    ground_m: float
+    detoured: np.ndarray  # bool per zone
+    u_start: np.ndarray
+    d_start_m: float
+    u_end: np.ndarray
+    d_end_m: float
+
+
+def flown_detour(p_m: np.ndarray, q_m: np.ndarray, zones: Sequence[DangerZone],
+                 turn_radius_m: float) -> Detour | None:
+    """The detour guidance flies round the zones leg p->q crosses (`detour_vertices`, fly-by
+    turns of `turn_radius_m` at its vertices), or None when there is none."""
+    vertices, detoured = _detour_with_zones(p_m, q_m, zones)
+    if not vertices:
+        return None
+    pts = np.array([tuple(p_m[:2]), *vertices, tuple(q_m[:2])], dtype=float)
+    seg = np.diff(pts, axis=0)
+    lengths = np.hypot(seg[:, 0], seg[:, 1])
+    return Detour(pts, float(np.sum(leg_lengths_m(pts, turn_radius_m))), detoured,
+                  seg[0] / lengths[0], float(lengths[0]), seg[-1] / lengths[-1],
+                  float(lengths[-1]))
+
+
+def _detour_with_zones(p_m, q_m, zones):
+    vertices = detour_vertices(p_m, q_m, zones)
+    detoured = np.zeros(len(zones), dtype=bool)
+    if vertices:
+        for z, zone in enumerate(zones):
+            if detour_vertices(p_m, q_m, [zone]):
+                detoured[z] = True
+    return vertices, detoured
+
+
+def polyline_lengths_m(points: list[tuple[float, float]]) -> list[float]:
+    """Lengths of the successive segments of a horizontal polyline (m)."""
+    return [math.dist(a, b) for a, b in itertools.pairwise(points)]

@@ -10,7 +10,7 @@ from enum import Enum
 import numpy as np
 
 from planner.flight_path import turn_radius_m
-from planner.geometry import course_unit, leg_zone_fractions
+from planner.geometry import course_unit, flown_detour, leg_zone_fractions
 
 
 class NodeType(Enum):
@@ -115,6 +115,12 @@ class ArcTable:
     zone_frac: np.ndarray  # (N, N, K) fraction of the leg inside each zone
     bypass_ground_m: np.ndarray  # ground length with every fully crossed zone bypassed (nan: none)
     bypass_zone_frac: np.ndarray  # (N, N, K) danger fractions left on the bypass variant
+    # the bypass variant's first and last segments (flown detours; else the arc's own course
+    # and length): where the fly-by turns at its ends join it
+    bypass_u_start: np.ndarray | None = None  # (N, N, 2)
+    bypass_d_start_m: np.ndarray | None = None
+    bypass_u_end: np.ndarray | None = None
+    bypass_d_end_m: np.ndarray | None = None
 
 
 class PrecomputationTimeout(RuntimeError):
@@ -126,7 +132,8 @@ class PrecomputationTimeout(RuntimeError):
         self.rows_done, self.rows, self.elapsed_s = rows_done, rows, elapsed_s
 
 
-def _arc_table(nodes, zones, succ_nodes, deadline: float | None = None) -> ArcTable:
+def _arc_table(nodes, zones, succ_nodes, deadline: float | None = None, *,
+               flown_turn_radius_m: float | None = None) -> ArcTable:
     n, k = len(nodes), len(zones)
     pos = np.array([nd.pos_m for nd in nodes], dtype=float)
     exists = np.zeros((n, n), dtype=bool)
@@ -149,7 +156,20 @@ def _arc_table(nodes, zones, succ_nodes, deadline: float | None = None) -> ArcTa
         course[i, j] = course_unit(pos[i], pos[j])
         frac[i, j], by_ground[i, j], by_frac[i, j] = leg_zone_fractions(
             pos[i], pos[j], ground[i, j], zones)
-    return ArcTable(exists, ground, dz, course, frac, by_ground, by_frac)
+    u_start, u_end = course.copy(), course.copy()
+    d_start, d_end = ground.copy(), ground.copy()
+    if flown_turn_radius_m is not None:  # price the detour guidance flies
+        for i, j in zip(*np.nonzero(exists), strict=True):
+            det = flown_detour(pos[i], pos[j], zones, flown_turn_radius_m)
+            if det is None:
+                by_ground[i, j], by_frac[i, j] = math.nan, frac[i, j]
+                continue
+            by_ground[i, j] = det.ground_m
+            by_frac[i, j] = np.where(det.detoured, 0.0, frac[i, j]) * ground[i, j] / det.ground_m
+            u_start[i, j], d_start[i, j] = det.u_start, det.d_start_m
+            u_end[i, j], d_end[i, j] = det.u_end, det.d_end_m
+    return ArcTable(exists, ground, dz, course, frac, by_ground, by_frac, u_start, d_start,
+                    u_end, d_end)
 
 
 @dataclass(frozen=True)
@@ -170,6 +190,10 @@ class Mission:
     #: the plan's speeds stay this fraction below the aircraft's maximum level speed: power in
     #: hand to accelerate onto a faster leg and to hold the speed in gusts
     speed_reserve_frac: float = 0.0
+    #: method B prices the detour guidance flies (`planner.geometry.flown_detour`: a polygon
+    #: round the zone's cross-section, fly-by turns at its vertices) instead of the paper's arc
+    #: on the sphere
+    flown_bypass: bool = False
     index: dict = field(init=False, repr=False, compare=False)
     subset_of: np.ndarray = field(init=False, repr=False, compare=False)
     succ_nodes: tuple = field(init=False, repr=False, compare=False)
@@ -248,7 +272,9 @@ class Mission:
         """The arc table, built once; with a `deadline` (time.perf_counter() value) the build
         stops at the first source row begun after it and raises PrecomputationTimeout."""
         if self._arcs is None:
-            table = _arc_table(self.nodes, self.zones, self.succ_nodes, deadline)
+            table = _arc_table(self.nodes, self.zones, self.succ_nodes, deadline,
+                               flown_turn_radius_m=(self.turn_radius_m if self.flown_bypass
+                                                    else None))
             object.__setattr__(self, "_arcs", table)
         return self._arcs
 

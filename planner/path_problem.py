@@ -89,7 +89,8 @@ def path_data(
             tx[k] = sum(profit[o] for o in sent)
     cols = np.array(rows, dtype=float).reshape(n, 6).T
     if mission.turn_radius_m > 0.0:
-        cols[0] = cols[0] - _turn_shortening_m(mission, state, nodes, cache)
+        cols[0] = cols[0] - _turn_shortening_m(mission, state, nodes,
+                                               tuple(lg.bypass for lg in legs), cache)
         if state.course_rad is not None:  # the plan begins with a turn onto its first leg
             cols[0][0] += _start(mission, state, nodes[1], cache).length_m - float(
                 mission.arcs.ground_m[nodes[0], nodes[1]])
@@ -113,25 +114,32 @@ def _start(mission: Mission, state: PlanState, first: int, cache: dict | None) -
 
 
 def _turn_shortening_m(mission: Mission, state: PlanState, nodes: tuple[int, ...],
-                       cache: dict | None) -> np.ndarray:
+                       bypass: tuple[bool, ...], cache: dict | None) -> np.ndarray:
     """How much shorter each leg of the path is than its straight distance: the fly-by turns
-    at its interior nodes cut both adjacent legs (`planner.flight_path`); after a start turn
-    the first leg arrives along its straight part."""
+    at its interior nodes cut both adjacent legs (`planner.flight_path`), joining a bypassed
+    leg at its detour's first or last segment; after a start turn the first leg arrives along
+    its straight part."""
     arcs = mission.arcs
     radius = mission.turn_radius_m
     cut = np.zeros(len(nodes) - 1)
     for k in range(1, len(nodes) - 1):
         a, b, c = nodes[k - 1], nodes[k], nodes[k + 1]
-        key = ("turn", a, b, c)
+        key = ("turn", a, b, c, bypass[k - 1], bypass[k])
         sh = cache.get(key) if cache is not None else None
         if sh is None:
-            u_in, d_in = arcs.course[a, b], float(arcs.ground_m[a, b])
+            if bypass[k - 1]:
+                u_in, d_in = arcs.bypass_u_end[a, b], float(arcs.bypass_d_end_m[a, b])
+            else:
+                u_in, d_in = arcs.course[a, b], float(arcs.ground_m[a, b])
+            if bypass[k]:
+                u_out, d_out = arcs.bypass_u_start[b, c], float(arcs.bypass_d_start_m[b, c])
+            else:
+                u_out, d_out = arcs.course[b, c], float(arcs.ground_m[b, c])
             if k == 1 and state.course_rad is not None:
                 st = _start(mission, state, b, cache)
                 u_in = (math.sin(st.course_out_rad), math.cos(st.course_out_rad))
                 d_in = st.straight_m
-            sh = fillet(u_in, arcs.course[b, c], d_in, float(arcs.ground_m[b, c]),
-                        radius).shortening_m
+            sh = fillet(u_in, u_out, d_in, d_out, radius).shortening_m
             if cache is not None:
                 cache[key] = sh
         cut[k - 1] += sh

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from bench.detour import detour_vertices, polyline_lengths_m
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.frames import LocalFrame
 from planner.evaluate import Evaluation
+from planner.geometry import detour_vertices, polyline_lengths_m
 from planner.mission import Mission
 from planner.plan import Plan
 

@@ -49,7 +49,8 @@ def turn_bank_rad() -> float:
 def build_mission(sc: Scenario, performance: PerformanceModel) -> Mission:
     """The planner's mission: node positions in the origin's ENU frame (up = altitude); its
     fly-by turns at guidance's bank and the top of the aircraft's speed band over the mission's
-    altitudes (at take-off mass), so that every planned speed can fly them."""
+    altitudes (at take-off mass), so that every planned speed can fly them; method B's bypass
+    priced as the detour guidance flies."""
     frame = origin_frame(sc)
     nodes = []
     for w in sc.waypoints:
@@ -67,7 +68,8 @@ def build_mission(sc: Scenario, performance: PerformanceModel) -> Mission:
         tuple(zones), wind_east_north_mps(sc),
         Costs(price=sc.price, fuel_per_kg=sc.fuel_cost_per_kg, time_per_s=sc.time_cost_per_s),
         reserve_fuel_kg=sc.reserve_kg, turn_bank_rad=turn_bank_rad(),
-        turn_tas_mps=_fastest_tas_mps(sc, performance), speed_reserve_frac=SPEED_RESERVE_FRAC)
+        turn_tas_mps=_fastest_tas_mps(sc, performance), speed_reserve_frac=SPEED_RESERVE_FRAC,
+        flown_bypass=True)
 
 
 def _fastest_tas_mps(sc: Scenario, performance: PerformanceModel) -> float:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -9,12 +10,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from planner.flight_path import fillet
 from planner.geometry import (
     bypass_arc_m,
+    detour_vertices,
     distance_to_zone_edge_m,
     exposure_rate_per_s,
     inside_zone,
     leg_zone_fractions,
+    polyline_lengths_m,
     profile_zone_fractions,
     sphere_chord_params,
 )
@@ -144,3 +148,46 @@ def test_profile_fractions_follow_the_climb_first_profile():
     half_chord = math.sqrt(3500.0**2 - 3000.0**2)
     assert profile_zone_fractions(p, q, 0.25, [zone])[0] == pytest.approx(
         2 * half_chord / 20000.0, rel=1e-9)
+
+
+def test_flown_bypass_prices_the_detour_guidance_flies():
+    """The flown bypass's length is guidance's path through the detour's vertices (fly-by
+    turns at the mission radius), drawn in geodetic waypoints; that path stays outside the
+    zone's cross-section at the leg's altitude, so the variant carries no danger."""
+    from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
+    from guidance.frames import LocalFrame
+    from guidance.path import path_leg_lengths_m
+    from planner.flight_path import turn_arc
+
+    base = one_leg_mission((-20_000.0, 1000.0), (20_000.0, 1000.0))
+    m = dataclasses.replace(base, turn_bank_rad=math.radians(20.0), turn_tas_mps=60.0,
+                            flown_bypass=True)
+    detour = path_data(m, PlanState("TOW"), (Leg(1, True),))
+    assert detour.exposure_per_s[0] == 0.0
+    p, q = (np.asarray(nd.pos_m) for nd in m.nodes)
+    pts = [tuple(p[:2]), *detour_vertices(p, q, m.zones), tuple(q[:2])]
+    assert len(pts) > 3
+    frame = LocalFrame(43.0, 1.0)
+    wps = tuple(Waypoint(f"V{i}", *frame.to_geodetic(e, n, 0.0)[:2], 3000.0)
+                for i, (e, n) in enumerate(pts))
+    plan = FlightPlan(wps, tuple(LegTarget(50.0) for _ in wps[1:]), turn_radius_m=m.turn_radius_m)
+    assert detour.ground_m[0] == pytest.approx(sum(path_leg_lengths_m(plan, m.turn_radius_m)),
+                                               rel=1e-5)
+    # the sharp polygon is longer than the flown path (its corners are cut), and the paper's
+    # arc over the sphere is another length again (here longer: it climbs over the dome)
+    assert sum(polyline_lengths_m(pts)) > detour.ground_m[0]
+    assert detour.ground_m[0] != path_data(base, PlanState("TOW"), (Leg(1, True),)).ground_m[0]
+    # every fillet at a vertex keeps out of the cross-section circle (radius at 3,000 m)
+    section = math.sqrt(8000.0**2 - 3000.0**2)
+    arr = np.array(pts)
+    for k in range(1, len(arr) - 1):
+        u_in = (arr[k] - arr[k - 1]) / np.linalg.norm(arr[k] - arr[k - 1])
+        u_out = (arr[k + 1] - arr[k]) / np.linalg.norm(arr[k + 1] - arr[k])
+        f = fillet(u_in, u_out, np.linalg.norm(arr[k] - arr[k - 1]),
+                   np.linalg.norm(arr[k + 1] - arr[k]), m.turn_radius_m)
+        arc = turn_arc(u_in, f)
+        for b in np.linspace(0.0, arc.sweep_rad, 20):
+            bearing = arc.start_bearing_rad + arc.direction * b
+            pt = arr[k] + np.array(arc.centre_en) + arc.radius_m * np.array(
+                [math.sin(bearing), math.cos(bearing)])
+            assert np.hypot(*pt) > section

@@ -10,8 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from bench.detour import detour_vertices, polyline_lengths_m
-from planner.geometry import sphere_chord_params
+from planner.geometry import detour_vertices, polyline_lengths_m, sphere_chord_params
 from planner.mission import DangerZone
 
 
