@@ -58,8 +58,8 @@ class DangerZoneSpec:
 class Checks:
     """Tolerances of the run's checks (defaults documented in scenarios/README.md)."""
 
-    fuel_rel_tol: float = 0.03
-    time_rel_tol: float = 0.02
+    fuel_rel_tol: float = 0.015
+    time_rel_tol: float = 0.01
     window_tol_s: float = 30.0
     exposure_rel_tol: float = 0.10
     exposure_abs_tol: float = 1e-4

@@ -17,7 +17,7 @@ def test_smoke_scenario_loads():
     sc = load_scenario(SMOKE)
     assert sc.name == "smoke"
     assert sc.waypoints[0].type == "TOW"
-    assert sc.checks.fuel_rel_tol == 0.03
+    assert sc.checks.fuel_rel_tol == 0.015
 
 
 @pytest.mark.parametrize(
