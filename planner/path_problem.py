@@ -286,30 +286,56 @@ def freeze(
                               vs2_mps=np.concatenate([vs, np.zeros(n)]))
         m_start = state.mass_kg - np.concatenate([[0.0], np.cumsum(fuel)[:-1]])
     mass = m_start - 0.5 * fuel
-    data = _profile_exposure(data, mission, climb, t)
+    data = _profile_exposure(data, mission, climb, t, cache)
     budget = state.fuel_kg - mission.reserve_fuel_kg
     c = mission.costs
     return SpeedProblem(data, perf, mass, climb, vs, alt_c, lo, hi, state.p_alive, c.price,
                         c.fuel_per_kg, c.time_per_s, budget, leg_fuel_ref_kg=fuel), Status.OPTIMAL
 
 
+def _zones_near(mission: Mission, i: int, j: int) -> tuple:
+    """Zones whose half-ball a leg i→j could touch at some altitude between its ends: those
+    closer horizontally to the leg than their radius, and reaching above its lower end."""
+    p = np.asarray(mission.nodes[i].pos_m, dtype=float)
+    q = np.asarray(mission.nodes[j].pos_m, dtype=float)
+    d = q[:2] - p[:2]
+    length2 = float(d @ d)
+    near = []
+    for zone in mission.zones:
+        c = np.asarray(zone.centre_m[:2], dtype=float)
+        t = min(max(float((c - p[:2]) @ d) / length2, 0.0), 1.0) if length2 > 0 else 0.0
+        if (np.hypot(*(p[:2] + t * d - c)) < zone.radius_m
+                and min(p[2], q[2]) < zone.radius_m + zone.centre_m[2]):
+            near.append(zone)
+    return tuple(near)
+
+
 def _profile_exposure(data: PathData, mission: Mission, climb_s: np.ndarray,
-                      duration_s: np.ndarray) -> PathData:
+                      duration_s: np.ndarray, cache: dict | None) -> PathData:
     """The path's exposure rates along the climb-first profile flown (climb times frozen at
     the reference durations), for the legs that change altitude; bypass variants keep theirs."""
     if not mission.zones:
         return data
-    expo = data.exposure_per_s.copy()
-    lam = np.array([z.kill_rate_per_s for z in mission.zones])
+    expo = None
     for k in np.nonzero(data.alt_end_m != data.alt_start_m)[0]:
         if data.bypass[k]:
             continue
-        p = mission.nodes[data.nodes[k]].pos_m
-        q = mission.nodes[data.nodes[k + 1]].pos_m
+        i, j = data.nodes[k], data.nodes[k + 1]
+        key = ("near", i, j)
+        near = cache.get(key) if cache is not None else None
+        if near is None:
+            near = _zones_near(mission, i, j)
+            if cache is not None:
+                cache[key] = near
+        if not near and data.exposure_per_s[k] == 0.0:
+            continue  # no zone within reach of any profile of this leg
+        p, q = mission.nodes[i].pos_m, mission.nodes[j].pos_m
         frac = profile_zone_fractions(np.asarray(p), np.asarray(q),
-                                      float(climb_s[k] / duration_s[k]), mission.zones)
-        expo[k] = float(lam @ frac)
-    return dataclasses.replace(data, exposure_per_s=expo)
+                                      float(climb_s[k] / duration_s[k]), near)
+        if expo is None:
+            expo = data.exposure_per_s.copy()
+        expo[k] = sum(z.kill_rate_per_s * f for z, f in zip(near, frac, strict=True))
+    return data if expo is None else dataclasses.replace(data, exposure_per_s=expo)
 
 
 def _shortest_leg_with_climb(slack, lo_s: float, hi_s: float, *, iters: int = 30) -> float | None:

@@ -51,10 +51,10 @@ def test_planned_and_flown_fuel_and_time_agree(smoke_run):
     time_err = abs(r["duration_flown_s"] - r["duration_planned_s"]) / r["duration_planned_s"] * 100
     assert checks["mission_fuel_error"]["value"] == pytest.approx(fuel_err, rel=1e-12)
     assert checks["mission_time_error"]["value"] == pytest.approx(time_err, rel=1e-12)
-    # within the default tolerances of scenarios/README.md (3 % fuel, 2 % time)
-    assert checks["mission_fuel_error"]["limit"] == 3.0
-    assert checks["mission_time_error"]["limit"] == 2.0
-    assert fuel_err <= 3.0 and time_err <= 2.0
+    # within the default tolerances of scenarios/README.md (1.5 % fuel, 1 % time)
+    assert checks["mission_fuel_error"]["limit"] == 1.5
+    assert checks["mission_time_error"]["limit"] == 1.0
+    assert fuel_err <= 1.5 and time_err <= 1.0
 
 
 def test_log_is_finished_and_holds_the_run(smoke_run):
