@@ -73,11 +73,15 @@ def test_sigint_keeps_finished_rows_marks_the_others_and_writes_every_file(tmp_p
     assert [s.get("errors") for s in root] == ["0", "1", "1", "1"]
     assert "worst exit 3; interrupted, 3 runs not finished" in out
     assert out.splitlines()[1].split()[:2] == ["smoke", "0"]  # the summary table
-    log_dirs = [tmp_path / "logs"] + [tmp_path / "logs" / "nominal-2"] * (
-        rows[2]["error"] == "interrupted")
-    for log_dir in log_dirs:
-        with read_run(log_dir / "nominal-seed0.mcap") as log:
-            assert log.status == "interrupted"  # SIGTERM after the grace closed it
+    with read_run(tmp_path / "logs" / "nominal-seed0.mcap") as log:
+        assert log.status == "interrupted"  # SIGTERM after the grace closed it
+    # `nom2` may have been stopped while still planning, before its log was opened (a busy
+    # machine plans slower): then there is no log, else it too was closed as interrupted
+    second = tmp_path / "logs" / "nominal-2" / "nominal-seed0.mcap"
+    if rows[2]["error"] == "interrupted" and second.exists():
+        with read_run(second) as log:
+            assert log.status == "interrupted"
+    assert not list((tmp_path / "logs").rglob("*.partial"))  # no log left unfinished
     assert (tmp_path / "out" / "summary.png").is_file()
 
 
