@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.flight_path import StartTurn, fillet, start_turn
-from planner.geometry import profile_zone_fractions
+from planner.flight_path import StartTurn, fillet, leg_lengths_m, start_turn
+from planner.geometry import flown_detour, profile_zone_fractions
 from planner.leg_fuel import leg_fuel_kg, tas_from_duration
 from planner.mission import Mission
 from planner.observations import Ledger, advance, observation
@@ -92,8 +92,12 @@ def path_data(
         cols[0] = cols[0] - _turn_shortening_m(mission, state, nodes,
                                                tuple(lg.bypass for lg in legs), cache)
         if state.course_rad is not None:  # the plan begins with a turn onto its first leg
-            cols[0][0] += _start(mission, state, nodes[1], cache).length_m - float(
-                mission.arcs.ground_m[nodes[0], nodes[1]])
+            if legs[0].bypass and mission.flown_bypass:
+                cols[0][0] += _start_on_detour_m(mission, state, nodes[1], cache) - float(
+                    mission.arcs.bypass_ground_m[nodes[0], nodes[1]])
+            else:
+                cols[0][0] += _start(mission, state, nodes[1], cache).length_m - float(
+                    mission.arcs.ground_m[nodes[0], nodes[1]])
     z = np.array([mission.nodes[x].pos_m[2] for x in nodes])
     return PathData(nodes, tuple(lg.bypass for lg in legs), cols[0], cols[1], cols[2], z[:-1],
                     z[1:], cols[3], cols[4], cols[5], np.array(tx), frozenset(ledger.pending),
@@ -111,6 +115,26 @@ def _start(mission: Mission, state: PlanState, first: int, cache: dict | None) -
         if cache is not None:
             cache[key] = st
     return st
+
+
+def _start_on_detour_m(mission: Mission, state: PlanState, first: int, cache: dict | None
+                       ) -> float:
+    """Length (m) of a bypassed first leg flown from the state's course: the start turn onto
+    the detour's first side, then the detour with its fly-by turns (none at its end)."""
+    key = ("start_detour", first)
+    length = cache.get(key) if cache is not None else None
+    if length is None:
+        p = np.asarray(mission.nodes[mission.index[state.node_id]].pos_m, dtype=float)
+        q = np.asarray(mission.nodes[first].pos_m, dtype=float)
+        det = flown_detour(p, q, mission.zones, mission.turn_radius_m)
+        pts = det.points_en.copy()
+        st = start_turn(state.course_rad, pts[1] - pts[0], mission.turn_radius_m)
+        pts[0] = pts[0] + np.asarray(st.exit_en)
+        length = float(np.sum(leg_lengths_m(pts, mission.turn_radius_m))) + (
+            st.length_m - st.straight_m)
+        if cache is not None:
+            cache[key] = length
+    return length
 
 
 def _turn_shortening_m(mission: Mission, state: PlanState, nodes: tuple[int, ...],
@@ -135,7 +159,7 @@ def _turn_shortening_m(mission: Mission, state: PlanState, nodes: tuple[int, ...
                 u_out, d_out = arcs.bypass_u_start[b, c], float(arcs.bypass_d_start_m[b, c])
             else:
                 u_out, d_out = arcs.course[b, c], float(arcs.ground_m[b, c])
-            if k == 1 and state.course_rad is not None:
+            if k == 1 and state.course_rad is not None and not bypass[0]:
                 st = _start(mission, state, b, cache)
                 u_in = (math.sin(st.course_out_rad), math.cos(st.course_out_rad))
                 d_in = st.straight_m

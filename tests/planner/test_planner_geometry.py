@@ -191,3 +191,27 @@ def test_flown_bypass_prices_the_detour_guidance_flies():
             pt = arr[k] + np.array(arc.centre_en) + arc.radius_m * np.array(
                 [math.sin(bearing), math.cos(bearing)])
             assert np.hypot(*pt) > section
+
+
+@pytest.mark.parametrize("course_deg", [0.0, 90.0, 200.0])
+def test_optimiser_and_evaluator_agree_on_a_bypassed_first_leg_after_a_start_turn(course_deg):
+    """A replan that begins with a turn onto a bypassed leg: the optimiser's leg length (start
+    turn onto the detour's first side) is the independent evaluator's, so its speeds are
+    admissible there."""
+    from planner.analytic_performance import AnalyticPerformance
+    from planner.evaluate import evaluate
+    from planner.plan import Plan
+    from planner.speed import optimise_speeds
+
+    base = one_leg_mission((-20_000.0, 1000.0), (20_000.0, 1000.0))
+    m = dataclasses.replace(base, turn_bank_rad=math.radians(20.0), turn_tas_mps=60.0,
+                            flown_bypass=True)
+    state = PlanState("TOW", fuel_kg=250.0, mass_kg=900.0, course_rad=math.radians(course_deg))
+    perf = AnalyticPerformance()
+    sol = optimise_speeds(m, state, perf, (Leg(1, True),), gap_rel_tol=1e-8)
+    plan = Plan(("TOW", "LW"), (True,), tuple(sol.durations_s), sol.g, 0.0)
+    ev = evaluate(m, perf, state, plan)
+    assert ev.feasible, ev.violations
+    data = path_data(m, state, (Leg(1, True),))
+    assert ev.leg_tas_mps[0] * plan.durations_s[0] == pytest.approx(data.ground_m[0], rel=1e-9)
+    assert abs(ev.g - sol.g) <= 1e-6 * abs(ev.g)
