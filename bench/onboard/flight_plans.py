@@ -3,10 +3,14 @@ bypassed leg as vertices round its zones, and per leg the TAS, arrival time and 
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
+
 import numpy as np
 
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.frames import LocalFrame
+from guidance.path import path_leg_lengths_m
 from planner.evaluate import Evaluation
 from planner.geometry import detour_vertices, polyline_lengths_m
 from planner.mission import Mission
@@ -24,7 +28,8 @@ def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluati
     aircraft's actual position when a replan takes over) and `start_course_rad` its ground
     track there: the plan then begins with the turn onto its first leg that the planner
     priced from the predicted state. Arrival times on the simulation
-    clock; a bypassed leg's time is shared among its pieces in proportion to their lengths."""
+    clock; a bypassed leg's time is shared among its pieces in proportion to their lengths
+    along the flown path."""
     def geodetic(e: float, n: float) -> tuple[float, float]:
         lat, lon, _ = frame.to_geodetic(e, n, 0.0)
         return float(lat), float(lon)
@@ -55,5 +60,24 @@ def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluati
                                   arrival_time_s=t_from + (t_to - t_from) * elapsed / total,
                                   climb_rate_mps=climb, descent_rate_mps=descent))
             leg_of.append(k)
-    return FlightPlan(tuple(wps), tuple(legs), turn_radius_m=mission.turn_radius_m,
-                      start_course_rad=start_course_rad), tuple(leg_of)
+    fp = FlightPlan(tuple(wps), tuple(legs), turn_radius_m=mission.turn_radius_m,
+                    start_course_rad=start_course_rad)
+    return _times_along_the_path(fp, tuple(leg_of), ev, mission_start_sim_s), tuple(leg_of)
+
+
+def _times_along_the_path(fp: FlightPlan, leg_of: tuple[int, ...], ev: Evaluation,
+                          mission_start_sim_s: float) -> FlightPlan:
+    """`fp` with each plan leg's time shared among its pieces in proportion to their lengths
+    along the fly-by path guidance flies (a detour's pieces are cut by their turns unevenly)."""
+    if all(a != b for a, b in itertools.pairwise(leg_of)):
+        return fp  # no leg in pieces: the plan's own arrival times
+    lengths = path_leg_lengths_m(fp, fp.turn_radius_m or 0.0)
+    legs = []
+    for i, leg in enumerate(fp.legs):
+        k = leg_of[i]
+        mine = [j for j, kk in enumerate(leg_of) if kk == k]
+        share = sum(lengths[j] for j in mine if j <= i) / sum(lengths[j] for j in mine)
+        t_from = mission_start_sim_s + ev.arrival_s[k]
+        t_to = mission_start_sim_s + ev.arrival_s[k + 1]
+        legs.append(dataclasses.replace(leg, arrival_time_s=t_from + (t_to - t_from) * share))
+    return dataclasses.replace(fp, legs=tuple(legs))
