@@ -18,7 +18,7 @@ from aircraft.errors import (
     PropertyError,
     SimulationDiverged,
 )
-from aircraft.units import KG_PER_LB, M_PER_FT, N_PER_LBF
+from aircraft.units import KG_PER_LB, M_PER_FT, M_PER_IN, N_PER_LBF
 
 #: Directory that holds `aircraft/<model>/<model>.xml` (JSBSim's "root").
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
@@ -137,6 +137,10 @@ class Aircraft:
             self.get(f"propulsion/tank[{i}]/contents-lbs") * KG_PER_LB
             for i in range(self._tank_count)
         )
+        # The payload point mass's place in the model, kept in JSBSim's own inches so that
+        # `set_loading` puts it back exactly after a trim at a moved point mass.
+        self._payload_location_in = (self.get("inertia/pointmass-location-X-inches"),
+                                     self.get("inertia/pointmass-location-Z-inches"))
 
     # ----- properties ---------------------------------------------------------------
     def _read_catalogue(self) -> dict[str, bool]:
@@ -194,8 +198,30 @@ class Aircraft:
         return self._tank_count
 
     # ----- loading and initial conditions -------------------------------------------
-    def set_loading(self, *, fuel_kg: float, payload_kg: float) -> None:
-        """Fuel spread evenly over the tanks, payload on point mass 0."""
+    @property
+    def fuel_capacity_kg(self) -> float:
+        """Usable fuel of all tanks together, kg."""
+        return sum(self._tank_capacity_kg)
+
+    @property
+    def payload_location_m(self) -> tuple[float, float]:
+        """(x, z) of the payload point mass in the model (structural frame, m)."""
+        x_in, z_in = self._payload_location_in
+        return x_in * M_PER_IN, z_in * M_PER_IN
+
+    @property
+    def fuel_location_m(self) -> tuple[float, float]:
+        """(x, z) of the fuel's centre of mass (structural frame, m): `set_loading` spreads the
+        fuel evenly over the tanks, so it is their mean location whatever the quantity."""
+        n = self.tank_count
+        x_in = sum(self.get(f"propulsion/tank[{i}]/x-position") for i in range(n)) / n
+        z_in = sum(self.get(f"propulsion/tank[{i}]/z-position") for i in range(n)) / n
+        return x_in * M_PER_IN, z_in * M_PER_IN
+
+    def set_loading(self, *, fuel_kg: float, payload_kg: float,
+                    payload_location_m: tuple[float, float] | None = None) -> None:
+        """Fuel spread evenly over the tanks, payload on point mass 0, at (x, z)
+        `payload_location_m` (structural frame, m) or, by default, where the model puts it."""
         capacity_kg = sum(self._tank_capacity_kg)
         if not 0.0 <= fuel_kg <= capacity_kg + 1e-9:
             raise InitialConditionError(
@@ -206,6 +232,10 @@ class Aircraft:
         for i in range(self.tank_count):
             self.set(f"propulsion/tank[{i}]/contents-lbs", fuel_kg / self.tank_count / KG_PER_LB)
         self.set("inertia/pointmass-weight-lbs[0]", payload_kg / KG_PER_LB)
+        x_in, z_in = (self._payload_location_in if payload_location_m is None
+                      else (payload_location_m[0] / M_PER_IN, payload_location_m[1] / M_PER_IN))
+        self.set("inertia/pointmass-location-X-inches", x_in)
+        self.set("inertia/pointmass-location-Z-inches", z_in)
 
     def set_initial_conditions(
         self,

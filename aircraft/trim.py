@@ -115,15 +115,19 @@ def trim(
     vs_mps: float | None = 0.0,
     throttle: float | None = None,
     settings: TrimSettings | None = None,
+    payload_location_m: tuple[float, float] | None = None,
 ) -> TrimPoint:
     """Trim at `tas_mps`, `alt_m` and loading, either at climb rate `vs_mps` (solving for the
-    throttle) or at a fixed `throttle` (solving for the climb rate). Raises TrimFailure."""
+    throttle) or at a fixed `throttle` (solving for the climb rate). Raises TrimFailure.
+    `payload_location_m` (x, z, m) moves the payload point mass (`aircraft.loading.cg_loading`);
+    by default it stays where the model puts it."""
     settings = settings or TrimSettings()
     if (vs_mps is None) == (throttle is None):
         raise ValueError("give exactly one of vs_mps or throttle")
     if throttle is not None and not 0.0 <= throttle <= 1.0:
         raise ValueError(f"throttle {throttle} outside 0..1")
-    ac.set_loading(fuel_kg=fuel_kg, payload_kg=payload_kg)
+    ac.set_loading(fuel_kg=fuel_kg, payload_kg=payload_kg,
+                   payload_location_m=payload_location_m)
     ac.set_initial_conditions(lat_rad=0.0, lon_rad=0.0, alt_m=alt_m, tas_mps=tas_mps,
                               heading_rad=0.0, terrain_elevation_m=_TERRAIN_M)
     ac.start_engine()
