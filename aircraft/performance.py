@@ -11,8 +11,6 @@ valid. Implements the planner's `PerformanceModel` protocol.
 from __future__ import annotations
 
 import bisect
-import csv
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -21,27 +19,13 @@ from scipy.interpolate import PchipInterpolator
 
 from aircraft.calibrate import FORMAT_VERSION, model_hash
 from aircraft.errors import PerformanceTableError
+from aircraft.loading import MAX_PAYLOAD_KG, NOMINAL_PAYLOAD_KG
 from aircraft.sim import PROJECT_ROOT
+from aircraft.table_file import Axes, Grids, load_grids
 
 NOMINAL_CLIMB_RATE_MPS = 2.5
 NOMINAL_DESCENT_RATE_MPS = 2.5
 CLIMB_POWER_MARGIN = 0.7  # climb at no more than 70 % of the full-throttle climb rate
-
-
-def _read(path: Path) -> tuple[dict[str, str], list[dict[str, str]]]:
-    if not path.is_file():
-        raise PerformanceTableError(f"{path}: missing; generate it with `bench calibrate`")
-    meta: dict[str, str] = {}
-    lines = path.read_text().splitlines()
-    body = []
-    for line in lines:
-        if line.startswith("#"):
-            key, sep, value = line[1:].strip().partition("=")
-            if sep:
-                meta[key] = value
-        else:
-            body.append(line)
-    return meta, list(csv.DictReader(body))
 
 
 def _fill_along_axis0(values: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -76,52 +60,33 @@ def _bracket(axis: tuple[float, ...], value: float) -> tuple[int, float]:
     return i, (v - axis[i]) / (axis[i + 1] - axis[i])
 
 
-@dataclass(frozen=True)
-class _Axes:
-    tas: np.ndarray
-    alt: np.ndarray
-    mass: np.ndarray
-    vs: np.ndarray
-
-
 class PerformanceTable:
-    """Fuel flow and limits of the JSBSim model, from `performance.csv` and `envelope.csv`."""
+    """Fuel flow and limits of the JSBSim model, from `performance.csv` and `envelope.csv`, for
+    one payload (kg; the rest of the mass is fuel). The default, the nominal 204 kg, is the
+    nominal loading rule's table (`aircraft.loading.loading_for_mass`: 204 kg while the mass
+    holds it with 5 kg of fuel, less below 721 kg), the table of format 1 value for value; any
+    other payload in 0..400 kg is interpolated between the calibrated ones at every mass."""
 
     def __init__(self, folder: Path | None = None, *, model: str = "male",
-                 check_hash: bool = True):
+                 check_hash: bool = True, payload_kg: float = NOMINAL_PAYLOAD_KG):
         folder = Path(folder) if folder else PROJECT_ROOT / "aircraft" / model
-        perf_meta, perf_rows = _read(folder / "performance.csv")
-        env_meta, env_rows = _read(folder / "envelope.csv")
-        for path, meta in ((folder / "performance.csv", perf_meta),
-                           (folder / "envelope.csv", env_meta)):
-            if meta.get("format_version") != str(FORMAT_VERSION):
-                raise PerformanceTableError(
-                    f"{path}: format_version {meta.get('format_version')!r}, expected "
-                    f"{FORMAT_VERSION}; regenerate with `bench calibrate`")
-            if check_hash and meta.get("model_sha256") != model_hash(model):
-                raise PerformanceTableError(
-                    f"{path}: computed from other model files than the current '{model}' "
-                    "(model_sha256 differs); regenerate with `bench calibrate`")
-        self._build(perf_rows, env_rows)
+        payload_kg = float(payload_kg)
+        if not 0.0 <= payload_kg <= MAX_PAYLOAD_KG:
+            raise PerformanceTableError(
+                f"payload_kg = {payload_kg:g} kg outside 0..{MAX_PAYLOAD_KG:g} kg")
+        perf_meta, env_meta, loadings = load_grids(folder, format_version=FORMAT_VERSION)
+        if check_hash:
+            for name, meta in (("performance.csv", perf_meta), ("envelope.csv", env_meta)):
+                if meta.get("model_sha256") != model_hash(model):
+                    raise PerformanceTableError(
+                        f"{folder / name}: computed from other model files than the current "
+                        f"'{model}' (model_sha256 differs); regenerate with `bench calibrate`")
+        self.payload_kg = payload_kg
+        self._build(loadings.axes, loadings.for_payload(payload_kg))
 
-    def _build(self, perf_rows: list[dict[str, str]], env_rows: list[dict[str, str]]) -> None:
-        steady = [r for r in perf_rows if r["kind"] == "steady"]
-        full = [r for r in perf_rows if r["kind"] == "full_throttle"]
-        ax = _Axes(*(np.array(sorted({float(r[k]) for r in steady}))
-                     for k in ("tas_mps", "alt_m", "mass_kg", "vs_mps")))
-        shape = (ax.tas.size, ax.alt.size, ax.mass.size, ax.vs.size)
-        ff = np.full(shape, np.nan)
-        thr_pw = np.full((*shape, 2), np.nan)  # trimmed throttle and shaft power, W
-        for r in steady:
-            idx = (np.searchsorted(ax.tas, float(r["tas_mps"])),
-                   np.searchsorted(ax.alt, float(r["alt_m"])),
-                   np.searchsorted(ax.mass, float(r["mass_kg"])),
-                   np.searchsorted(ax.vs, float(r["vs_mps"])))
-            if r["status"] == "ok":
-                ff[idx] = float(r["fuel_flow_kg_h"]) / 3600.0
-                thr_pw[idx] = (float(r["throttle"]), float(r["shaft_power_kw"]) * 1000.0)
-        if np.isnan(ff).all():
-            raise PerformanceTableError("performance.csv holds no trimmed point")
+    def _build(self, ax: Axes, g: Grids) -> None:
+        ff = np.ascontiguousarray(g.fuel_flow)
+        thr_pw = np.ascontiguousarray(g.throttle_power)  # trimmed throttle and shaft power, W
         # Climbs beyond full power are filled first along the climb-rate axis (fuel flow is
         # nearly linear in climb power), then what is left along the airspeed axis.
         ff = np.moveaxis(_fill_along_axis0(np.moveaxis(ff, 3, 0), ax.vs), 0, 3)
@@ -134,20 +99,11 @@ class PerformanceTable:
                                                           for a in (ax.alt, ax.mass, ax.vs))
         self._spline = PchipInterpolator(ax.tas, ff, axis=0)
         self._dspline = self._spline.derivative()
-        vs_max = np.full(shape[:3], np.nan)
-        for r in full:
-            if r["status"] == "ok":
-                vs_max[np.searchsorted(ax.tas, float(r["tas_mps"])),
-                       np.searchsorted(ax.alt, float(r["alt_m"])),
-                       np.searchsorted(ax.mass, float(r["mass_kg"]))] = float(r["vs_mps"])
+        vs_max = np.ascontiguousarray(g.full_throttle_vs)
         self._vs_max_spline = PchipInterpolator(ax.tas, _fill_along_axis0(vs_max, ax.tas), axis=0)
-        env = {(float(r["alt_m"]), float(r["mass_kg"])): r for r in env_rows}
-        self._v_min = np.array([[float(env[(a, m)]["min_tas_mps"]) for m in ax.mass]
-                                for a in ax.alt])
-        self._v_stall = np.array([[float(env[(a, m)]["stall_tas_mps"]) for m in ax.mass]
-                                  for a in ax.alt])
-        self._v_max = np.array([[float(env[(a, m)]["max_level_tas_mps"]) for m in ax.mass]
-                                for a in ax.alt])
+        self._v_min = np.ascontiguousarray(g.v_min)
+        self._v_stall = np.ascontiguousarray(g.v_stall)
+        self._v_max = np.ascontiguousarray(g.v_max)
 
     # ----- interpolation ------------------------------------------------------------
     def _blend(self, grid_values: np.ndarray, alt_m: float, mass_kg: float,

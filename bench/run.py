@@ -108,7 +108,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
         raise InputError(f"seed {seed!r}: must be an integer >= 0")
     settings = settings or RunSettings()
     result = RunResult(scenario=sc.name, seed=seed)
-    table = PerformanceTable()
+    table = PerformanceTable(payload_kg=sc.payload_kg)
     mission = build_mission(sc, table)
     state = initial_state(sc)
     found = search(mission, state, table, sc.algorithm, budget_nodes=sc.budget_nodes)

@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     sc = load_scenario_input(args.scenario)
     if args.performance == "table":
         from aircraft.performance import PerformanceTable
-        perf = PerformanceTable()
+        perf = PerformanceTable(payload_kg=sc.payload_kg)
     else:
         from planner.analytic_performance import AnalyticPerformance
         perf = AnalyticPerformance()

@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     budget = ({"budget_s": args.budget_s} if args.budget_s is not None
               else {"budget_nodes": sc.budget_nodes if args.budget_nodes is None
                     else args.budget_nodes})
-    table = PerformanceTable()
+    table = PerformanceTable(payload_kg=sc.payload_kg)
     result = search(build_mission(sc, table), initial_state(sc), table, name, **budget)
     out = result_to_dict(result)
     if args.json:

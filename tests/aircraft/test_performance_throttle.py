@@ -6,17 +6,27 @@ import csv
 import numpy as np
 import pytest
 
+from aircraft.loading import loading_for_mass
+from aircraft.performance import PerformanceTable
 from aircraft.sim import PROJECT_ROOT
 
 
-def _ok_rows():
+def _ok_rows(payload_kg=None):
+    """Trimmed steady rows of the nominal loading (None) or of one calibrated payload."""
     path = PROJECT_ROOT / "aircraft" / "male" / "performance.csv"
     lines = [line for line in path.read_text().splitlines() if not line.startswith("#")]
-    return [r for r in csv.DictReader(lines) if r["kind"] == "steady" and r["status"] == "ok"]
+    rows = [r for r in csv.DictReader(lines) if r["kind"] == "steady" and r["status"] == "ok"]
+    if payload_kg is None:
+        return [r for r in rows
+                if float(r["payload_kg"]) == loading_for_mass(float(r["mass_kg"]))[1]]
+    return [r for r in rows if float(r["payload_kg"]) == payload_kg]
 
 
-def test_throttle_and_power_pass_through_the_trimmed_points(table):
-    rows = _ok_rows()
+@pytest.mark.parametrize("payload_kg", [None, 0.0, 300.0])
+def test_throttle_and_power_pass_through_the_trimmed_points(table, payload_kg):
+    rows = _ok_rows(payload_kg)
+    if payload_kg is not None:
+        table = PerformanceTable(payload_kg=payload_kg)
     rng = np.random.default_rng(7)
     for i in rng.choice(len(rows), size=60, replace=False):
         r = rows[i]
