@@ -12,10 +12,12 @@ with e the trimmed elevator, which is linear in the centre of gravity and interp
 c is fitted per grid cell by least squares over the calibrated payloads (y ~ a + b P + c |e|),
 and the rest s = y - c |e| is interpolated linearly. At a calibrated payload this gives the
 calibrated value; between two payloads whose elevators have the same sign it is plain linear
-interpolation (|e| is linear there), so c only acts across a sign change. Against trims every
-25 kg at 0, 3,000 and 6,000 m (all table airspeeds and masses, climb rates -2.5, 0, +2.5 m/s;
-payloads 0/100/200/300/400 kg) the fuel-flow error is 0.04 % RMS (linear: 0.27 %), 0.09 % at
-the 99th percentile.
+interpolation (|e| is linear there), so c only acts across a sign change. Measured before
+choosing the calibrated payloads: with trims every 25 kg of payload at 0, 3,000 and 6,000 m (all
+table airspeeds and masses, climb rates -2.5, 0, +2.5 m/s, loadings a flight can have) and
+payloads 0/100/200/300/400 kg as nodes, the fuel-flow error of this interpolation at the other
+payloads is 0.04 % RMS and 0.09 % at the 99th percentile (linear interpolation: 0.27 % RMS, 2.2 %
+at worst).
 """
 
 from __future__ import annotations

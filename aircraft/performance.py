@@ -5,7 +5,10 @@ Frank-Wolfe gradients are continuous and local so that no trim far away makes it
 and linear in altitude, mass and climb rate. Points the model cannot trim (beyond maximum power
 or below the stall) are filled along the airspeed axis by linear extrapolation only so that
 the spline has support; `tas_limits_mps` and `max_climb_rate_mps` say where the table is
-valid. Implements the planner's `PerformanceModel` protocol.
+valid. One table is one payload (`payload_kg`, default the nominal 204 kg): the payload moves
+the centre of gravity, hence the trim drag, at a given mass. Implements the planner's
+`PerformanceModel` protocol (fuel flow and its slope vectorised in TAS; altitude, mass and climb
+rate scalars, so it does not declare `broadcasts_arguments`).
 """
 
 from __future__ import annotations
