@@ -28,7 +28,9 @@ from bench.onboard.awareness.sensors import Sensors
 
 #: (case name, fault kind, size): leak in kg/h, power as the volumetric-efficiency fraction.
 CASES = (("nominal", None, 0.0), ("leak_2kgh", "leak", 2.0), ("leak_10kgh", "leak", 10.0),
-         ("power_0.8", "power", 0.8), ("power_0.6", "power", 0.6), ("engine_stop", "stop", 0.0))
+         ("power_0.8", "power", 0.8), ("power_0.6", "power", 0.6), ("engine_stop", "stop", 0.0),
+         ("leak_4kgh", "leak", 4.0), ("leak_40kgh", "leak", 40.0))
+# (the last two were appended so that the draws of the others, seeded by their index, stay)
 FLIGHT_S = 3600
 LEG_S = 600  # racetrack: 180 deg turn every 10 min
 FAULT_WINDOW_S = (900.0, 2100.0)

@@ -18,6 +18,7 @@ class ReplanReason(StrEnum):
     TIME_WINDOW = "time_window"
     WEATHER = "weather"
     FAILURE = "failure"  # an awareness alarm (leak, power loss)
+    ESTIMATE_UPDATE = "estimate_update"  # a failure's estimate left the band the plan assumed
     ABORT = "abort"  # operator abort, or an engine stop: no powered plan exists
 
 

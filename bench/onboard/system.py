@@ -17,6 +17,7 @@ from bench.clock import MissionClock
 from bench.mcaplog import LogLevel
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.awareness import Alarm, AlarmKind, Awareness, Estimate, Truth
+from bench.onboard.awareness.estimate_band import EstimateBand, Figures, figures_of
 from bench.onboard.flight_plans import flight_plan_of
 from bench.onboard.operator import mission_after
 from bench.onboard.records import ReplanMode, ReplanReason, ReplanRequest
@@ -40,6 +41,12 @@ _EVENT_REASON = {EventKind.THREAT: ReplanReason.THREAT_FAR,
                  EventKind.TIME_WINDOW: ReplanReason.TIME_WINDOW,
                  EventKind.ABORT: ReplanReason.ABORT}
 """The replan an operator event asks for (a threat may turn out close: see `operator_event`)."""
+
+
+def _figures_text(f: Figures) -> str:
+    """The figures in one phrase, units the reader's (kg/h)."""
+    return (f"leak {f.extra_flow_kg_s * 3600:.2f} kg/h, max TAS x{f.max_tas_factor:.3f}, "
+            f"fuel flow x{f.fuel_flow_factor:.3f}")
 
 
 @dataclass(frozen=True)
@@ -69,7 +76,8 @@ class OnboardSystem:
         self.fallback_unsafe = False  # a replan found no admissible plan, not even home
         self._queue = RequestQueue()
         self._pending: _Pending | None = None
-        self._degraded: dict[str, float] = {}
+        self._degraded: dict[str, float] = {}  # the figures a replan is given (after alarms)
+        self._band = EstimateBand(awareness.settings.band)
         self._iw_count = 0
         self._net_follows = True  # the net's phase follows the active plan (not going home)
         self.exposure = 0.0  # Σ λ·dt believed flown: known zones along the navigated track
@@ -103,23 +111,53 @@ class OnboardSystem:
         self.exposure += exposure_rate_per_s(self.mission.zones, (e_m, n_m, alt_m)) * dt_s
 
     def sense(self, t_s: float, truth: AircraftState) -> None:
-        """One awareness step on the sensors' view of `truth`; alarms ask for replans."""
+        """One awareness step on the sensors' view of `truth`; alarms ask for replans, and so
+        does a failure's estimate once it leaves the band of the plan in force."""
         est, raised = self.awareness.update(Truth.from_state(truth))
         self.estimate = est
         self.recorder.awareness(t_s, est.as_log())
+        stopped = any(a.kind is AlarmKind.ENGINE_STOP for a in self.alarms)
         for alarm in raised:
             self.alarms.append(alarm)
             self.alarm_times_s.append(t_s)
             self.recorder.note(t_s, "alarm", f"alarm {alarm.kind}: {alarm.message}",
                                LogLevel.WARNING, alarm=alarm.kind.value)
-            self._degraded = {"max_tas_factor": min(1.0, est.max_tas_factor),
-                              "fuel_flow_factor": max(1.0, est.fuel_flow_factor),
-                              "extra_flow_kg_s": max(0.0, est.leak_est_kg_s)}
+            self._band.restart(t_s)
             if alarm.kind is AlarmKind.ENGINE_STOP:  # no powered plan exists: the net's fallback
-                self._degraded["max_tas_factor"] = 0.0  # the planner has no glide model
+                stopped = True
+                self._degraded = {**self._figures(est).as_dict(),
+                                  "max_tas_factor": 0.0}  # the planner has no glide model
                 self._queue.push(ReplanRequest(t_s, ReplanReason.ABORT, alarm.kind.value))
-            elif not any(a.kind is AlarmKind.ENGINE_STOP for a in self.alarms[:-1]):
+            elif not stopped:
+                self._degraded = self._figures(est).as_dict()
                 self._queue.push(ReplanRequest(t_s, ReplanReason.FAILURE, alarm.kind.value))
+        if self.alarms and not stopped and not raised:
+            self._follow_estimate(t_s, est)
+
+    def _figures(self, est: Estimate) -> Figures:
+        """The degraded performance after the alarms raised so far, from the estimate now."""
+        return figures_of(est, {a.kind for a in self.alarms}, self.awareness.settings.band)
+
+    def _follow_estimate(self, t_s: float, est: Estimate) -> None:
+        """After a failure alarm every replan plans with the estimate of now; when no replan is
+        waiting and the estimate has left the band of the plan in force (`estimate_band`), one
+        is asked for."""
+        current = self._figures(est)
+        self._degraded = current.as_dict()
+        if self._queue or self._pending is not None:  # that replan will plan with `current`
+            self._band.restart(t_s)
+            return
+        assumed = Figures.of(self.active.perf)
+        kind = self._band.check(t_s, assumed=assumed, current=current,
+                                leak_std_kg_s=est.leak_std_kg_s,
+                                remaining_s=self.active.ev.arrival_s[-1] - t_s)
+        if kind is None:
+            return
+        self.recorder.note(t_s, "estimate_update", f"estimate update ({kind}): "
+                           f"{_figures_text(assumed)} planned, now {_figures_text(current)} "
+                           f"(leak sigma {est.leak_std_kg_s * 3600:.2f} kg/h)",
+                           alarm=kind.value)
+        self._queue.push(ReplanRequest(t_s, ReplanReason.ESTIMATE_UPDATE, kind.value))
 
     def operator_event(self, t_s: float, event: Event, e_m: float, n_m: float) -> None:
         """A message from the operator or the payload (threat, objective, window, wind,

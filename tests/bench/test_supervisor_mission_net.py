@@ -41,7 +41,7 @@ NOMINAL = Path(__file__).resolve().parents[2] / "scenarios" / "nominal.toml"
 PHASE_OF = {"ENU": "GO2ENU", "ENO": "GO2ENO", "EXO": "OPE_ENO2EXO", "TW": "TRANS_TW",
             "EXU": "GO2EXU", "LW": "GO2LW"}
 MODE_OF = {"threat_far": "best", "objective": "best", "time_window": "best", "weather": "best",
-           "threat_close": "fast", "failure": "fast", "abort": "abort"}
+           "threat_close": "fast", "failure": "fast", "estimate_update": "best", "abort": "abort"}
 
 
 @pytest.fixture(scope="module")

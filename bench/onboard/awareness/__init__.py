@@ -5,6 +5,7 @@ persistence."""
 from bench.onboard.awareness.monitor import Awareness
 from bench.onboard.awareness.settings import (
     AwarenessSettings,
+    EstimateBandSettings,
     FuelFilterSettings,
     LeakFitSettings,
     PowerSettings,
@@ -14,5 +15,5 @@ from bench.onboard.awareness.settings import (
 from bench.onboard.awareness.types import ALARM_KINDS, Alarm, AlarmKind, Estimate, Truth
 
 __all__ = ["ALARM_KINDS", "Alarm", "AlarmKind", "Awareness", "AwarenessSettings", "Estimate",
-           "FuelFilterSettings", "LeakFitSettings", "PowerSettings", "SensorSpecs", "Thresholds",
-           "Truth"]
+           "EstimateBandSettings", "FuelFilterSettings", "LeakFitSettings", "PowerSettings",
+           "SensorSpecs", "Thresholds", "Truth"]

@@ -90,10 +90,18 @@ class FuelFilter:
 
     def reset_leak(self, leak_kg_s: float, leak_std_kg_s: float) -> None:
         """Replace the leak state (and its variance, uncorrelated with the fuel) by an outside
-        estimate: the change-point fit made when the leak alarm is raised."""
+        estimate: after the leak alarm, the tracker's (`leak_tracker`)."""
         kf = self._kf
         kf.x[1, 0] = float(leak_kg_s)
         kf.P[1, 1] = float(leak_std_kg_s) ** 2
+        kf.P[0, 1] = kf.P[1, 0] = 0.0
+
+    def reset_fuel(self, fuel_kg: float, fuel_std_kg: float) -> None:
+        """Replace the fuel state (tared gauge units, the filter's own) and its variance: at the
+        leak alarm, from the tracker's fit (the lagging leak state has let it drift)."""
+        kf = self._kf
+        kf.x[0, 0] = float(fuel_kg)
+        kf.P[0, 0] = float(fuel_std_kg) ** 2
         kf.P[0, 1] = kf.P[1, 0] = 0.0
 
     @property

@@ -5,13 +5,13 @@ and alarms that need a condition to persist for a run of steps before they are r
 from __future__ import annotations
 
 import math
-from collections import deque
 
 import numpy as np
 
 from aircraft.performance import PerformanceTable
 from bench.onboard.awareness.fuel_filter import FuelEstimate, FuelFilter
-from bench.onboard.awareness.leak_fit import fit_leak
+from bench.onboard.awareness.hinge import ResidualSums
+from bench.onboard.awareness.leak_tracker import LeakTracker
 from bench.onboard.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
 from bench.onboard.awareness.sensors import Measurement, Sensors
 from bench.onboard.awareness.settings import AwarenessSettings
@@ -88,10 +88,12 @@ class Awareness:
         self._last_t: float | None = None
         self._alarms: list[str] = []
         self.last_power: PowerSample | None = None  # read by bench.benchmarks.awareness_mc
-        # gauge residual r = gauge + ∫ flowmeter dt (kg) over the last hour, for the leak fit
-        self._residual: deque[tuple[float, float]] = deque(
-            maxlen=settings.leak_fit.window_samples)
+        # gauge residual r = gauge + ∫ flowmeter dt (kg), for the leak after its alarm
+        self._residual = ResidualSums()
         self._burnt_kg = 0.0
+        self.leak = LeakTracker(self._residual, noise_var_kg2=self.fuel.gauge_variance_kg2,
+                                settings=settings.leak_fit, specs=settings.sensors)
+        self._next_refresh_s = math.inf
 
     def update(self, truth: Truth) -> tuple[Estimate, list[Alarm]]:
         """Current estimate and the alarms newly raised at this call (each kind once)."""
@@ -102,9 +104,9 @@ class Awareness:
         if self._mass0 is None:
             self._mass0 = truth.mass_kg
         fe = self.fuel.step(m.time_s, m.fuel_flow_kg_s, m.gauge_kg)
-        if self._residual:
+        if self._residual.n:
             self._burnt_kg += m.fuel_flow_kg_s * dt
-        self._residual.append((m.time_s, m.gauge_kg + self._burnt_kg))
+        self._residual.append(m.time_s, m.gauge_kg + self._burnt_kg, self._burnt_kg)
         mass_kg = self._mass0 - (self.fuel_kg0 - fe.fuel_kg)
         tas_prev = self._tas.value
         tas_s = self._tas.update(m.tas_mps, dt)
@@ -129,8 +131,7 @@ class Awareness:
         if self._stop_run.update(m.fuel_flow_kg_s < th.stop_flow_kg_s):
             raised.append("engine_stop")
         self._alarms.extend(raised)
-        if "fuel_leak" in raised:
-            fe = self._refit_leak(fe)
+        fe = self._track_leak(fe, m.time_s, started="fuel_leak" in raised)
         # the speed limit moves only once a power loss is declared: below the alarm the
         # deficit is noise and bias (a few per cent, see README) that the planner should not see
         fraction = min(max(1.0 - deficit, 0.0), 1.0) if "power_loss" in self._alarms else 1.0
@@ -146,16 +147,25 @@ class Awareness:
                            estimate=est) for k in raised]
 
 
-    def _refit_leak(self, fe: FuelEstimate) -> FuelEstimate:
-        """At the leak alarm, size the leak by the change-point fit (the slow filter lags a
-        sudden leak) and carry on filtering from it."""
-        t, r = (np.array(v) for v in zip(*self._residual, strict=True))
+    def _track_leak(self, fe: FuelEstimate, time_s: float, *, started: bool) -> FuelEstimate:
+        """From the leak alarm on, the leak is the tracker's (the slow filter lags a sudden
+        leak): started at the alarm, refreshed every `refresh_s` after. At each, the filter's
+        fuel is set to the fit's (the filter, told a leak, cannot know how far off that leak
+        has let it drift); in between it predicts with the tracker's leak and corrects with
+        the gauge."""
         lf = self.settings.leak_fit
-        fit = fit_leak(t, r, noise_var_kg2=self.fuel.gauge_variance_kg2,
-                       min_after_s=lf.min_after_s, step_s=lf.step_s)
-        if fit is None or fit.leak_kg_s <= fe.leak_kg_s:
+        if started and self.fuel.tare_kg is not None and self.leak.start() is not None:
+            self._next_refresh_s = time_s
+        track = self.leak.track
+        if track is None:
             return fe
-        self.fuel.reset_leak(fit.leak_kg_s, fit.leak_std_kg_s)
+        if time_s >= self._next_refresh_s:
+            if not started:
+                track = self.leak.refresh()
+            self._next_refresh_s = time_s + lf.refresh_s
+            gauge_kg = self._residual.r0_kg + track.residual_now_kg - self._burnt_kg
+            self.fuel.reset_fuel(gauge_kg - self.fuel.tare_kg, track.residual_now_std_kg)
+        self.fuel.reset_leak(track.leak_kg_s, track.leak_std_kg_s)
         return self.fuel.estimate()
 
 

@@ -85,18 +85,52 @@ class Thresholds:
 
 @dataclass(frozen=True, kw_only=True)
 class LeakFitSettings:
-    """Sizing the leak at its alarm (`leak_fit.fit_leak`, README "Sizing the leak at its
-    alarm"): the gauge residual is kept over the last `window_samples` steps (one hour at
-    1 Hz, as the README's figures were measured), candidate onsets on a `step_s` grid with at
-    least `min_after_s` of data on each side of the onset. `dt_s` is the update period assumed
-    at the first step (the monitor runs at 1 Hz), `min_dt_s` the floor of a step (two updates
-    at one sim time must not divide by zero)."""
+    """The leak after its alarm (`leak_tracker`, README "The leak after its alarm"). At the
+    alarm the onset is looked for over the last `window_s` of the gauge residual (one hour, as
+    the README's figures were measured), on a `step_s` grid with at least `min_after_s` of data
+    on each side; that hour and everything after it is fitted until landing. Every `refresh_s`
+    after the alarm the last knot may move by `knot_move_s` and a new knot is looked for at
+    least `min_segment_s` after it (within the last `window_s`): accepted when its coefficient
+    is over `change_z` sigmas at `change_refreshes` refreshes in a row (see README for how they
+    were chosen). `dt_s` is the update period assumed at the first step (the monitor runs at
+    1 Hz), `min_dt_s` the floor of a step (two updates at one sim time must not divide by
+    zero)."""
 
-    window_samples: int = 3600
+    window_s: float = 3600.0
     min_after_s: float = 60.0
     step_s: float = 10.0
+    refresh_s: float = 10.0
+    knot_move_s: float = 1800.0
+    min_segment_s: float = 300.0
+    change_z: float = 4.5
+    change_refreshes: int = 3
     dt_s: float = 1.0
     min_dt_s: float = 1e-3
+
+
+@dataclass(frozen=True, kw_only=True)
+class EstimateBandSettings:
+    """When a refined estimate asks for a replan (`estimate_band`, README "Estimates after the
+    alarm"). Leak: the plan's figure outside the estimate's `leak_k_sigma` interval (2: the
+    interval the Monte Carlo found to hold the true leak in >= 90 % of flights), more than
+    `leak_rel` (10 %) away from it, and `fuel_abs_kg` of fuel over the plan's remaining time
+    (0.5 kg: a third of the 1.5 % mission-fuel tolerance on a 100 kg mission). Maximum-TAS
+    factor: `max_tas_abs` (0.03, about 1.5 m/s at 50 m/s: above the max-TAS estimate's rms
+    error of ~1 m/s, see README). Fuel-flow factor: `flow_factor_abs` (0.02), applied only
+    beyond `flow_factor_dead_band` (0.02: the flowmeter's scale, 2 sigma 1 %, and the table's
+    error, ~1 %). Held `confirm_steps` 1 Hz steps in a row (30 s: longer than the 10-s
+    smoothing of the deficit and the tracker's 10-s refresh), at least `min_interval_s`
+    (600 s) after the previous request or the alarm: the leak's sigma falls as T^-1.5, so
+    requests further apart revise the figure by a similar factor each time."""
+
+    leak_k_sigma: float = 2.0
+    leak_rel: float = 0.10
+    fuel_abs_kg: float = 0.5
+    max_tas_abs: float = 0.03
+    flow_factor_abs: float = 0.02
+    flow_factor_dead_band: float = 0.02
+    confirm_steps: int = 30
+    min_interval_s: float = 600.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -108,3 +142,4 @@ class AwarenessSettings:
     power: PowerSettings = field(default_factory=PowerSettings)
     thresholds: Thresholds = field(default_factory=Thresholds)
     leak_fit: LeakFitSettings = field(default_factory=LeakFitSettings)
+    band: EstimateBandSettings = field(default_factory=EstimateBandSettings)

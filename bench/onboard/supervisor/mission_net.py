@@ -53,7 +53,7 @@ from planner.mission import NodeType
 
 NODE_TYPES = tuple(t.value for t in NodeType)  # TOW ENU EXU ENO EXO TW LW IW
 REASONS = ("threat_far", "threat_close", "objective", "time_window", "weather", "failure",
-           "abort")
+           "estimate_update", "abort")
 DEFAULT_FAST_REASONS = frozenset({"threat_close", "failure"})
 """Reasons planned with method F: the close threat (paper), and failures (our choice: a leak or
 a power loss makes every second of the old plan costly)."""
