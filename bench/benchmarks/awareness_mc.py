@@ -187,6 +187,7 @@ def run_flight(spec: FlightSpec) -> dict:
     wall_fly = time.perf_counter() - wall0
     aw = Awareness(table, settings=DEFAULT_SETTINGS, seed=spec.seed, fuel_kg0=spec.fuel_kg)
     alarms: dict[str, float] = {}
+    at_alarm: dict[str, float] = {}
     raw_deficit, series = [], []
     for tr in truths:
         est, raised = aw.update(tr)
@@ -195,12 +196,16 @@ def run_flight(spec: FlightSpec) -> dict:
         series.append((est.leak_est_kg_s, est.leak_std_kg_s, est.thrust_deficit_frac))
         for al in raised:
             alarms[al.kind] = al.time_s
+            if al.kind == "fuel_leak":  # the leak as the alarm's replan is given it
+                at_alarm = {"leak_est_kg_s": est.leak_est_kg_s,
+                            "leak_std_kg_s": est.leak_std_kg_s}
     times = np.array([tr.time_s for tr in truths])
     clear = times < (spec.fault_time_s if spec.fault else math.inf)
     margin = _margins(np.array(series)[clear], DEFAULT_SETTINGS.thresholds)
     last = truths[-1]
     return {
         "spec": spec.__dict__, "alarms": alarms, "wall_fly_s": wall_fly, "margin": margin,
+        "leak_at_alarm": at_alarm,
         "wall_total_s": time.perf_counter() - wall0,
         "end": {"fuel_kg": last.fuel_kg, "fuel_est_kg": est.fuel_est_kg,
                 "fuel_std_kg": est.fuel_std_kg, "leak_est_kg_s": est.leak_est_kg_s,
@@ -247,6 +252,28 @@ def _false_alarms(results: list[dict], kind: str, key=None) -> dict:
             "false_alarms_per_flight_hour": count / hours if hours else math.nan}
 
 
+def _leak_figures(results: list[dict], where: str) -> dict:
+    """The leak estimate (kg/h) of the flights that raised a leak alarm, at the alarm or at the
+    end of the flight: mean, sd and median, mean sigma, and the fraction of 2-sigma intervals
+    that hold the true leak."""
+    alarmed = [r for r in results if r.get("leak_at_alarm")]
+    est, std = (np.array([r[where][k] for r in alarmed]) * 3600.0
+                for k in ("leak_est_kg_s", "leak_std_kg_s"))
+    true = np.array([r["spec"]["size"] for r in alarmed])
+    if est.size == 0:
+        return {"flights": 0}
+    return {"flights": int(est.size), "mean_kg_h": float(np.mean(est)),
+            "sd_kg_h": float(np.std(est)), "median_kg_h": float(np.median(est)),
+            "mean_sigma_kg_h": float(np.mean(std)),
+            "coverage_2sigma": float(np.mean(np.abs(est - true) <= 2.0 * std))}
+
+
+def _leak_coverage(results: list[dict]) -> dict:
+    """The leak's estimate right after its alarm and at the end of the flight (README)."""
+    return {"at_alarm": _leak_figures(results, "leak_at_alarm"),
+            "at_end": _leak_figures(results, "end")}
+
+
 def summarise(results: list[dict]) -> dict:
     """Default-settings figures per case, and the sweep trade-off tables."""
     by_case = {c[0]: [r for r in results if r["spec"]["case"] == c[0]] for c in CASES}
@@ -274,6 +301,7 @@ def summarise(results: list[dict]) -> dict:
                    / r["end"]["leak_std_kg_s"] for r in rs]
             case["leak_end_error_in_sigmas"] = {"mean": float(np.mean(err)),
                                                 "rms": float(np.sqrt(np.mean(np.square(err))))}
+            case["leak_after_alarm"] = _leak_coverage(rs)
         out["cases"][name] = case
     margins = [r["margin"] for r in results if r.get("margin")]
     if margins:

@@ -115,21 +115,23 @@ class EstimateBandSettings:
     interval the Monte Carlo found to hold the true leak in >= 90 % of flights), more than
     `leak_rel` (10 %) away from it, and `fuel_abs_kg` of fuel over the plan's remaining time
     (0.5 kg: a third of the 1.5 % mission-fuel tolerance on a 100 kg mission). Maximum-TAS
-    factor: `max_tas_abs` (0.03, about 1.5 m/s at 50 m/s: above the max-TAS estimate's rms
-    error of ~1 m/s, see README). Fuel-flow factor: `flow_factor_abs` (0.02), applied only
-    beyond `flow_factor_dead_band` (0.02: the flowmeter's scale, 2 sigma 1 %, and the table's
-    error, ~1 %). Held `confirm_steps` 1 Hz steps in a row (30 s: longer than the 10-s
-    smoothing of the deficit and the tracker's 10-s refresh), at least `min_interval_s`
-    (600 s) after the previous request or the alarm: the leak's sigma falls as T^-1.5, so
-    requests further apart revise the figure by a similar factor each time."""
+    factor: `max_tas_abs` (0.05, 2.5 m/s at 50 m/s: twice the max-TAS estimate's rms error,
+    ~1-1.3 m/s (README); the factor also reads 0.015 lower at 1,500 m than at 3,000 m for the
+    same loss, and up to 0.05 higher for < 60 s as a descent begins). Fuel-flow factor:
+    `flow_factor_abs` (0.02), applied only beyond `flow_factor_dead_band` (0.02: the
+    flowmeter's scale, 2 sigma 1 %, and the table's error, ~1 %). Held `confirm_steps` 1 Hz
+    steps in a row (60 s, as every alarm: longer than the 10-s smoothing of the deficit, its
+    transients and the tracker's 10-s refresh), at least `min_interval_s` (600 s) after the
+    alarm or the last replan's take-over: the leak's sigma falls as T^-1.5, so requests
+    further apart revise the figure by a similar factor each time."""
 
     leak_k_sigma: float = 2.0
     leak_rel: float = 0.10
     fuel_abs_kg: float = 0.5
-    max_tas_abs: float = 0.03
+    max_tas_abs: float = 0.05
     flow_factor_abs: float = 0.02
     flow_factor_dead_band: float = 0.02
-    confirm_steps: int = 30
+    confirm_steps: int = 60
     min_interval_s: float = 600.0
 
 
