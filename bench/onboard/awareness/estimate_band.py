@@ -14,8 +14,8 @@ The band (`EstimateBandSettings`), judged once per awareness step while no repla
   is more than `fuel_abs_kg`;
 * maximum-TAS factor: differs by more than `max_tas_abs`;
 * fuel-flow factor: differs by more than `flow_factor_abs`;
-held for `confirm_steps` steps in a row, and at least `min_interval_s` after the last request
-of this kind or the alarm.
+held for `confirm_steps` steps in a row, and at least `min_interval_s` after the alarm or the
+take-over of the last replan (of any reason: each plans with the estimate of its moment).
 """
 
 from __future__ import annotations
@@ -70,7 +70,7 @@ class EstimateBand:
         self._last_s = -math.inf
 
     def restart(self, t_s: float) -> None:
-        """An alarm, or a request for another reason, at `t_s`: the interval starts again."""
+        """The run and the interval start again at `t_s` (an alarm, a replan waiting)."""
         self._last_s, self._run = t_s, 0
 
     def check(self, t_s: float, *, assumed: Figures, current: Figures, leak_std_kg_s: float,
