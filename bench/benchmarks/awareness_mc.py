@@ -212,7 +212,8 @@ def run_flight(spec: FlightSpec) -> dict:
                 "leak_std_kg_s": est.leak_std_kg_s, "deficit": est.thrust_deficit_frac,
                 "max_tas_est_mps": est.max_tas_est_mps, "max_tas_factor": est.max_tas_factor,
                 "fuel_flow_factor": est.fuel_flow_factor, "max_tas_true_mps": max_tas_true,
-                "tas_mps": last.tas_mps, "throttle": last.throttle},
+                "tas_mps": last.tas_mps, "throttle": last.throttle,
+                "leak_knots": len(aw.leak.knots_s)},
         "sweep": {**_leak_sweep(truths, spec, times),
                   "power": _power_sweep(np.array(raw_deficit), times)},
     }
@@ -271,7 +272,9 @@ def _leak_figures(results: list[dict], where: str) -> dict:
 def _leak_coverage(results: list[dict]) -> dict:
     """The leak's estimate right after its alarm and at the end of the flight (README)."""
     return {"at_alarm": _leak_figures(results, "leak_at_alarm"),
-            "at_end": _leak_figures(results, "end")}
+            "at_end": _leak_figures(results, "end"),
+            "flights_with_a_change_seen": sum(r["end"].get("leak_knots", 0) > 1
+                                              for r in results)}
 
 
 def summarise(results: list[dict]) -> dict:
