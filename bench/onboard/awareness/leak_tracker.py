@@ -7,22 +7,23 @@ r = gauge + ∫ flowmeter dt is modelled over the samples since an hour before t
 
     r(t) = a + Σ_j c_j · max(0, t − τ_j)       (no slope before the onset τ_1)
 
-(`hinge`). At the alarm the onset is the best single knot on a `step_s` grid of that hour; at
-every refresh after it the last knot is moved to its best place within `knot_move_s`, and a new
-knot is looked for after it: the best candidate's coefficient over its sigma must exceed
-`change_z` at `change_refreshes` refreshes in a row (a leak that stops, when its tank runs dry,
-or grows). The leak is −Σ c_j.
+(`hinge`). The last knot is not one best place: every place of it on a `step_s` grid (at the
+alarm, all of the hour; at each refresh after, those within `knot_move_s` of the likeliest) is
+fitted, and the estimate is their average weighted by the likelihood exp(−SSE / 2σ²) (σ² the
+gauge's noise per sample, its slosh inflated for its correlation, the filter's own): an onset
+that the data cannot place yet is in the sigma instead of hidden in a best fit. At each refresh
+a new knot is looked for after the last: the best candidate's coefficient over its sigma, in a
+fit with a step (a free level) at every existing knot since their places are estimated too
+(the Gauss-Newton Jacobian of c·max(0, t − τ) in τ is −c·H(t − τ)), must exceed `change_z` at
+`change_refreshes` refreshes in a row (a leak that stops when its tank runs dry, or grows).
+The leak is −Σ c_j.
 
-Its variance has three parts:
-* the least-squares one with the gauge noise inflated for its correlation (the filter's own
-  variance per sample), computed with a step column at every knot: the Gauss-Newton Jacobian of
-  c·max(0, t − τ) with respect to τ is −c·H(t − τ), so this is the asymptotic covariance with
-  the knots estimated too (for the slope after a knot, the cost of a free level there: twice the
-  sigma of a known onset, the factor the first version of the alarm-time fit had measured);
-* what no fit can see, the sensors' scale errors: the residual falls at
-  leak·(1 + s_g) + flow·(s_g − s_f) (gauge scale s_g, flowmeter scale s_f), so the leak reads
-  off by leak·s_g + flow·(s_g − s_f), variance σ_g²(leak + flow)² + σ_f² flow² over the sensors'
-  spread (flow: the flowmeter's mean since the last knot).
+Its variance: the mixture's over the places of the last knot (each the least-squares one with
+the knots held, plus the spread of the places' estimates), and what no fit can see, the
+sensors' scale errors: the residual falls at leak·(1 + s_g) + flow·(s_g − s_f) (gauge scale
+s_g, flowmeter scale s_f), so the leak reads off by leak·s_g + flow·(s_g − s_f), variance
+σ_g²(leak + flow)² + σ_f² flow² over the sensors' spread (flow: the flowmeter's mean since the
+last knot).
 """
 
 from __future__ import annotations

@@ -89,12 +89,13 @@ class LeakFitSettings:
     alarm the onset is looked for over the last `window_s` of the gauge residual (one hour, as
     the README's figures were measured), on a `step_s` grid with at least `min_after_s` of data
     on each side; that hour and everything after it is fitted until landing. Every `refresh_s`
-    after the alarm the last knot may move by `knot_move_s` and a new knot is looked for at
-    least `min_segment_s` after it (within the last `window_s`): accepted when its coefficient
-    is over `change_z` sigmas at `change_refreshes` refreshes in a row (see README for how they
-    were chosen). `dt_s` is the update period assumed at the first step (the monitor runs at
-    1 Hz), `min_dt_s` the floor of a step (two updates at one sim time must not divide by
-    zero)."""
+    after the alarm the places of the last knot within `knot_move_s` (1,800 s) of its
+    likeliest are weighted, and a new knot is looked for at least `min_segment_s` after it
+    (within the last `window_s`): accepted when its coefficient is over `change_z` (4.5)
+    sigmas at `change_refreshes` (3) refreshes in a row: no constant leak, synthetic or flown,
+    grew one, and a 40 kg/h leak that stops is seen 240-500 s after (README). `dt_s` is the
+    update period assumed at the first step (the monitor runs at 1 Hz), `min_dt_s` the floor
+    of a step (two updates at one sim time must not divide by zero)."""
 
     window_s: float = 3600.0
     min_after_s: float = 60.0
