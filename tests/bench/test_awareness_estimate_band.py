@@ -73,7 +73,7 @@ def test_the_three_leak_bands_each_hold_a_replan_back():
     cases = {  # (current leak kg/h, sigma kg/h, remaining s) -> fires
         (46.0, 1.0, 3600.0): True,
         (46.0, 4.0, 3600.0): False,  # inside the 2-sigma interval
-        (43.0, 0.1, 3600.0): False,  # significant but within 10 % of the plan's figure
+        (41.5, 0.1, 3600.0): False,  # significant but within 5 % of the plan's figure
         (46.0, 1.0, 200.0): False,  # 6 kg/h for 200 s is 0.33 kg: not worth a replan
     }
     for (leak, sigma, remaining), fires in cases.items():

@@ -114,7 +114,8 @@ class EstimateBandSettings:
     """When a refined estimate asks for a replan (`estimate_band`, README "Estimates after the
     alarm"). Leak: the plan's figure outside the estimate's `leak_k_sigma` interval (2: the
     interval the Monte Carlo found to hold the true leak in >= 90 % of flights), more than
-    `leak_rel` (10 %) away from it, and `fuel_abs_kg` of fuel over the plan's remaining time
+    `leak_rel` (5 %: in `replan_failure` the leak is half the fuel burnt, so 5 % of it is 2.5 %
+    of the mission's fuel) away from it, and `fuel_abs_kg` of fuel over the plan's remaining time
     (0.5 kg: a third of the 1.5 % mission-fuel tolerance on a 100 kg mission). Maximum-TAS
     factor: `max_tas_abs` (0.05, 2.5 m/s at 50 m/s: twice the max-TAS estimate's rms error,
     ~1-1.3 m/s (README); the factor also reads 0.015 lower at 1,500 m than at 3,000 m for the
@@ -127,7 +128,7 @@ class EstimateBandSettings:
     further apart revise the figure by a similar factor each time."""
 
     leak_k_sigma: float = 2.0
-    leak_rel: float = 0.10
+    leak_rel: float = 0.05
     fuel_abs_kg: float = 0.5
     max_tas_abs: float = 0.05
     flow_factor_abs: float = 0.02
