@@ -62,6 +62,12 @@ class Setpoints:
     finished: bool
 
 
+def fly_by_bank_rad(l1: L1Settings | None = None, turns: TurnSettings | None = None) -> float:
+    """The bank fly-by turns are sized for (rad): a fraction of the L1 bank limit, the rest
+    left to correct gusts and wind error in the turn."""
+    return (l1 or L1Settings()).bank_limit_rad * (turns or TurnSettings()).bank_fraction
+
+
 class Guidance:
     """Flies `plan` leg by leg; one instance per flight.
 
@@ -80,7 +86,7 @@ class Guidance:
         self.turns = turns or TurnSettings()
         self.no_envelope = no_envelope or NoEnvelopeBand()
         self.envelope = envelope
-        self.turn_bank_rad = self.l1.bank_limit_rad * self.turns.bank_fraction
+        self.turn_bank_rad = fly_by_bank_rad(self.l1, self.turns)
         radius = plan.turn_radius_m
         if radius is None:
             wind = (wind_en_mps if wind_en_mps is not None

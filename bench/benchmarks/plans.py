@@ -11,9 +11,9 @@ import numpy as np
 from aircraft.performance import PerformanceTable
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint, check_flyable
 from guidance.frames import LocalFrame
-from guidance.lateral import L1Settings, leg_geometry
+from guidance.guide import fly_by_bank_rad
+from guidance.lateral import leg_geometry
 from guidance.path import path_leg_lengths_m
-from guidance.settings import TurnSettings
 from planner.flight_path import turn_radius_m
 from planner.leg_fuel import ground_speed_mps
 
@@ -55,8 +55,7 @@ def reference_plan(table: PerformanceTable, *, tas_mps: float = 46.0, mass_kg: f
     frame = LocalFrame(*origin)
     wps = tuple(Waypoint(f"WP{i}", *frame.to_geodetic(1e3 * scale * e, 1e3 * scale * n, 0.0)[:2],
                          h) for i, (e, n, h) in enumerate(points_km))
-    radius = turn_radius_m(tas_mps + wind_mps,
-                           L1Settings().bank_limit_rad * TurnSettings().bank_fraction)
+    radius = turn_radius_m(tas_mps + wind_mps, fly_by_bank_rad())
     lengths = path_leg_lengths_m(FlightPlan(wps, tuple(LegTarget(tas_mps) for _ in wps[1:])),
                                  radius)
     speeds = []

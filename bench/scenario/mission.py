@@ -9,8 +9,7 @@ from aircraft.calibrate import EMPTY_MASS_KG
 from bench.scenario.events import ThreatEvent
 from bench.scenario.spec import Scenario
 from guidance.frames import LocalFrame
-from guidance.lateral import L1Settings
-from guidance.settings import TurnSettings
+from guidance.guide import fly_by_bank_rad
 from planner.mission import Costs, DangerZone, Mission, Node, NodeType, Objective, Subset
 from planner.performance import PerformanceModel
 from planner.plan import PlanState
@@ -41,11 +40,6 @@ def wind_east_north_mps(sc: Scenario) -> tuple[float, float]:
 SPEED_RESERVE_FRAC = 0.0
 
 
-def turn_bank_rad() -> float:
-    """The bank of guidance's fly-by turns (rad), at which the planner prices them."""
-    return L1Settings().bank_limit_rad * TurnSettings().bank_fraction
-
-
 def build_mission(sc: Scenario, performance: PerformanceModel) -> Mission:
     """The planner's mission: node positions in the origin's ENU frame (up = altitude); its
     fly-by turns at guidance's bank and the top of the aircraft's speed band over the mission's
@@ -67,7 +61,7 @@ def build_mission(sc: Scenario, performance: PerformanceModel) -> Mission:
         tuple(Objective(o.id, o.profit, o.entry, o.exit, o.window_s) for o in sc.objectives),
         tuple(zones), wind_east_north_mps(sc),
         Costs(price=sc.price, fuel_per_kg=sc.fuel_cost_per_kg, time_per_s=sc.time_cost_per_s),
-        reserve_fuel_kg=sc.reserve_kg, turn_bank_rad=turn_bank_rad(),
+        reserve_fuel_kg=sc.reserve_kg, turn_bank_rad=fly_by_bank_rad(),
         turn_tas_mps=_fastest_tas_mps(sc, performance), speed_reserve_frac=SPEED_RESERVE_FRAC,
         flown_bypass=True)
 
