@@ -365,7 +365,8 @@ class Aircraft:
         self.set("atmosphere/wind-down-fps", down_mps / M_PER_FT)
 
     def set_turbulence(self, *, severity: int, wind_20ft_mps: float, seed: int) -> None:
-        """MIL-F-8785C / MIL-HDBK-1797 turbulence (severity 0..7, 3 = moderate), seeded."""
+        """MIL-F-8785C / MIL-HDBK-1797 turbulence, seeded: severity is JSBSim's milspec index 0..7,
+        the spec's probability-of-exceedance curve (0 off, 3 light, 4 moderate, 6 severe)."""
         if not 0 <= severity <= 7:
             raise InitialConditionError(f"turbulence severity {severity} outside 0..7")
         if not 0 <= seed < 2**31 - 1:

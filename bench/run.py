@@ -24,7 +24,13 @@ from bench.onboard.supervisor import Supervisor
 from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder, aircraft_card, finite_or_none
 from bench.scenario import Scenario
-from bench.scenario.mission import build_mission, initial_state, origin_frame, wind_east_north_mps
+from bench.scenario.mission import (
+    build_mission,
+    initial_state,
+    origin_frame,
+    planning_performance,
+    wind_east_north_mps,
+)
 from bench.sim.flight import Flight, FlightEnd
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline
@@ -33,6 +39,7 @@ from guidance.frames import LocalFrame
 from guidance.guide import GuidanceInput, Setpoints
 from planner.evaluate import evaluate
 from planner.mission import Mission
+from planner.performance import PerformanceModel
 from planner.plan import Plan
 from planner.search import search
 
@@ -109,14 +116,15 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
     settings = settings or RunSettings()
     result = RunResult(scenario=sc.name, seed=seed)
     table = PerformanceTable(payload_kg=sc.payload_kg)
-    mission = build_mission(sc, table)
+    perf = planning_performance(sc, table)  # the planner's model: in turbulence, its costs
+    mission = build_mission(sc, perf)
     state = initial_state(sc)
-    found = search(mission, state, table, sc.algorithm, budget_nodes=sc.budget_nodes)
+    found = search(mission, state, perf, sc.algorithm, budget_nodes=sc.budget_nodes)
     plan = found.plan
     if plan is None:
         result.checks.extend(plan_checks(False, None))
         return result
-    ev = evaluate(mission, table, state, plan)
+    ev = evaluate(mission, perf, state, plan)
     result.checks.extend(plan_checks(True, len(ev.violations)))
     result.path = list(plan.node_ids)
     try:
@@ -137,7 +145,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
         world = _start_world(sc, seed, mission, plan, ev.leg_tas_mps[0], frame)
         clock = MissionClock(world.ac.time_s)
         fp, leg_of = flight_plan_of(frame, mission, plan, ev, mission_start_sim_s=clock.t0_sim_s)
-        initial = ActivePlan(0, "initial", mission, state, plan, ev, fp, clock.t0_sim_s, table,
+        initial = ActivePlan(0, "initial", mission, state, plan, ev, fp, clock.t0_sim_s, perf,
                              leg_of)
         stats = found.stats
         recorder.plan(0.0, initial, status=found.status.value,
@@ -146,7 +154,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
         if sc.zones:
             recorder.danger_zones(0.0, [(z.id, z.lat_deg, z.lon_deg, z.radius_m)
                                         for z in sc.zones])
-        onboard = _onboard_system(sc, seed, table, frame, clock, initial, recorder)
+        onboard = _onboard_system(sc, seed, table, perf, frame, clock, initial, recorder)
         record, realtime_factor = _fly(sc, settings, world, onboard, recorder, clock,
                                        max_time_s=settings.time_limit_factor * ev.duration_s
                                        + settings.time_limit_margin_s)
@@ -173,15 +181,17 @@ def _start_world(sc: Scenario, seed: int, mission: Mission, plan: Plan, tas_mps:
         seed=seed)
 
 
-def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, frame: LocalFrame,
-                    clock: MissionClock, initial: ActivePlan,
+def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: PerformanceModel,
+                    frame: LocalFrame, clock: MissionClock, initial: ActivePlan,
                     recorder: Recorder) -> OnboardSystem:
-    """The on-board system with the initial plan accepted by the supervisor."""
+    """The on-board system with the initial plan accepted by the supervisor: `table` is the
+    aircraft's calm performance (guidance's envelope, awareness' healthy engine), `perf` what
+    the planner is given (`planning_performance`)."""
     supervisor = Supervisor(on_change=recorder.supervisor)
     supervisor.start(0.0)
     supervisor.plan_ready(0.0)
     return OnboardSystem(
-        initial=initial, table=table, frame=frame, clock=clock,
+        initial=initial, table=table, planning=perf, frame=frame, clock=clock,
         awareness=Awareness(table, seed=seed, fuel_kg0=sc.fuel_kg), supervisor=supervisor,
         recorder=recorder, settings=ReplanSettings(
             algorithm=sc.algorithm, budget_nodes=sc.budget_nodes,

@@ -1,5 +1,6 @@
 """Guidance measurements of issue 4: the ten-waypoint plan in calm air, in a 30 kt wind from
-eight directions and in moderate turbulence; and the closed-loop speed against raw stepping.
+eight directions and in light turbulence (JSBSim milspec 3); and the closed-loop speed
+against raw stepping.
 
     python -m bench.benchmarks.guidance_tracking [--json] [--cases calm,wind,turbulence,speed]
 """
@@ -109,7 +110,7 @@ def main() -> None:
             out[f"wind30kt_from{frm:03d}"] = summary(*fly_case(table, windy, wind_kt=30.0,
                                                                wind_from_deg=frm))
     if "turbulence" in cases:
-        out["turbulence_moderate"] = summary(*fly_case(table, plan, turbulence=3, seed=5))
+        out["turbulence_light"] = summary(*fly_case(table, plan, turbulence=3, seed=5))
         windy = reference_plan(table, scale=1.4, wind_mps=30.0 * MPS_PER_KT,
                                wind_from_rad=math.radians(270.0))
         out["wind30kt_from270_turbulence"] = summary(*fly_case(

@@ -37,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run every variant and print the table; exit 1 when a variant found no plan."""
-    from bench.scenario.mission import build_mission, initial_state
+    from bench.scenario.mission import build_mission, initial_state, planning_performance
     from planner.report import compare_variants, table1_text
     from planner.strategy import PAPER_VARIANTS
 
@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     sc = load_scenario_input(args.scenario)
     if args.performance == "table":
         from aircraft.performance import PerformanceTable
-        perf = PerformanceTable(payload_kg=sc.payload_kg)
+        perf = planning_performance(sc, PerformanceTable(payload_kg=sc.payload_kg))
     else:
         from planner.analytic_performance import AnalyticPerformance
         perf = AnalyticPerformance()

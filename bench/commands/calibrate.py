@@ -1,4 +1,5 @@
-"""`bench calibrate`: regenerate the aircraft's performance table by trimming the model."""
+"""`bench calibrate`: regenerate the aircraft's performance table by trimming the model, or
+(`--turbulence`) the turbulence costs by flying it in closed loop."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ from pathlib import Path
 from bench.exit_codes import ExitCode
 
 NAME = "calibrate"
-HELP = "trim the JSBSim model over the TAS/altitude/mass/climb-rate grid and write the table"
+HELP = ("trim the JSBSim model over the TAS/altitude/mass/climb-rate grid and write the table; "
+        "--turbulence: fly it in turbulence and write what turbulence costs")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -18,6 +20,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--model", default="male", help="aircraft model folder (default male)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                         help="worker processes (default: all cores)")
+    parser.add_argument("--turbulence", action="store_true",
+                        help="only the turbulence costs (turbulence.csv, about 300 flights of "
+                             "17 min simulated each, from the current table's speed band)")
     parser.add_argument("--out", type=Path, default=None,
                         help="output folder (default: beside the model, aircraft/MODEL/)")
 
@@ -32,7 +37,16 @@ def run(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         print(f"bench calibrate: error: --jobs {args.jobs}: must be >= 1", file=sys.stderr)
         return ExitCode.BAD_INPUT
-    perf, env = calibrate(args.out, model=args.model, jobs=args.jobs,
-                          progress=lambda msg: print(f"  {msg}", file=sys.stderr))
+
+    def progress(msg: str) -> None:
+        print(f"  {msg}", file=sys.stderr)
+
+    if args.turbulence:
+        from bench.calibration.turbulence import calibrate_turbulence
+        path = calibrate_turbulence(args.out, model=args.model, jobs=args.jobs,
+                                    progress=progress)
+        print(f"wrote {path}\nwrote {path.with_name('turbulence_flights.csv')}")
+        return ExitCode.OK
+    perf, env = calibrate(args.out, model=args.model, jobs=args.jobs, progress=progress)
     print(f"wrote {perf}\nwrote {env}")
     return ExitCode.OK

@@ -49,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
     if args.optw is not None:
         return _run_optw(args)
     from aircraft.performance import PerformanceTable
-    from bench.scenario.mission import build_mission, initial_state
+    from bench.scenario.mission import build_mission, initial_state, planning_performance
     from planner.report import result_to_dict, table1_text
     from planner.search import search
     from planner.strategy import parse_strategy
@@ -64,8 +64,8 @@ def run(args: argparse.Namespace) -> int:
     budget = ({"budget_s": args.budget_s} if args.budget_s is not None
               else {"budget_nodes": sc.budget_nodes if args.budget_nodes is None
                     else args.budget_nodes})
-    table = PerformanceTable(payload_kg=sc.payload_kg)
-    result = search(build_mission(sc, table), initial_state(sc), table, name, **budget)
+    perf = planning_performance(sc, PerformanceTable(payload_kg=sc.payload_kg))
+    result = search(build_mission(sc, perf), initial_state(sc), perf, name, **budget)
     out = result_to_dict(result)
     if args.json:
         print(dumps_json(out))

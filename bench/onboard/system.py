@@ -58,12 +58,16 @@ class _Pending:
 
 
 class OnboardSystem:
-    """The autonomy of one flight; `plans` are the plans that took over, in order."""
+    """The autonomy of one flight; `plans` are the plans that took over, in order. `table` is
+    the aircraft's calm performance (guidance's envelope), `planning` the model the planner is
+    given (default the table; in turbulence, with its calibrated costs)."""
 
     def __init__(self, *, initial: ActivePlan, table: PerformanceModel, frame: LocalFrame,
                  clock: MissionClock, awareness: Awareness, supervisor: Supervisor,
-                 recorder: Recorder, settings: ReplanSettings):
+                 recorder: Recorder, settings: ReplanSettings,
+                 planning: PerformanceModel | None = None):
         self.table, self.frame, self.clock = table, frame, clock
+        self.planning = planning if planning is not None else table  # what replans are given
         self.awareness, self.supervisor, self.recorder = awareness, supervisor, recorder
         self.settings = settings
         self.active = initial
@@ -194,7 +198,8 @@ class OnboardSystem:
         return self._pending is not None and sim_s >= self._pending.ready_sim_s
 
     def _perf(self) -> PerformanceModel:
-        return DegradedPerformance(self.table, **self._degraded) if self._degraded else self.table
+        return (DegradedPerformance(self.planning, **self._degraded) if self._degraded
+                else self.planning)
 
     def _measured(self, t_s: float, s: GuidanceInput, latency_s: float) -> Measured:
         """The state predicted at the end of the latency, from the estimates (fuel burnt at the

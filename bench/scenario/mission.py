@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 
 from aircraft.calibrate import EMPTY_MASS_KG
+from aircraft.performance import PerformanceTable
+from aircraft.turbulence import TurbulenceCosts, TurbulentPerformance
 from bench.scenario.events import ThreatEvent
 from bench.scenario.spec import Scenario
 from guidance.frames import LocalFrame
@@ -38,6 +40,15 @@ def wind_east_north_mps(sc: Scenario) -> tuple[float, float]:
 #: 0.03 the time is kept to 0.001 % but the catch-up burns 4.9 % over that leg, because the
 #: planner does not yet price the kinetic energy of a speed change between legs.
 SPEED_RESERVE_FRAC = 0.0
+
+
+def planning_performance(sc: Scenario, table: PerformanceTable) -> PerformanceModel:
+    """The performance the planner is given for this scenario: the calm table, or, in
+    turbulence, the table with the costs `bench calibrate --turbulence` measured at the
+    scenario's severity (fuel flow, a band that keeps throttle in hand, the climb left)."""
+    if not sc.turbulence:
+        return table
+    return TurbulentPerformance(table, TurbulenceCosts(sc.turbulence))
 
 
 def build_mission(sc: Scenario, performance: PerformanceModel) -> Mission:

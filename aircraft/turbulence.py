@@ -1,0 +1,211 @@
+"""What turbulence costs, as a performance model: the calm table's fuel flow times the factor
+`bench calibrate --turbulence` measured in JSBSim, and a TAS band whose top keeps throttle in
+hand, so that a plan made for turbulent air is one guidance can fly and keep on time.
+
+The rows (`turbulence.csv` beside the model) hold, per JSBSim milspec severity (MIL-F-8785C
+probability-of-exceedance curve: 3 light, 4 moderate, 6 severe), altitude, mass and TAS as a
+fraction of the calm band, the fuel-flow factor at the mean flown TAS and the TAS lost at full
+throttle. Between grid points: a quadratic in the TAS fraction per (altitude, mass), least
+squares over the calibrated fractions (smooth, so that Frank-Wolfe's gradients are), blended
+bilinearly in altitude and mass and held constant outside the grid.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from aircraft.calibrate import model_hash
+from aircraft.errors import PerformanceTableError
+from aircraft.performance import CLIMB_POWER_MARGIN, NOMINAL_CLIMB_RATE_MPS, PerformanceTable
+from aircraft.sim import PROJECT_ROOT
+
+FILE_NAME = "turbulence.csv"
+FORMAT_VERSION = 1
+THROTTLE_CAP = 0.98  # ap/throttle-max of the autopilot (aircraft/male/Systems/autopilot.xml)
+#: JSBSim's milspec index is the row of MIL-F-8785C's probability-of-exceedance figure.
+SEVERITY_NAMES = {1: "2e-1", 2: "1e-1", 3: "light", 4: "moderate", 5: "1e-4", 6: "severe",
+                  7: "1e-6"}
+#: The band's top in turbulence is the full-throttle mean TAS less half the TAS lost there
+#: again: the time-keeping's headroom (guidance raises the set-point to make up lost time).
+TOP_LOSS_FACTOR = 1.5
+_COLUMNS = ("severity", "alt_m", "mass_kg", "tas_fraction", "tas_cmd_mps", "tas_flown_mps",
+            "fuel_factor", "fuel_factor_sd", "fuel_factor_raw", "fuel_factor_raw_sd",
+            "throttle_mean", "throttle_sd", "tas_loss_mps",
+            "throttle_capped_frac", "seeds")
+
+
+def _bracket(axis: np.ndarray, value: float) -> tuple[int, float]:
+    """Lower index and weight on an increasing axis, clamped (constant outside)."""
+    if len(axis) == 1:
+        return 0, 0.0
+    v = min(max(float(value), float(axis[0])), float(axis[-1]))
+    i = min(int(np.searchsorted(axis, v, side="right")) - 1, len(axis) - 2)
+    return i, (v - axis[i]) / (axis[i + 1] - axis[i])
+
+
+class TurbulenceCosts:
+    """The calibrated costs of one severity: the fuel-flow factor's quadratic in the TAS
+    fraction (coefficients per altitude and mass) and the TAS lost at full throttle (m/s)."""
+
+    def __init__(self, severity: int, folder: Path | None = None, *, model: str = "male",
+                 check_hash: bool = True):
+        path = (Path(folder) if folder else PROJECT_ROOT / "aircraft" / model) / FILE_NAME
+        meta, rows = _read(path)
+        if meta.get("format_version") != str(FORMAT_VERSION):
+            raise PerformanceTableError(f"{path}: format_version {meta.get('format_version')} "
+                                        f"is not {FORMAT_VERSION}; regenerate with "
+                                        f"`bench calibrate --turbulence`")
+        if check_hash and meta.get("model_sha256") != model_hash(model):
+            raise PerformanceTableError(
+                f"{path}: flown with other model files than the current '{model}' "
+                f"(model_sha256 differs); regenerate with `bench calibrate --turbulence`")
+        mine = [r for r in rows if int(r["severity"]) == severity]
+        if not mine:
+            have = sorted({int(r["severity"]) for r in rows})
+            raise PerformanceTableError(f"{path}: turbulence severity {severity} is not "
+                                        f"calibrated (calibrated: {have})")
+        self.severity = severity
+        self.alt_axis = np.array(sorted({float(r["alt_m"]) for r in mine}))
+        self.mass_axis = np.array(sorted({float(r["mass_kg"]) for r in mine}))
+        na, nm = len(self.alt_axis), len(self.mass_axis)
+        self.coef = np.zeros((na, nm, 3))  # factor = c0 + c1 f + c2 f^2, f the TAS fraction
+        self.top_loss_mps = np.zeros((na, nm))
+        for i, alt in enumerate(self.alt_axis):
+            for j, mass in enumerate(self.mass_axis):
+                pts = sorted((float(r["tas_fraction"]), r) for r in mine
+                             if float(r["alt_m"]) == alt and float(r["mass_kg"]) == mass)
+                if len(pts) < 3:
+                    raise PerformanceTableError(f"{path}: severity {severity}, {alt:g} m, "
+                                                f"{mass:g} kg: fewer than 3 TAS points")
+                # the fraction flown, not commanded: the factor is priced at the mean TAS
+                lo_hi = [(float(r["tas_cmd_mps"]), f) for f, r in pts]
+                (v0, f0), (v1, f1) = lo_hi[0], lo_hi[-1]
+                band = (v1 - v0) / (f1 - f0)
+                x = np.array([f0 + (float(r["tas_flown_mps"]) - v0) / band for _, r in pts])
+                y = np.array([float(r["fuel_factor"]) for _, r in pts])
+                self.coef[i, j] = np.polynomial.polynomial.polyfit(x, y, 2)
+                self.top_loss_mps[i, j] = max(0.0, float(pts[-1][1]["tas_loss_mps"]))
+
+    def _blend(self, grid: np.ndarray, alt_m: float, mass_kg: float) -> np.ndarray:
+        ia, wa = _bracket(self.alt_axis, alt_m)
+        im, wm = _bracket(self.mass_axis, mass_kg)
+        ia1, im1 = min(ia + 1, len(self.alt_axis) - 1), min(im + 1, len(self.mass_axis) - 1)
+        return ((1 - wa) * ((1 - wm) * grid[ia, im] + wm * grid[ia, im1])
+                + wa * ((1 - wm) * grid[ia1, im] + wm * grid[ia1, im1]))
+
+    def factor(self, fraction: ArrayLike, alt_m: float, mass_kg: float) -> np.ndarray:
+        """Fuel-flow factor at a TAS fraction of the calm band (clamped to 0..1)."""
+        c = self._blend(self.coef, alt_m, mass_kg)
+        f = np.clip(np.asarray(fraction, dtype=float), 0.0, 1.0)
+        return c[0] + f * (c[1] + f * c[2])
+
+    def factor_slope(self, fraction: ArrayLike, alt_m: float, mass_kg: float) -> np.ndarray:
+        """d(factor)/d(fraction); zero where the fraction is clamped."""
+        c = self._blend(self.coef, alt_m, mass_kg)
+        f = np.asarray(fraction, dtype=float)
+        inside = (f >= 0.0) & (f <= 1.0)
+        return np.where(inside, c[1] + 2.0 * c[2] * np.clip(f, 0.0, 1.0), 0.0)
+
+    def top_loss(self, alt_m: float, mass_kg: float) -> float:
+        """Mean TAS lost at full throttle (m/s), against calm air."""
+        return float(self._blend(self.top_loss_mps, alt_m, mass_kg))
+
+
+class TurbulentPerformance:
+    """The planner's performance model in turbulence of one severity: the calm table's fuel
+    flow times the calibrated factor, the band's top lowered to what can be held with
+    time-keeping headroom, and the climb rate from the power left once turbulence is paid.
+    Implements `planner.performance.PerformanceModel`."""
+
+    def __init__(self, table: PerformanceTable, costs: TurbulenceCosts):
+        self.table = table
+        self.costs = costs
+        self.severity = costs.severity
+
+    def _fraction(self, tas_mps: ArrayLike, alt_m: float, mass_kg: float
+                  ) -> tuple[np.ndarray, float]:
+        lo, hi = self.table.tas_limits_mps(alt_m, mass_kg)
+        return (np.asarray(tas_mps, dtype=float) - lo) / (hi - lo), hi - lo
+
+    def tas_limits_mps(self, alt_m: float, mass_kg: float) -> tuple[float, float]:
+        """Calm band with its top lowered by TOP_LOSS_FACTOR x the TAS lost at full throttle."""
+        lo, hi = self.table.tas_limits_mps(alt_m, mass_kg)
+        return lo, hi - TOP_LOSS_FACTOR * self.costs.top_loss(alt_m, mass_kg)
+
+    def fuel_flow_kg_s(self, tas_mps: ArrayLike, alt_m: float, mass_kg: float,
+                       vs_mps: float = 0.0) -> np.ndarray:
+        """Calm fuel flow (kg/s) times the turbulence factor at this TAS fraction."""
+        frac, _ = self._fraction(tas_mps, alt_m, mass_kg)
+        return (self.table.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps)
+                * self.costs.factor(frac, alt_m, mass_kg))
+
+    def fuel_flow_slope(self, tas_mps: ArrayLike, alt_m: float, mass_kg: float,
+                        vs_mps: float = 0.0) -> np.ndarray:
+        """d(fuel flow)/d(TAS), kg/s per m/s: product rule on flow x factor."""
+        frac, width = self._fraction(tas_mps, alt_m, mass_kg)
+        ff = self.table.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps)
+        slope = self.table.fuel_flow_slope(tas_mps, alt_m, mass_kg, vs_mps)
+        return (slope * self.costs.factor(frac, alt_m, mass_kg)
+                + ff * self.costs.factor_slope(frac, alt_m, mass_kg) / width)
+
+    def max_climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """Full-power climb rate less what the turbulence's extra power would have climbed:
+        (factor - 1) x level fuel flow over the table's fuel flow per m/s of climb."""
+        calm = self.table.max_climb_rate_mps(tas_mps, alt_m, mass_kg)
+        vs, _, _, ff = self.table.climb_curves(tas_mps, alt_m, mass_kg)
+        i0 = int(np.argmin(np.abs(vs)))
+        i1 = min(i0 + 5, len(vs) - 1)  # 0 and +2.5 m/s: the climbs the profile flies
+        per_mps = (ff[i1] - ff[i0]) / (vs[i1] - vs[i0])
+        frac, _ = self._fraction(tas_mps, alt_m, mass_kg)
+        extra = (float(self.costs.factor(frac, alt_m, mass_kg)) - 1.0) * ff[i0]
+        return calm - max(0.0, extra) / per_mps if per_mps > 0 else calm
+
+    def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """The profile's climb rate: nominal, at most 70 % of the turbulent full-power climb."""
+        available = CLIMB_POWER_MARGIN * self.max_climb_rate_mps(tas_mps, alt_m, mass_kg)
+        return float(max(0.0, min(NOMINAL_CLIMB_RATE_MPS, available)))
+
+    def descent_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """The table's descent rate (m/s down)."""
+        return self.table.descent_rate_mps(tas_mps, alt_m, mass_kg)
+
+    def stall_speed_mps(self, alt_m: float, mass_kg: float) -> float:
+        """1-g stall TAS (m/s), the table's."""
+        return self.table.stall_speed_mps(alt_m, mass_kg)
+
+
+def _read(path: Path) -> tuple[dict[str, str], list[dict[str, str]]]:
+    """Metadata (the `# key=value` lines) and rows of `turbulence.csv`, validated."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise PerformanceTableError(f"{path}: cannot read the turbulence costs "
+                                    f"({exc.strerror or exc}); run `bench calibrate "
+                                    f"--turbulence`") from None
+    meta: dict[str, str] = {}
+    body = []
+    for line in text.splitlines():
+        if line.startswith("#"):
+            key, sep, value = line[1:].strip().partition("=")
+            if sep:
+                meta[key.strip()] = value.strip()
+        elif line.strip():
+            body.append(line)
+    rows = list(csv.DictReader(body))
+    if not rows or tuple(rows[0].keys()) != _COLUMNS:
+        raise PerformanceTableError(f"{path}: expected the columns {', '.join(_COLUMNS)}")
+    for k, r in enumerate(rows, 2):
+        for col in _COLUMNS:
+            try:
+                value = float(r[col])
+            except (TypeError, ValueError):
+                value = math.nan
+            if not math.isfinite(value):
+                raise PerformanceTableError(f"{path}: data row {k - 1}, {col}: "
+                                            f"{r[col]!r} is not a finite number")
+    return meta, rows
