@@ -32,12 +32,17 @@ class Waypoint:
 
 @dataclass(frozen=True)
 class LegTarget:
-    """What to fly on the leg ending at waypoint i+1: TAS, and optional arrival time there."""
+    """What to fly on the leg ending at waypoint i+1: TAS, and optional arrival time there.
+
+    `vertical_tas_mps`: the TAS of the leg's climb or descent when it has one of its own (a
+    leg split at its altitude change, m/s); the leg's `tas_mps` and its arrival time then
+    apply once its altitude is reached. None: the whole leg at `tas_mps`."""
 
     tas_mps: float
     arrival_time_s: float | None = None
     climb_rate_mps: float = 2.5
     descent_rate_mps: float = 2.5
+    vertical_tas_mps: float | None = None
 
 
 class Envelope(Protocol):
@@ -83,6 +88,10 @@ class FlightPlan:
             where = f"leg {self.waypoints[i].name}->{self.waypoints[i + 1].name}"
             if not (leg.tas_mps > 0 and math.isfinite(leg.tas_mps)):
                 raise FlightPlanError(f"{where}: tas_mps must be positive, got {leg.tas_mps}")
+            if leg.vertical_tas_mps is not None and not (
+                    leg.vertical_tas_mps > 0 and math.isfinite(leg.vertical_tas_mps)):
+                raise FlightPlanError(f"{where}: vertical_tas_mps must be positive, got "
+                                      f"{leg.vertical_tas_mps}")
             if leg.climb_rate_mps <= 0 or leg.descent_rate_mps <= 0:
                 raise FlightPlanError(f"{where}: climb and descent rates must be positive")
             if leg.arrival_time_s is not None:
@@ -105,22 +114,39 @@ def check_flyable(plan: FlightPlan, envelope: Envelope, *, mass_kg: float,
     for i, (leg, length) in enumerate(zip(plan.legs, leg_lengths_m, strict=True)):
         a, b = plan.waypoints[i], plan.waypoints[i + 1]
         where = f"leg {a.name}->{b.name}"
-        for alt in (a.alt_m, b.alt_m):
-            lo, hi = envelope.tas_limits_mps(alt, mass_kg)
-            if not lo <= leg.tas_mps <= hi:
-                word = "too fast" if leg.tas_mps > hi else "too slow"
-                raise FlightPlanError(
-                    f"{where}: {word}: TAS {leg.tas_mps:.1f} m/s outside {lo:.1f}..{hi:.1f} m/s "
-                    f"at {alt:.0f} m")
         dh = b.alt_m - a.alt_m
+        split = leg.vertical_tas_mps is not None and dh != 0
+        # one TAS: the band at both ends; split: the level TAS at the end, the vertical TAS
+        # above both ends' minimum and below the maximum of both ends (climb) or the top
+        checks = [(leg.tas_mps, alt, True, True) for alt in (a.alt_m, b.alt_m)]
+        if split:
+            checks = [(leg.tas_mps, b.alt_m, True, True),
+                      (leg.vertical_tas_mps, a.alt_m, True, True),
+                      (leg.vertical_tas_mps, b.alt_m, True, dh > 0)]
+        for tas, alt, check_lo, check_hi in checks:
+            lo, hi = envelope.tas_limits_mps(alt, mass_kg)
+            if (check_lo and tas < lo) or (check_hi and tas > hi):
+                word = "too fast" if tas > hi else "too slow"
+                raise FlightPlanError(
+                    f"{where}: {word}: TAS {tas:.1f} m/s outside {lo:.1f}..{hi:.1f} m/s "
+                    f"at {alt:.0f} m")
+        vertical_tas = leg.vertical_tas_mps if split else leg.tas_mps
         if dh > 0:
-            available = envelope.max_climb_rate_mps(leg.tas_mps, max(a.alt_m, b.alt_m), mass_kg)
+            available = envelope.max_climb_rate_mps(vertical_tas, max(a.alt_m, b.alt_m),
+                                                    mass_kg)
             if leg.climb_rate_mps > available:
                 raise FlightPlanError(
                     f"{where}: too steep: climb rate {leg.climb_rate_mps:.2f} m/s exceeds "
-                    f"{available:.2f} m/s available at {leg.tas_mps:.1f} m/s")
+                    f"{available:.2f} m/s available at {vertical_tas:.1f} m/s")
         rate = leg.climb_rate_mps if dh > 0 else leg.descent_rate_mps
         needed_s = abs(dh) / rate
+        if split:  # the vertical phase's ground, at its TAS plus the leg's wind, vs the leg's
+            vertical_m = needed_s * (speeds[i] - leg.tas_mps + vertical_tas)
+            if vertical_m > fraction_max * length:
+                raise FlightPlanError(
+                    f"{where}: too steep: {dh:+.0f} m at {rate:.2f} m/s covers {vertical_m:.0f} m "
+                    f"at {vertical_tas:.1f} m/s, the leg is {length:.0f} m")
+            continue
         leg_s = length / speeds[i]
         if needed_s > fraction_max * leg_s:  # altitude reached before the next waypoint
             raise FlightPlanError(

@@ -120,12 +120,22 @@ class Guidance:
         self._captured_leg = (self.leg, vert.captured)
         dt = 0.0 if self._last_time is None else s.time_s - self._last_time
         self._last_time = s.time_s
-        limits = (self.envelope.tas_limits_mps(s.alt_m, s.mass_kg) if self.envelope
-                  else (self.no_envelope.low_frac * target.tas_mps,
-                        self.no_envelope.high_frac * target.tas_mps))
+        start_wp = self.plan.waypoints[self.leg]
+        vertical = (target.vertical_tas_mps is not None and not vert.captured
+                    and start_wp.alt_m != end_wp.alt_m)
+        # a split leg's climb or descent: its own TAS, no time-keeping (the level phase keeps
+        # the leg's arrival time); a descent may keep the top's maximum speed (less power)
+        planned = target.vertical_tas_mps if vertical else target.tas_mps
+        if self.envelope:
+            limits = self.envelope.tas_limits_mps(s.alt_m, s.mass_kg)
+            if vertical and end_wp.alt_m < start_wp.alt_m:
+                limits = (limits[0], max(limits[1], self.envelope.tas_limits_mps(
+                    start_wp.alt_m, s.mass_kg)[1]))
+        else:
+            limits = (self.no_envelope.low_frac * planned, self.no_envelope.high_frac * planned)
         gs = math.hypot(s.v_north_mps, s.v_east_mps)
         self._tas_cmd = rta_tas_command(
-            planned_tas_mps=target.tas_mps, arrival_time_s=target.arrival_time_s,
+            planned_tas_mps=planned, arrival_time_s=None if vertical else target.arrival_time_s,
             now_s=s.time_s, remaining_m=to_go, tas_mps=s.tas_mps,
             ground_speed_mps=gs, previous_cmd_mps=self._tas_cmd, dt_s=dt, limits_mps=limits,
             settings=self.rta)

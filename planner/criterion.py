@@ -10,7 +10,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.leg_fuel import leg_fuel_kg, tas_from_duration
 from planner.path_problem import SpeedProblem
 
 
@@ -25,7 +24,7 @@ class Breakdown:
     duration_s: float
     p_alive_end: float
     leg_fuel_kg: np.ndarray
-    tas_mps: np.ndarray
+    tas_mps: np.ndarray  # level-phase TAS of each leg (the whole leg's on one-TAS legs)
 
 
 def value_grad(
@@ -33,9 +32,7 @@ def value_grad(
 ) -> tuple[float, np.ndarray, float]:
     """Lagrangian g + μ·fuel (money) and its gradient w.r.t. durations (money/s), and fuel (kg)."""
     d = prob.data
-    tas, dv = tas_from_duration(d.ground_m, durations_s, d.along_mps, d.cross_mps)
-    fuel, dfuel = leg_fuel_kg(prob.perf, durations_s, tas, dv, climb_s=prob.climb_s,
-                              alt2_m=prob.alt2_m, mass2_kg=prob.mass2_kg, vs2_mps=prob.vs2_mps)
+    fuel, dfuel, _ = prob.leg_fuel(durations_s)
     e = d.exposure_per_s
     p = prob.p_alive0 * np.exp(-np.cumsum(e * durations_s))
     wprof = d.tx_profit * p
@@ -51,9 +48,7 @@ def value_grad(
 def breakdown(prob: SpeedProblem, durations_s: np.ndarray) -> Breakdown:
     """All terms of g at these durations."""
     d = prob.data
-    tas, dv = tas_from_duration(d.ground_m, durations_s, d.along_mps, d.cross_mps)
-    fuel, _ = leg_fuel_kg(prob.perf, durations_s, tas, dv, climb_s=prob.climb_s,
-                          alt2_m=prob.alt2_m, mass2_kg=prob.mass2_kg, vs2_mps=prob.vs2_mps)
+    fuel, _, tas = prob.leg_fuel(durations_s)
     p = prob.p_alive0 * np.exp(-np.cumsum(d.exposure_per_s * durations_s))
     prof = float((d.tx_profit * p).sum())
     loss = prob.price * (prob.p_alive0 - float(p[-1]))

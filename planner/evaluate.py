@@ -40,8 +40,10 @@ class Evaluation:
     pending: frozenset[str] = frozenset()  # observed, not transmitted at the plan's end
     transmitted: frozenset[str] = frozenset()  # transmitted along the plan
     leg_fuel_kg: tuple[float, ...] = ()  # fuel of each leg
-    leg_tas_mps: tuple[float, ...] = ()  # true airspeed of each leg
+    leg_tas_mps: tuple[float, ...] = ()  # true airspeed of each leg (of its level phase)
     leg_climb_rate_mps: tuple[float, ...] = ()  # signed climb rate of each leg's vertical profile
+    leg_vertical_tas_mps: tuple[float, ...] = ()  # TAS of each leg's climb or descent phase
+    leg_climb_s: tuple[float, ...] = ()  # duration of each leg's climb or descent phase
 
     @property
     def feasible(self) -> bool:
@@ -94,18 +96,56 @@ def _ground_length_and_exposure(mission, i, j, bypass, samples):
 
 
 def _profile_exposure_rate(mission: Mission, p: np.ndarray, q: np.ndarray, climb_frac: float,
-                           samples: int) -> float:
+                           samples: int, *, time_frac: float) -> float:
     """Σ λ · (time fraction inside) of a leg flown climb-first: to q's altitude over the first
-    `climb_frac` of the ground track, then level (sampled sign scans, as for straight legs)."""
+    `climb_frac` of the ground track in the first `time_frac` of its time, then level (sampled
+    sign scans, as for straight legs)."""
     c = p + climb_frac * (q - p)
     c[2] = q[2]
     rate = 0.0
     for z in mission.zones:
         centre = np.asarray(z.centre_m, dtype=float)
-        inside = (climb_frac * _inside_fraction(p, c, centre, z.radius_m, samples)
-                  + (1.0 - climb_frac) * _inside_fraction(c, q, centre, z.radius_m, samples))
+        inside = (time_frac * _inside_fraction(p, c, centre, z.radius_m, samples)
+                  + (1.0 - time_frac) * _inside_fraction(c, q, centre, z.radius_m, samples))
         rate += z.kill_rate_per_s * inside
     return rate
+
+
+def _split_leg(perf: PerformanceModel, mission: Mission, u: np.ndarray, wind: np.ndarray,
+               p: np.ndarray, q: np.ndarray, ground: float, dur: float, mass: float,
+               v_vert: float, rel_tol: float, where: str):
+    """A leg whose climb or descent is flown at its own TAS v_vert: (level TAS m/s, signed
+    vertical speed m/s, vertical phase s, its share of the ground, violations). The vertical
+    phase's TAS must lie above both ends' minimum speeds and below the maximum level speed of
+    both ends for a climb, of its top (start) for a descent; the level TAS in the end's band."""
+    viol = []
+    dz = float(q[2] - p[2])
+    alt_c = 0.5 * float(p[2] + q[2])
+    vmins = [perf.tas_limits_mps(float(a), mass)[0] for a in (p[2], q[2])]
+    tops = (p[2],) if dz < 0 else (p[2], q[2])
+    vmax = min(perf.tas_limits_mps(float(a), mass)[1] for a in tops) * (
+        1.0 - mission.speed_reserve_frac)
+    if v_vert < max(vmins) * (1 - rel_tol) or v_vert > vmax * (1 + rel_tol):
+        viol.append(f"{where}: vertical-phase tas {v_vert:.3f} m/s outside [{max(vmins):.3f}, "
+                    f"{vmax:.3f}]")
+    rate = perf.climb_rate_mps(v_vert, alt_c, mass) if dz > 0 else perf.descent_rate_mps(
+        v_vert, alt_c, mass)
+    climb_s = abs(dz) / rate if rate > 0 else math.inf
+    w_along = float(wind @ u)
+    w_cross = float(wind[0] * u[1] - wind[1] * u[0])
+    gs_vert = w_along + math.sqrt(max(v_vert * v_vert - w_cross * w_cross, 0.0))
+    level_m, level_s = ground - gs_vert * climb_s, dur - climb_s
+    if not (level_m > 0 and level_s > 0):
+        viol.append(f"{where}: altitude change needs {climb_s:.1f} s and "
+                    f"{gs_vert * climb_s:.0f} m, leg lasts {dur:.1f} s over {ground:.0f} m")
+        return v_vert, math.copysign(rate, dz), min(climb_s, dur), 1.0, viol
+    tas = float(np.hypot(*((level_m / level_s) * u - wind)))
+    lo, hi = perf.tas_limits_mps(float(q[2]), mass)
+    hi *= 1.0 - mission.speed_reserve_frac
+    if tas < lo * (1 - rel_tol) or tas > hi * (1 + rel_tol):
+        viol.append(f"{where}: level tas {tas:.3f} m/s outside [{lo:.3f}, {hi:.3f}] at "
+                    f"{q[2]:.0f} m")
+    return tas, math.copysign(rate, dz), climb_s, gs_vert * climb_s / ground, viol
 
 
 def _flown_path_lengths(mission: Mission, state: PlanState, idx: list[int],
@@ -177,7 +217,7 @@ def evaluate(
     collected, expected = 0.0, 0.0
     sent: set[str] = set()
     arrivals = [t]
-    leg_fuel, leg_tas, leg_vs = [], [], []
+    leg_fuel, leg_tas, leg_vs, leg_vtas, leg_climb = [], [], [], [], []
     entered: list[str] = []
     flown_len, geo_len, detours = _flown_path_lengths(mission, state, idx, plan.bypass)
     for k, (i, j) in enumerate(pairwise(idx)):
@@ -199,38 +239,52 @@ def evaluate(
         else:  # the turns at its ends (and a start turn) change the leg's length
             ground -= geo_len[k] - flown_len[k]
         u = (q[:2] - p[:2]) / math.hypot(*(q[:2] - p[:2]))
-        air = (ground / dur) * u - wind
-        tas = float(np.hypot(*air))
-        for alt in (p[2], q[2]):
-            vmin, vmax = perf.tas_limits_mps(float(alt), mass)
-            vmax *= 1.0 - mission.speed_reserve_frac
-            if tas < vmin * (1 - rel_tol) or tas > vmax * (1 + rel_tol):
-                viol.append(f"leg {a_id}->{b_id}: tas {tas:.3f} m/s outside [{vmin:.3f}, "
-                            f"{vmax:.3f}] at {alt:.0f} m")
         dz = float(q[2] - p[2])
         alt_c = 0.5 * float(p[2] + q[2])
-        if dz > 0:
-            vs = perf.climb_rate_mps(tas, alt_c, mass)
-        elif dz < 0:
-            vs = -perf.descent_rate_mps(tas, alt_c, mass)
+        v_vert = plan.vertical_tas_of(k)
+        where = f"leg {a_id}->{b_id}"
+        if math.isfinite(v_vert) and dz != 0:  # split: vertical phase at a TAS of its own
+            tas, vs, climb_s, ground_frac, bad = _split_leg(
+                perf, mission, u, wind, p, q, ground, dur, mass, v_vert, rel_tol, where)
+            viol.extend(bad)
         else:
-            vs = 0.0
-        climb_s = abs(dz) / abs(vs) if vs != 0 else (0.0 if dz == 0 else math.inf)
-        if climb_s > dur * (1 + rel_tol):
-            viol.append(f"leg {a_id}->{b_id}: altitude change needs {climb_s:.1f} s, "
-                        f"leg lasts {dur:.1f} s")
-            climb_s = dur
+            v_vert = math.nan
+            air = (ground / dur) * u - wind
+            tas = float(np.hypot(*air))
+            for alt in (p[2], q[2]):
+                vmin, vmax = perf.tas_limits_mps(float(alt), mass)
+                vmax *= 1.0 - mission.speed_reserve_frac
+                if tas < vmin * (1 - rel_tol) or tas > vmax * (1 + rel_tol):
+                    viol.append(f"{where}: tas {tas:.3f} m/s outside [{vmin:.3f}, "
+                                f"{vmax:.3f}] at {alt:.0f} m")
+            if dz > 0:
+                vs = perf.climb_rate_mps(tas, alt_c, mass)
+            elif dz < 0:
+                vs = -perf.descent_rate_mps(tas, alt_c, mass)
+            else:
+                vs = 0.0
+            climb_s = abs(dz) / abs(vs) if vs != 0 else (0.0 if dz == 0 else math.inf)
+            if climb_s > dur * (1 + rel_tol):
+                viol.append(f"{where}: altitude change needs {climb_s:.1f} s, "
+                            f"leg lasts {dur:.1f} s")
+                climb_s = dur
+            ground_frac = climb_s / dur
         if dz != 0 and not plan.bypass[k] and mission.zones:  # along the climb-first profile
-            expo_rate = _profile_exposure_rate(mission, p, q, climb_s / dur, samples)
+            expo_rate = _profile_exposure_rate(mission, p, q, ground_frac, samples,
+                                               time_frac=climb_s / dur)
         fuel_before = fuel_used
-        for phase_s, alt, rate in ((climb_s, alt_c, vs), (dur - climb_s, float(q[2]), 0.0)):
+        v_phase = tas if math.isnan(v_vert) else v_vert
+        for phase_s, alt, rate, v in ((climb_s, alt_c, vs, v_phase),
+                                      (dur - climb_s, float(q[2]), 0.0, tas)):
             h = phase_s / fuel_substeps
             for _ in range(fuel_substeps):  # midpoint rule on dm/dt = −ff(m)
-                f1 = float(np.asarray(perf.fuel_flow_kg_s(np.array([tas]), alt, mass, rate))[0])
+                f1 = float(np.asarray(perf.fuel_flow_kg_s(np.array([v]), alt, mass, rate))[0])
                 m_mid = mass - 0.5 * h * f1
-                f2 = float(np.asarray(perf.fuel_flow_kg_s(np.array([tas]), alt, m_mid, rate))[0])
+                f2 = float(np.asarray(perf.fuel_flow_kg_s(np.array([v]), alt, m_mid, rate))[0])
                 mass -= h * f2
                 fuel_used += h * f2
+        leg_vtas.append(v_phase)
+        leg_climb.append(climb_s)
         leg_fuel.append(fuel_used - fuel_before)
         leg_tas.append(tas)
         leg_vs.append(vs)
@@ -268,4 +322,5 @@ def evaluate(
     g = -expected + loss + c.fuel_per_kg * fuel_used + c.time_per_s * duration
     return Evaluation(g, collected, expected, loss, fuel_used, duration, p_end, tuple(arrivals),
                       tuple(viol), mass, frozenset(ledger.pending), frozenset(sent),
-                      tuple(leg_fuel), tuple(leg_tas), tuple(leg_vs))
+                      tuple(leg_fuel), tuple(leg_tas), tuple(leg_vs), tuple(leg_vtas),
+                      tuple(leg_climb))

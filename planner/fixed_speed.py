@@ -12,10 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.leg_fuel import leg_fuel_kg, tas_from_duration
+from planner.leg_band import leg_band
+from planner.leg_fuel import leg_fuel_kg, leg_speeds, tas_from_duration
 from planner.mission import Mission
 from planner.observations import Ledger, advance, observation
-from planner.path_problem import _arc_entry, leg_band
+from planner.path_problem import _arc_entry
 from planner.performance import PerformanceModel
 from planner.plan import PlanState
 
@@ -69,7 +70,7 @@ def extend(
                                       speed_reserve_frac=mission.speed_reserve_frac)
     if band is None:
         return None
-    lo, hi = band
+    lo, hi = band.lo_s, band.hi_s
     gs = along + math.sqrt(max(econ_tas_mps**2 - cross**2, 0.0))
     t = min(max(ground / max(gs, 1.0), lo), hi)
     arrive = prev.time_s + t
@@ -86,14 +87,23 @@ def extend(
     climb, vs = 0.0, 0.0
     if dz != 0:
         rate_fn = perf.climb_rate_mps if dz > 0 else perf.descent_rate_mps
-        rate = rate_fn(float(tas[0]), alt_c, prev.mass_kg)
+        rate = rate_fn(band.vertical_tas_mps if band.split else float(tas[0]), alt_c,
+                       prev.mass_kg)
         if not rate > 0:
             return None
         climb, vs = min(abs(dz) / rate, t), (rate if dz > 0 else -rate)
     m_ref = prev.mass_kg  # an estimate: the leg's fuel at its start mass
+    vert = None
+    if band.split:
+        tas, dv, vtas, dvv = leg_speeds(np.array([ground]), dur, np.array([along]),
+                                        np.array([cross]), np.array([climb]),
+                                        np.array([band.vertical_tas_mps]))
+        vert = (vtas, dvv)
     f, _ = leg_fuel_kg(perf, dur, tas, dv, climb_s=np.array([climb]),
                        alt2_m=np.array([alt_c, a1]), mass2_kg=np.array([m_ref, m_ref]),
-                       vs2_mps=np.array([vs, 0.0]))
+                       vs2_mps=np.array([vs, 0.0]),
+                       **({} if vert is None else {"vertical_tas_mps": vert[0],
+                                                   "dvertical_dt": vert[1]}))
     fuel = float(f[0])
     if prev.fuel_kg + fuel > state.fuel_kg - mission.reserve_fuel_kg:
         return None

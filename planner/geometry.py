@@ -102,18 +102,21 @@ def leg_zone_fractions(
 
 
 def profile_zone_fractions(p_m: np.ndarray, q_m: np.ndarray, climb_frac: float,
-                           zones: Sequence[DangerZone]) -> np.ndarray:
+                           zones: Sequence[DangerZone], *,
+                           time_frac: float | None = None) -> np.ndarray:
     """Fraction of a leg's time inside each zone when it is flown climb-first (the vertical
     profile guidance flies): from p to the altitude of q over the first `climb_frac` of the
-    ground track (at constant ground speed), then level to q."""
+    ground track, then level to q; each phase at its constant ground speed, the vertical one
+    lasting `time_frac` of the leg's time (default `climb_frac`: one speed over the leg)."""
     p, q = np.asarray(p_m, dtype=float), np.asarray(q_m, dtype=float)
     w = min(max(float(climb_frac), 0.0), 1.0)
+    wt = w if time_frac is None else min(max(float(time_frac), 0.0), 1.0)
     c = p + w * (q - p)
     c[2] = q[2]
     out = np.zeros(len(zones))
     for z, zone in enumerate(zones):
         centre = np.asarray(zone.centre_m, dtype=float)
-        for a, b, share in ((p, c, w), (c, q, 1.0 - w)):
+        for a, b, share in ((p, c, wt), (c, q, 1.0 - wt)):
             if share <= 0.0:
                 continue
             tt = sphere_chord_params(a, b, centre, zone.radius_m)

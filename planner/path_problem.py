@@ -10,7 +10,8 @@ import numpy as np
 
 from planner.flight_path import StartTurn, fillet, leg_lengths_m, start_turn
 from planner.geometry import flown_detour, profile_zone_fractions
-from planner.leg_fuel import leg_fuel_kg, tas_from_duration
+from planner.leg_band import LegBand, leg_band
+from planner.leg_fuel import ground_speed_mps, leg_fuel_kg, leg_speeds, tas_from_duration
 from planner.mission import Mission
 from planner.observations import Ledger, advance, observation
 from planner.performance import PerformanceModel
@@ -192,6 +193,8 @@ class SpeedProblem:
     mass2_kg: np.ndarray = None
     vs2_mps: np.ndarray = None
     leg_fuel_ref_kg: np.ndarray = None  # fuel per leg at the reference durations (kg)
+    #: per leg, the TAS of the vertical phase of a split leg (m/s), NaN on one-TAS legs
+    vertical_tas_mps: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "alt2_m", np.concatenate([self.alt_climb_m, self.data.alt_end_m]))
@@ -203,53 +206,32 @@ class SpeedProblem:
         """Number of legs."""
         return len(self.lo_s)
 
+    def speeds(self, durations_s: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Level TAS, its d/d(duration), vertical-phase TAS and its d/d(duration) per leg
+        (`planner.leg_fuel.leg_speeds`), climb times frozen."""
+        d = self.data
+        return leg_speeds(d.ground_m, durations_s, d.along_mps, d.cross_mps, self.climb_s,
+                          self.vertical_tas_mps)
+
+    def leg_fuel(self, durations_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Fuel per leg (kg), its derivative w.r.t. duration (kg/s) and the level TAS (m/s)."""
+        tas, dv, vtas, dvv = self.speeds(durations_s)
+        fuel, dfuel = leg_fuel_kg(self.perf, durations_s, tas, dv, climb_s=self.climb_s,
+                                  alt2_m=self.alt2_m, mass2_kg=self.mass2_kg,
+                                  vs2_mps=self.vs2_mps, vertical_tas_mps=vtas,
+                                  dvertical_dt=dvv)
+        return fuel, dfuel, tas
+
 
 def _band(
     data: PathData, k: int, perf: PerformanceModel, masses_kg: tuple[float, float],
     band_margin: float, speed_reserve_frac: float,
-) -> tuple[float, float] | None:
-    """Duration bounds (s) of leg k valid at every mass in masses_kg (heaviest and lightest)."""
+) -> LegBand | None:
+    """Duration band of leg k valid at every mass in masses_kg (heaviest and lightest)."""
     return leg_band(float(data.alt_start_m[k]), float(data.alt_end_m[k]), float(data.ground_m[k]),
                     float(data.along_mps[k]), float(data.cross_mps[k]), perf, masses_kg,
                     band_margin, speed_reserve_frac)
-
-
-def leg_band(
-    a0: float, a1: float, ground: float, along: float, cross: float, perf: PerformanceModel,
-    masses_kg: tuple[float, float], band_margin: float = 1e-4, speed_reserve_frac: float = 0.0,
-) -> tuple[float, float] | None:
-    """Duration bounds (s) of a leg (altitudes m, ground m, wind along/across m/s) at both masses.
-
-    Speed limits and climb rates are monotone in mass, so the band at both extremes holds over
-    the whole flight; it depends on the arc only, not on the durations (cacheable per arc).
-    """
-    lims = [perf.tas_limits_mps(a, m) for a in (a0, a1) for m in masses_kg]
-    vmin = max(x[0] for x in lims) * (1.0 + band_margin)
-    vmax = min(x[1] for x in lims) * (1.0 - band_margin) * (1.0 - speed_reserve_frac)
-    if not vmax > vmin or not vmax > abs(cross):
-        return None
-    gmax = along + math.sqrt(max(vmax * vmax - cross * cross, 0.0))
-    v_lo = max(vmin, abs(cross))
-    gmin = along + math.sqrt(max(v_lo * v_lo - cross * cross, 0.0))
-    if gmax <= 0:
-        return None
-    gmin = max(gmin, 1e-3 * gmax)
-    lo, hi = ground / gmax, ground / gmin
-    dz = a1 - a0
-    if dz != 0:
-        rate_fn = perf.climb_rate_mps if dz > 0 else perf.descent_rate_mps
-        alt = 0.5 * (a0 + a1)
-
-        def slack(t_s: float) -> float:
-            v = math.hypot(ground / t_s - along, cross)
-            r = min(rate_fn(v, alt, m) for m in masses_kg)
-            return t_s - abs(dz) / r if r > 0 else -math.inf
-
-        t_min = _shortest_leg_with_climb(slack, lo, hi)
-        if t_min is None:
-            return None
-        lo = min(t_min * (1.0 + band_margin), hi)
-    return lo, hi
 
 
 def freeze(
@@ -270,7 +252,7 @@ def freeze(
     """
     n = len(data.ground_m)
     masses = (state.mass_kg, state.mass_kg - max(state.fuel_kg - mission.reserve_fuel_kg, 0.0))
-    lo, hi = np.empty(n), np.empty(n)
+    lo, hi, vert = np.empty(n), np.empty(n), np.full(n, np.nan)
     for k in range(n):
         # the band scales with the leg's length, which the turns at its ends set
         key = ("band", data.nodes[k], data.nodes[k + 1], data.bypass[k], float(data.ground_m[k]))
@@ -281,9 +263,12 @@ def freeze(
                 return None, Status.SPEED_BAND_EMPTY
             if cache is not None:
                 cache[key] = b
-        lo[k], hi[k] = b
+        lo[k], hi[k], vert[k] = b.lo_s, b.hi_s, b.vertical_tas_mps
+    split = np.isfinite(vert)
+    vertical = vert if split.any() else None
     t = 0.5 * (lo + hi) if durations_s is None else np.clip(durations_s, lo, hi)
     tas, dv = tas_from_duration(data.ground_m, t, data.along_mps, data.cross_mps)
+    rate_tas = np.where(split, vert, tas)  # the TAS each leg's vertical phase is flown at
     dz = data.alt_end_m - data.alt_start_m
     alt_c = 0.5 * (data.alt_start_m + data.alt_end_m)
     if reference is not None and reference.n == n:
@@ -298,23 +283,37 @@ def freeze(
         climb, vs = np.zeros(n), np.zeros(n)
         for k in np.nonzero(dz)[0]:
             rate_fn = perf.climb_rate_mps if dz[k] > 0 else perf.descent_rate_mps
-            rate = rate_fn(float(tas[k]), float(alt_c[k]), float(m_start[k]))
+            rate = rate_fn(float(rate_tas[k]), float(alt_c[k]), float(m_start[k]))
             if not rate > 0:
                 return None, Status.SPEED_BAND_EMPTY
             vs[k] = rate if dz[k] > 0 else -rate
             climb[k] = min(abs(float(dz[k])) / rate, float(t[k]))
         mid = m_start - 0.5 * fuel  # mid-leg masses from the previous fuel estimate
-        fuel, _ = leg_fuel_kg(perf, t, tas, dv, climb_s=climb,
-                              alt2_m=np.concatenate([alt_c, data.alt_end_m]),
-                              mass2_kg=np.concatenate([mid, mid]),
-                              vs2_mps=np.concatenate([vs, np.zeros(n)]))
+        if vertical is None:
+            fuel, _ = leg_fuel_kg(perf, t, tas, dv, climb_s=climb,
+                                  alt2_m=np.concatenate([alt_c, data.alt_end_m]),
+                                  mass2_kg=np.concatenate([mid, mid]),
+                                  vs2_mps=np.concatenate([vs, np.zeros(n)]))
+        else:
+            ltas, ldv, vtas, vdv = leg_speeds(data.ground_m, t, data.along_mps, data.cross_mps,
+                                              climb, vertical)
+            fuel, _ = leg_fuel_kg(perf, t, ltas, ldv, climb_s=climb,
+                                  alt2_m=np.concatenate([alt_c, data.alt_end_m]),
+                                  mass2_kg=np.concatenate([mid, mid]),
+                                  vs2_mps=np.concatenate([vs, np.zeros(n)]),
+                                  vertical_tas_mps=vtas, dvertical_dt=vdv)
         m_start = state.mass_kg - np.concatenate([[0.0], np.cumsum(fuel)[:-1]])
     mass = m_start - 0.5 * fuel
-    data = _profile_exposure(data, mission, climb, t, cache)
+    ground_frac = None
+    if vertical is not None:  # a split leg's vertical phase covers its own share of the ground
+        gs_v = ground_speed_mps(np.where(split, vert, 0.0), data.along_mps, data.cross_mps)
+        ground_frac = np.where(split, gs_v * climb / data.ground_m, climb / t)
+    data = _profile_exposure(data, mission, climb, t, cache, ground_frac)
     budget = state.fuel_kg - mission.reserve_fuel_kg
     c = mission.costs
     return SpeedProblem(data, perf, mass, climb, vs, alt_c, lo, hi, state.p_alive, c.price,
-                        c.fuel_per_kg, c.time_per_s, budget, leg_fuel_ref_kg=fuel), Status.OPTIMAL
+                        c.fuel_per_kg, c.time_per_s, budget, leg_fuel_ref_kg=fuel,
+                        vertical_tas_mps=vertical), Status.OPTIMAL
 
 
 def _zones_near(mission: Mission, i: int, j: int) -> tuple:
@@ -335,9 +334,12 @@ def _zones_near(mission: Mission, i: int, j: int) -> tuple:
 
 
 def _profile_exposure(data: PathData, mission: Mission, climb_s: np.ndarray,
-                      duration_s: np.ndarray, cache: dict | None) -> PathData:
+                      duration_s: np.ndarray, cache: dict | None,
+                      ground_frac: np.ndarray | None = None) -> PathData:
     """The path's exposure rates along the climb-first profile flown (climb times frozen at
-    the reference durations), for the legs that change altitude; bypass variants keep theirs."""
+    the reference durations), for the legs that change altitude; bypass variants keep theirs.
+    ground_frac: the share of each leg's ground its vertical phase covers (default: its share
+    of the time, one TAS per leg)."""
     if not mission.zones:
         return data
     expo = None
@@ -354,28 +356,14 @@ def _profile_exposure(data: PathData, mission: Mission, climb_s: np.ndarray,
         if not near and data.exposure_per_s[k] == 0.0:
             continue  # no zone within reach of any profile of this leg
         p, q = mission.nodes[i].pos_m, mission.nodes[j].pos_m
-        frac = profile_zone_fractions(np.asarray(p), np.asarray(q),
-                                      float(climb_s[k] / duration_s[k]), near)
+        time_frac = float(climb_s[k] / duration_s[k])
+        frac = profile_zone_fractions(
+            np.asarray(p), np.asarray(q), time_frac if ground_frac is None
+            else float(ground_frac[k]), near, time_frac=time_frac)
         if expo is None:
             expo = data.exposure_per_s.copy()
         expo[k] = sum(z.kill_rate_per_s * f for z, f in zip(near, frac, strict=True))
     return data if expo is None else dataclasses.replace(data, exposure_per_s=expo)
-
-
-def _shortest_leg_with_climb(slack, lo_s: float, hi_s: float, *, iters: int = 30) -> float | None:
-    """Smallest duration in [lo, hi] whose speed still completes the altitude change (bisection)."""
-    if slack(hi_s) < 0:
-        return None
-    if slack(lo_s) >= 0:
-        return lo_s
-    a, b = lo_s, hi_s
-    for _ in range(iters):
-        mid = 0.5 * (a + b)
-        if slack(mid) >= 0:
-            b = mid
-        else:
-            a = mid
-    return b
 
 
 def refreeze_needed(a: SpeedProblem, b: SpeedProblem, *, rel_tol: float) -> bool:

@@ -58,13 +58,34 @@ class Leg:
 
 @dataclass(frozen=True)
 class Plan:
-    """Ordered node ids (a bypassed arrival is marked with a trailing ′) and leg durations (s)."""
+    """Ordered node ids (a bypassed arrival is marked with a trailing ′) and leg durations (s).
+
+    `vertical_tas_mps`: per leg, the true airspeed of its climb or descent phase when that
+    phase is flown at a speed of its own (m/s), NaN when the whole leg is flown at one TAS;
+    empty: every leg at one TAS (`planner.path_problem.leg_band` says when a leg is split).
+    """
 
     node_ids: tuple[str, ...]
     bypass: tuple[bool, ...]
     durations_s: tuple[float, ...]
     g: float
     profit: float
+    vertical_tas_mps: tuple[float, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.vertical_tas_mps and len(self.vertical_tas_mps) != len(self.durations_s):
+            raise ValueError(f"{len(self.durations_s)} legs need as many vertical_tas_mps, got "
+                             f"{len(self.vertical_tas_mps)}")
+
+    def vertical_tas_of(self, k: int) -> float:
+        """TAS of leg k's climb or descent phase when it has its own (m/s), else NaN."""
+        return self.vertical_tas_mps[k] if self.vertical_tas_mps else math.nan
+
+    def legs_between(self, start: int, stop: int, *, profit: float = 0.0) -> Plan:
+        """The plan of legs start..stop-1 (nodes start..stop), every per-leg field sliced."""
+        vert = self.vertical_tas_mps[start:stop] if self.vertical_tas_mps else ()
+        return Plan(self.node_ids[start: stop + 1], self.bypass[start:stop],
+                    self.durations_s[start:stop], self.g, profit, vert)
 
     @property
     def labels(self) -> tuple[str, ...]:

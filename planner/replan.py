@@ -4,6 +4,7 @@ the leg's physical state measured by the caller or predicted from the plan."""
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,8 +50,7 @@ def state_after(
     """State at node plan.node_ids[legs_flown] after flying the first legs as planned."""
     if not 0 < legs_flown <= len(plan.durations_s):
         raise ValueError(f"legs_flown must be in 1..{len(plan.durations_s)}, got {legs_flown}")
-    prefix = Plan(plan.node_ids[: legs_flown + 1], plan.bypass[:legs_flown],
-                  plan.durations_s[:legs_flown], plan.g, 0.0)
+    prefix = plan.legs_between(0, legs_flown)
     ev = evaluate(mission, perf, state, prefix, require_landing=False)
     used = set(state.used_subsets)
     sub_of = {nid: s for s in mission.subsets for nid in s.node_ids}
@@ -122,8 +122,7 @@ def predicted_mid_leg(
     being the state at the leg's start. Fuel and exposure of the partial leg are the fraction
     of the whole leg's (exact for level legs at constant mass); position follows the
     climb-first vertical profile."""
-    leg = Plan(plan.node_ids[leg_index: leg_index + 2], plan.bypass[leg_index: leg_index + 1],
-               plan.durations_s[leg_index: leg_index + 1], plan.g, 0.0)
+    leg = plan.legs_between(leg_index, leg_index + 1)
     ev = evaluate(mission, perf, state, leg, require_landing=False)
     p = np.asarray(mission.node(leg.node_ids[0]).pos_m, dtype=float)
     q = np.asarray(mission.node(leg.node_ids[1]).pos_m, dtype=float)
@@ -144,7 +143,9 @@ def _climb_s(mission: Mission, perf: PerformanceModel, state: PlanState, leg: Pl
     p = mission.node(leg.node_ids[0]).pos_m
     q = mission.node(leg.node_ids[1]).pos_m
     ground = float(np.hypot(q[0] - p[0], q[1] - p[1]))
-    tas = ground / leg.durations_s[0]
+    tas = leg.vertical_tas_of(0)  # a split leg's vertical phase has a TAS of its own
+    if not math.isfinite(tas):
+        tas = ground / leg.durations_s[0]
     dz = q[2] - p[2]
     alt = 0.5 * (p[2] + q[2])
     rate = (perf.climb_rate_mps(tas, alt, state.mass_kg) if dz > 0

@@ -416,5 +416,7 @@ def _plan(ctx: _Ctx, node: _Node) -> Plan:
     m = ctx.mission
     ids = (ctx.state.node_id, *(m.nodes[lg.node].id for lg in node.legs))
     sol = node.sol
+    vert = sol.problem.vertical_tas_mps if sol.problem is not None else None
     return Plan(ids, tuple(lg.bypass for lg in node.legs), tuple(float(t) for t in sol.durations_s),
-                float(sol.g), float(sol.data.tx_profit.sum()))
+                float(sol.g), float(sol.data.tx_profit.sum()),
+                () if vert is None else tuple(float(v) for v in vert))

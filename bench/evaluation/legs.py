@@ -13,7 +13,6 @@ from bench.clock import MissionClock
 from bench.onboard.active_plan import ActivePlan
 from guidance.tracking import TrackSample, partial_leg_figures, tracking_report
 from planner.evaluate import evaluate
-from planner.plan import Plan
 
 
 @dataclass(frozen=True)
@@ -56,7 +55,7 @@ def planned_exposure_at(p: ActivePlan, t_s: float) -> float:
         if legs == 0:
             return 0.0
         pl = p.plan
-        prefix = Plan(pl.node_ids[: legs + 1], pl.bypass[:legs], pl.durations_s[:legs], pl.g, 0.0)
+        prefix = pl.legs_between(0, legs)
         ev = evaluate(p.mission, p.perf, p.state, prefix, require_landing=False)
         return -math.log(max(ev.p_alive_end, 1e-300) / p.state.p_alive)
 

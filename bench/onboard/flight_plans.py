@@ -43,6 +43,8 @@ def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluati
         p, q = nodes[k], nodes[k + 1]
         vs = ev.leg_climb_rate_mps[k]
         climb, descent = (vs if vs > 0 else 2.5), (-vs if vs < 0 else 2.5)
+        vertical = plan.vertical_tas_of(k)  # a split leg's climb or descent TAS
+        vertical_tas = float(vertical) if np.isfinite(vertical) and vs != 0 else None
         t_from = mission_start_sim_s + ev.arrival_s[k]
         t_to = mission_start_sim_s + ev.arrival_s[k + 1]
         vertices = detour_vertices(p, q, mission.zones) if plan.bypass[k] else []
@@ -58,7 +60,8 @@ def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluati
             wps.append(Waypoint(name, *geodetic(*pts[i + 1]), float(q[2])))
             legs.append(LegTarget(tas_mps=tas,
                                   arrival_time_s=t_from + (t_to - t_from) * elapsed / total,
-                                  climb_rate_mps=climb, descent_rate_mps=descent))
+                                  climb_rate_mps=climb, descent_rate_mps=descent,
+                                  vertical_tas_mps=vertical_tas if i == 0 else None))
             leg_of.append(k)
     fp = FlightPlan(tuple(wps), tuple(legs), turn_radius_m=mission.turn_radius_m,
                     start_course_rad=start_course_rad)
