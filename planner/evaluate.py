@@ -44,6 +44,7 @@ class Evaluation:
     leg_climb_rate_mps: tuple[float, ...] = ()  # signed climb rate of each leg's vertical profile
     leg_vertical_tas_mps: tuple[float, ...] = ()  # TAS of each leg's climb or descent phase
     leg_climb_s: tuple[float, ...] = ()  # duration of each leg's climb or descent phase
+    leg_vertical_fuel_kg: tuple[float, ...] = ()  # fuel of each leg's climb or descent phase
 
     @property
     def feasible(self) -> bool:
@@ -217,7 +218,7 @@ def evaluate(
     collected, expected = 0.0, 0.0
     sent: set[str] = set()
     arrivals = [t]
-    leg_fuel, leg_tas, leg_vs, leg_vtas, leg_climb = [], [], [], [], []
+    leg_fuel, leg_tas, leg_vs, leg_vtas, leg_climb, leg_vfuel = [], [], [], [], [], []
     entered: list[str] = []
     flown_len, geo_len, detours = _flown_path_lengths(mission, state, idx, plan.bypass)
     for k, (i, j) in enumerate(pairwise(idx)):
@@ -274,8 +275,10 @@ def evaluate(
                                                time_frac=climb_s / dur)
         fuel_before = fuel_used
         v_phase = tas if math.isnan(v_vert) else v_vert
-        for phase_s, alt, rate, v in ((climb_s, alt_c, vs, v_phase),
-                                      (dur - climb_s, float(q[2]), 0.0, tas)):
+        for phase, (phase_s, alt, rate, v) in enumerate(((climb_s, alt_c, vs, v_phase),
+                                                         (dur - climb_s, float(q[2]), 0.0, tas))):
+            if phase == 1:
+                leg_vfuel.append(fuel_used - fuel_before)
             h = phase_s / fuel_substeps
             for _ in range(fuel_substeps):  # midpoint rule on dm/dt = −ff(m)
                 f1 = float(np.asarray(perf.fuel_flow_kg_s(np.array([v]), alt, mass, rate))[0])
@@ -323,4 +326,4 @@ def evaluate(
     return Evaluation(g, collected, expected, loss, fuel_used, duration, p_end, tuple(arrivals),
                       tuple(viol), mass, frozenset(ledger.pending), frozenset(sent),
                       tuple(leg_fuel), tuple(leg_tas), tuple(leg_vs), tuple(leg_vtas),
-                      tuple(leg_climb))
+                      tuple(leg_climb), tuple(leg_vfuel))

@@ -37,9 +37,23 @@ def segments(plans: Sequence[ActivePlan], clock: MissionClock, end_sim_s: float,
 
 
 def planned_fuel_at(p: ActivePlan, t_s: float) -> float:
-    """Fuel (kg) plan `p` predicted to have burnt by mission time t_s (piecewise linear)."""
-    cum = np.concatenate([[0.0], np.cumsum(p.ev.leg_fuel_kg)])
-    return float(np.interp(t_s, p.ev.arrival_s, cum))
+    """Fuel (kg) plan `p` predicted to have burnt by mission time t_s: piecewise linear over
+    each leg's phases, its climb or descent (at its own flow) and then its level flight."""
+    ev = p.ev
+    if len(ev.leg_climb_s) != len(ev.leg_fuel_kg) or len(ev.leg_vertical_fuel_kg) != len(
+            ev.leg_fuel_kg):  # an evaluation without phases: pro rata of each leg's time
+        cum = np.concatenate([[0.0], np.cumsum(ev.leg_fuel_kg)])
+        return float(np.interp(t_s, ev.arrival_s, cum))
+    times, burnt, total = [ev.arrival_s[0]], [0.0], 0.0
+    for k, fuel in enumerate(ev.leg_fuel_kg):
+        start, climb_s = ev.arrival_s[k], ev.leg_climb_s[k]
+        if 0.0 < climb_s < ev.arrival_s[k + 1] - start:
+            times.append(start + climb_s)
+            burnt.append(total + ev.leg_vertical_fuel_kg[k])
+        total += fuel
+        times.append(ev.arrival_s[k + 1])
+        burnt.append(total)
+    return float(np.interp(t_s, times, burnt))
 
 
 def planned_exposure_at(p: ActivePlan, t_s: float) -> float:
