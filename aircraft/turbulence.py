@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike
 
 from aircraft.calibrate import model_hash
 from aircraft.errors import PerformanceTableError
-from aircraft.performance import CLIMB_POWER_MARGIN, NOMINAL_CLIMB_RATE_MPS, PerformanceTable
+from aircraft.performance import PerformanceTable
 from aircraft.sim import PROJECT_ROOT
 
 FILE_NAME = "turbulence.csv"
@@ -36,7 +36,7 @@ TOP_LOSS_FACTOR = 1.5
 _COLUMNS = ("severity", "alt_m", "mass_kg", "tas_fraction", "tas_cmd_mps", "tas_flown_mps",
             "fuel_factor", "fuel_factor_sd", "fuel_factor_raw", "fuel_factor_raw_sd",
             "throttle_mean", "throttle_sd", "tas_loss_mps",
-            "throttle_capped_frac", "seeds")
+            "throttle_capped_frac", "climb_cmd_mps", "climb_ratio", "climb_ratio_sd", "seeds")
 
 
 def _bracket(axis: np.ndarray, value: float) -> tuple[int, float]:
@@ -75,6 +75,8 @@ class TurbulenceCosts:
         na, nm = len(self.alt_axis), len(self.mass_axis)
         self.coef = np.zeros((na, nm, 3))  # factor = c0 + c1 f + c2 f^2, f the TAS fraction
         self.top_loss_mps = np.zeros((na, nm))
+        self.climb_fracs: list[list[np.ndarray]] = [[np.zeros(1)] * nm for _ in range(na)]
+        self.climb_ratios: list[list[np.ndarray]] = [[np.ones(1)] * nm for _ in range(na)]
         for i, alt in enumerate(self.alt_axis):
             for j, mass in enumerate(self.mass_axis):
                 pts = sorted((float(r["tas_fraction"]), r) for r in mine
@@ -90,6 +92,11 @@ class TurbulenceCosts:
                 y = np.array([float(r["fuel_factor"]) for _, r in pts])
                 self.coef[i, j] = np.polynomial.polynomial.polyfit(x, y, 2)
                 self.top_loss_mps[i, j] = max(0.0, float(pts[-1][1]["tas_loss_mps"]))
+                climbed = [(f, float(r["climb_ratio"])) for f, r in pts
+                           if float(r["climb_cmd_mps"]) > 0]
+                if climbed:
+                    self.climb_fracs[i][j] = np.array([f for f, _ in climbed])
+                    self.climb_ratios[i][j] = np.clip([c for _, c in climbed], 0.0, 1.0)
 
     def _blend(self, grid: np.ndarray, alt_m: float, mass_kg: float) -> np.ndarray:
         ia, wa = _bracket(self.alt_axis, alt_m)
@@ -111,6 +118,20 @@ class TurbulenceCosts:
         inside = (f >= 0.0) & (f <= 1.0)
         return np.where(inside, c[1] + 2.0 * c[2] * np.clip(f, 0.0, 1.0), 0.0)
 
+    def climb_ratio(self, fraction: float, alt_m: float, mass_kg: float) -> float:
+        """Fraction of the commanded (calm-profile) climb rate flown in this turbulence, at a
+        TAS fraction of the calm band: linear between the climbs flown, held beyond them."""
+        ia, wa = _bracket(self.alt_axis, alt_m)
+        im, wm = _bracket(self.mass_axis, mass_kg)
+        ia1, im1 = min(ia + 1, len(self.alt_axis) - 1), min(im + 1, len(self.mass_axis) - 1)
+        f = float(fraction)
+
+        def at(i: int, j: int) -> float:
+            return float(np.interp(f, self.climb_fracs[i][j], self.climb_ratios[i][j]))
+
+        return ((1 - wa) * ((1 - wm) * at(ia, im) + wm * at(ia, im1))
+                + wa * ((1 - wm) * at(ia1, im) + wm * at(ia1, im1)))
+
     def top_loss(self, alt_m: float, mass_kg: float) -> float:
         """Mean TAS lost at full throttle (m/s), against calm air."""
         return float(self._blend(self.top_loss_mps, alt_m, mass_kg))
@@ -119,7 +140,9 @@ class TurbulenceCosts:
 class TurbulentPerformance:
     """The planner's performance model in turbulence of one severity: the calm table's fuel
     flow times the calibrated factor, the band's top lowered to what can be held with
-    time-keeping headroom, and the climb rate from the power left once turbulence is paid.
+    time-keeping headroom, and the climb rate the calibration's climbs achieved when the
+    autopilot was given the calm profile's rate (gusts trip its speed protection and saturate
+    the throttle: a moderate climb runs at about half the rate asked).
     Implements `planner.performance.PerformanceModel`."""
 
     def __init__(self, table: PerformanceTable, costs: TurbulenceCosts):
@@ -153,22 +176,25 @@ class TurbulentPerformance:
         return (slope * self.costs.factor(frac, alt_m, mass_kg)
                 + ff * self.costs.factor_slope(frac, alt_m, mass_kg) / width)
 
-    def max_climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
-        """Full-power climb rate less what the turbulence's extra power would have climbed:
-        (factor - 1) x level fuel flow over the table's fuel flow per m/s of climb."""
-        calm = self.table.max_climb_rate_mps(tas_mps, alt_m, mass_kg)
-        vs, _, _, ff = self.table.climb_curves(tas_mps, alt_m, mass_kg)
-        i0 = int(np.argmin(np.abs(vs)))
-        i1 = min(i0 + 5, len(vs) - 1)  # 0 and +2.5 m/s: the climbs the profile flies
-        per_mps = (ff[i1] - ff[i0]) / (vs[i1] - vs[i0])
+    def _climb_ratio(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         frac, _ = self._fraction(tas_mps, alt_m, mass_kg)
-        extra = (float(self.costs.factor(frac, alt_m, mass_kg)) - 1.0) * ff[i0]
-        return calm - max(0.0, extra) / per_mps if per_mps > 0 else calm
+        return self.costs.climb_ratio(float(frac), alt_m, mass_kg)
+
+    def max_climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """The table's full-power climb rate times the fraction turbulence lets be flown."""
+        return (self.table.max_climb_rate_mps(tas_mps, alt_m, mass_kg)
+                * self._climb_ratio(tas_mps, alt_m, mass_kg))
 
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
-        """The profile's climb rate: nominal, at most 70 % of the turbulent full-power climb."""
-        available = CLIMB_POWER_MARGIN * self.max_climb_rate_mps(tas_mps, alt_m, mass_kg)
-        return float(max(0.0, min(NOMINAL_CLIMB_RATE_MPS, available)))
+        """The climb rate flown (m/s): the calm profile's rate, commanded to the autopilot as
+        `climb_command_mps`, times the fraction of it the calibration's climbs achieved."""
+        return self.climb_command_mps(tas_mps, alt_m, mass_kg) * self._climb_ratio(
+            tas_mps, alt_m, mass_kg)
+
+    def climb_command_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """The autopilot's climb-rate limit that flies `climb_rate_mps` in this turbulence:
+        the calm profile's rate, as the calibration commanded it (m/s)."""
+        return self.table.climb_rate_mps(tas_mps, alt_m, mass_kg)
 
     def descent_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """The table's descent rate (m/s down)."""

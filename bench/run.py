@@ -75,6 +75,7 @@ class RunResult:
     legs: list[dict] = field(default_factory=list)
     fuel_planned_kg: float = math.nan
     fuel_flown_kg: float = math.nan
+    fuel_gust_kg: float = 0.0  # of the flown fuel, what the vertical gusts' work cost (world)
     duration_planned_s: float = math.nan
     duration_flown_s: float = math.nan
     realtime_factor: float = math.nan
@@ -98,6 +99,7 @@ class RunResult:
             "scenario": self.scenario, "seed": self.seed, "verdict": self.verdict,
             "checks": [c.as_dict() for c in self.checks], "path": self.path,
             "fuel_planned_kg": self.fuel_planned_kg, "fuel_flown_kg": self.fuel_flown_kg,
+            "fuel_gust_kg": self.fuel_gust_kg,
             "duration_planned_s": self.duration_planned_s,
             "duration_flown_s": self.duration_flown_s, "legs": self.legs,
             "profit_planned": self.profit_planned, "profit_achieved": self.profit_achieved,
@@ -142,7 +144,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
             table, mission, model="male", empty_kg=EMPTY_MASS_KG, payload_kg=sc.payload_kg,
             fuel_kg=sc.fuel_kg))
         recorder.mission(0.0, "initial", mission)
-        world = _start_world(sc, seed, mission, plan, ev.leg_tas_mps[0], frame)
+        world = _start_world(sc, seed, mission, plan, ev.leg_tas_mps[0], frame, table)
         clock = MissionClock(world.ac.time_s)
         fp, leg_of = flight_plan_of(frame, mission, plan, ev, mission_start_sim_s=clock.t0_sim_s)
         initial = ActivePlan(0, "initial", mission, state, plan, ev, fp, clock.t0_sim_s, perf,
@@ -158,6 +160,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
         record, realtime_factor = _fly(sc, settings, world, onboard, recorder, clock,
                                        max_time_s=settings.time_limit_factor * ev.duration_s
                                        + settings.time_limit_margin_s)
+        result.fuel_gust_kg = world.gust_fuel_kg
         _alarm_delays(recorder.events, record)
         result.realtime_factor = realtime_factor
         result.events = recorder.events
@@ -169,7 +172,7 @@ def run_scenario(sc: Scenario, *, seed: int = 0, out_dir: Path = Path("logs"),
 
 
 def _start_world(sc: Scenario, seed: int, mission: Mission, plan: Plan, tas_mps: float,
-                 frame: LocalFrame) -> World:
+                 frame: LocalFrame, table: PerformanceTable) -> World:
     """The aircraft trimmed over the take-off waypoint, heading for the plan's first leg."""
     tow, nxt = (mission.node(nid).pos_m for nid in plan.node_ids[:2])
     w0 = next(w for w in sc.waypoints if w.id == plan.node_ids[0])
@@ -178,7 +181,7 @@ def _start_world(sc: Scenario, seed: int, mission: Mission, plan: Plan, tas_mps:
         alt_m=w0.alt_m, tas_mps=tas_mps,
         heading_rad=math.atan2(nxt[0] - tow[0], nxt[1] - tow[1]), fuel_kg=sc.fuel_kg,
         payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc), turbulence=sc.turbulence,
-        seed=seed)
+        seed=seed, table=table)
 
 
 def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: PerformanceModel,

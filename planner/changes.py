@@ -105,6 +105,11 @@ class DegradedPerformance:
         """Base climb rate (m/s)."""
         return self.base.climb_rate_mps(tas_mps, alt_m, mass_kg)
 
+    def climb_command_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """The base model's climb-rate limit for guidance (its climb rate if it has none)."""
+        fn = getattr(self.base, "climb_command_mps", self.base.climb_rate_mps)
+        return fn(tas_mps, alt_m, mass_kg)
+
     def descent_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Base descent rate (m/s)."""
         return self.base.descent_rate_mps(tas_mps, alt_m, mass_kg)

@@ -45,6 +45,9 @@ class Evaluation:
     leg_vertical_tas_mps: tuple[float, ...] = ()  # TAS of each leg's climb or descent phase
     leg_climb_s: tuple[float, ...] = ()  # duration of each leg's climb or descent phase
     leg_vertical_fuel_kg: tuple[float, ...] = ()  # fuel of each leg's climb or descent phase
+    # the climb-rate limit that flies each climb (the model's `climb_command_mps`, else the
+    # rate itself; 0 for a leg that does not climb)
+    leg_climb_command_mps: tuple[float, ...] = ()
 
     @property
     def feasible(self) -> bool:
@@ -219,6 +222,8 @@ def evaluate(
     sent: set[str] = set()
     arrivals = [t]
     leg_fuel, leg_tas, leg_vs, leg_vtas, leg_climb, leg_vfuel = [], [], [], [], [], []
+    leg_command = []
+    command = getattr(perf, "climb_command_mps", None)
     entered: list[str] = []
     flown_len, geo_len, detours = _flown_path_lengths(mission, state, idx, plan.bypass)
     for k, (i, j) in enumerate(pairwise(idx)):
@@ -275,6 +280,8 @@ def evaluate(
                                                time_frac=climb_s / dur)
         fuel_before = fuel_used
         v_phase = tas if math.isnan(v_vert) else v_vert
+        leg_command.append(0.0 if vs <= 0 else float(command(v_phase, alt_c, mass))
+                           if command is not None else vs)
         for phase, (phase_s, alt, rate, v) in enumerate(((climb_s, alt_c, vs, v_phase),
                                                          (dur - climb_s, float(q[2]), 0.0, tas))):
             if phase == 1:
@@ -326,4 +333,4 @@ def evaluate(
     return Evaluation(g, collected, expected, loss, fuel_used, duration, p_end, tuple(arrivals),
                       tuple(viol), mass, frozenset(ledger.pending), frozenset(sent),
                       tuple(leg_fuel), tuple(leg_tas), tuple(leg_vs), tuple(leg_vtas),
-                      tuple(leg_climb), tuple(leg_vfuel))
+                      tuple(leg_climb), tuple(leg_vfuel), tuple(leg_command))

@@ -44,6 +44,11 @@ def run(args: argparse.Namespace) -> int:
                   f"{leg['fuel_flown_kg']:>8.2f}k{leg['time_planned_s']:>10.0f}s"
                   f"{leg['time_flown_s']:>8.0f}s{(leg['arrival_error_s'] or 0):>8.1f}s"
                   f"{leg['xtrack_rms_m']:>9.1f}m")
+        if result.fuel_gust_kg:
+            planned, flown = result.fuel_planned_kg, result.fuel_flown_kg
+            print(f"turbulence: the vertical gusts' work cost {result.fuel_gust_kg:+.2f} kg of "
+                  f"the {flown:.2f} kg flown; without it the mission fuel error would be "
+                  f"{(flown - result.fuel_gust_kg - planned) / planned * 100:+.2f} %")
         for c in result.checks:
             mark = "ok  " if c.passed else "FAIL"
             print(f"  {mark} {c.name:<20} {c.value:12.4g} {c.unit:<9} limit {c.limit:.4g}")

@@ -42,7 +42,8 @@ def flight_plan_of(frame: LocalFrame, mission: Mission, plan: Plan, ev: Evaluati
     for k, tas in enumerate(ev.leg_tas_mps):
         p, q = nodes[k], nodes[k + 1]
         vs = ev.leg_climb_rate_mps[k]
-        climb, descent = (vs if vs > 0 else 2.5), (-vs if vs < 0 else 2.5)
+        command = ev.leg_climb_command_mps[k] if ev.leg_climb_command_mps else vs
+        climb, descent = (command if vs > 0 else 2.5), (-vs if vs < 0 else 2.5)
         vertical = plan.vertical_tas_of(k)  # a split leg's climb or descent TAS
         vertical_tas = float(vertical) if np.isfinite(vertical) and vs != 0 else None
         t_from = mission_start_sim_s + ev.arrival_s[k]

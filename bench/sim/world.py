@@ -7,8 +7,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from aircraft.flight import start_trimmed
+from aircraft.performance import PerformanceTable
 from aircraft.sim import Aircraft, AircraftState
+from aircraft.units import M_PER_FT
 from bench.scenario.events import Event, FuelLeakEvent, PowerLossEvent
 from bench.scenario.mission import wind_from_to_en_mps
 from guidance.frames import LocalFrame
@@ -44,13 +48,21 @@ class World:
     exposure_trace: list[tuple[float, float]] = field(default_factory=list)  # (mission s, Σλdt)
     failures: list[FailureOnset] = field(default_factory=list)
     ended: str = ""  # why the flight ended before its plan did (below the floor)
+    # Work of the turbulence's vertical gusts: in a downdraft the altitude hold climbs out of
+    # it. `gust_fuel_kg` is that climb priced at the table's fuel flow per m/s of climb (kg,
+    # + = cost, - = saved): the part of a turbulent flight's fuel no plan can know.
+    gust_fuel_kg: float = 0.0
+    table: PerformanceTable | None = None
+    _gust_m: float = 0.0  # ∫ w_down dt since the last pricing (m)
 
     @classmethod
     def start(cls, *, frame: LocalFrame, zones: tuple[DangerZone, ...], lat_deg: float,
               lon_deg: float, alt_m: float, tas_mps: float, heading_rad: float, fuel_kg: float,
               payload_kg: float, wind_en_mps: tuple[float, float], turbulence: int, seed: int,
-              settings: WorldSettings | None = None) -> World:
-        """A trimmed aircraft over the take-off waypoint, wind and seeded turbulence set."""
+              settings: WorldSettings | None = None,
+              table: PerformanceTable | None = None) -> World:
+        """A trimmed aircraft over the take-off waypoint, wind and seeded turbulence set;
+        `table` prices the gusts' work in turbulence (`gust_fuel_kg`)."""
         settings = settings or WorldSettings()
         ac = Aircraft()
         start_trimmed(ac, lat_rad=math.radians(lat_deg), lon_rad=math.radians(lon_deg),
@@ -60,7 +72,8 @@ class World:
         if turbulence:
             ac.set_turbulence(severity=turbulence,
                               wind_20ft_mps=settings.turbulence_wind_20ft_mps, seed=seed)
-        return cls(ac=ac, frame=frame, zones=list(zones), settings=settings)
+        return cls(ac=ac, frame=frame, zones=list(zones), settings=settings,
+                   table=table if turbulence else None)
 
     def state(self) -> AircraftState:
         """What JSBSim says now (SI): the sensors' input."""
@@ -73,11 +86,21 @@ class World:
             self.ended = f"below {self.settings.floor_m:.0f} m MSL at {t_s:.0f} s"
             return False
         self.exposure += exposure_rate_per_s(self.zones, (e_m, n_m, alt_m)) * dt_s
+        if self.table is not None:
+            self._gust_m += self.ac.get("atmosphere/turb-down-fps") * M_PER_FT * dt_s
         return True
 
     def sample_exposure(self, t_s: float) -> None:
-        """Keep the exposure flown by mission time `t_s` (the trace `exposure_at` reads)."""
+        """Keep the exposure flown by mission time `t_s` (the trace `exposure_at` reads), and
+        price the gusts' work since the last sample at the present condition."""
         self.exposure_trace.append((t_s, self.exposure))
+        if self.table is not None and self._gust_m:
+            st = self.ac.state()
+            vs, _, _, ff = self.table.climb_curves(st.tas_mps, st.alt_m, st.mass_kg)
+            i = int(np.argmin(np.abs(vs)))
+            per_mps = (ff[i + 1] - ff[i - 1]) / (vs[i + 1] - vs[i - 1])
+            self.gust_fuel_kg += float(per_mps) * self._gust_m
+            self._gust_m = 0.0
 
     def inject_failure(self, t_s: float, event: Event) -> None:
         """A fuel leak, a partial power loss or an engine stop, from mission time `t_s`."""

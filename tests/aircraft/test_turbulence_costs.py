@@ -6,8 +6,6 @@ calibration is checked against flights flown here."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -50,7 +48,9 @@ def _write(folder, table, *, loss=1.2, hash_="x", columns=_COLUMNS, bad=None):
                            tas_flown_mps=flown, fuel_factor=q(flown_f), fuel_factor_sd=0.01,
                            fuel_factor_raw=q(flown_f) + 0.01, fuel_factor_raw_sd=0.05,
                            throttle_mean=0.7, throttle_sd=0.2,
-                           tas_loss_mps=loss * f, throttle_capped_frac=0.1 * f, seeds=3)
+                           tas_loss_mps=loss * f, throttle_capped_frac=0.1 * f,
+                           climb_cmd_mps=1.5 if f < 1 else 0.0, climb_ratio=0.6 - 0.2 * f,
+                           climb_ratio_sd=0.02, seeds=3)
                 lines.append(",".join(str(row[c]) for c in columns))
     if bad is not None:  # the first data row's tas_flown_mps
         cells = lines[3].split(",")
@@ -95,8 +95,12 @@ def test_the_band_top_keeps_the_loss_in_hand_and_the_climb_pays_the_cost(tmp_pat
     lo, hi = table.tas_limits_mps(3000.0, 1000.0)
     assert perf.tas_limits_mps(3000.0, 1000.0) == pytest.approx((lo, hi - TOP_LOSS_FACTOR * 1.2))
     v = 0.5 * (lo + hi)
-    assert perf.max_climb_rate_mps(v, 3000.0, 1000.0) < table.max_climb_rate_mps(v, 3000.0, 1000.0)
-    assert perf.climb_rate_mps(v, 3000.0, 1000.0) <= table.climb_rate_mps(v, 3000.0, 1000.0)
+    # the climb flown is the commanded (calm) rate times the ratio at the TAS fraction (0.5)
+    assert perf.climb_command_mps(v, 3000.0, 1000.0) == table.climb_rate_mps(v, 3000.0, 1000.0)
+    assert perf.climb_rate_mps(v, 3000.0, 1000.0) == pytest.approx(
+        0.5 * table.climb_rate_mps(v, 3000.0, 1000.0))
+    # held beyond the last climb flown (fraction 0.75: the top of the band flew none)
+    assert perf.costs.climb_ratio(1.0, 3000.0, 1000.0) == pytest.approx(0.45)
 
 
 def test_bad_files_are_refused_naming_the_file(tmp_path, table):
@@ -128,27 +132,58 @@ def test_the_shipped_costs_load_and_cost_fuel(table, severity):
 
 
 @pytest.mark.slow
-def test_a_calibration_point_flown_again_agrees_with_the_shipped_costs(table):
-    """Fly moderate turbulence at mid-band for 30 min on two fresh seeds (in this process: the
-    static filter state is shared, which only changes the first seconds) against calm air:
-    the fuel factor lies within the spread the calibration measured (3 sigma of one flight's
-    factor, the rows' sd being over 15-minute flights)."""
+def test_calm_calibration_flights_fly_the_table(table):
+    """The calibration's own reference: in calm air the closed loop holds the TAS, burns what
+    the trim table says (within 0.5 %) and climbs at the rate it is given (within 2 %)."""
     from bench.calibration.turbulence import fly_point
 
-    alt, mass = 3000.0, 1000.0
+    alt, mass = 3000.0, 900.0
     lo, hi = table.tas_limits_mps(alt, mass)
     tas = lo + 0.5 * (hi - lo)
+    level = fly_point(severity=0, seed=0, alt_m=alt, mass_kg=mass, tas_mps=tas, settle_s=120.0,
+                      measure_s=600.0)
+    assert level.tas_mean_mps == pytest.approx(tas, abs=0.05)
+    flow = level.fuel_kg / level.measure_s
+    assert flow == pytest.approx(float(table.fuel_flow_kg_s(tas, alt, mass)), rel=0.005)
+    rate = table.climb_rate_mps(tas, alt, mass)
+    climb = fly_point(severity=0, seed=0, alt_m=alt, mass_kg=mass, tas_mps=tas, settle_s=60.0,
+                      measure_s=300.0, climb_cmd_mps=rate)
+    assert climb.climb_mps == pytest.approx(rate, rel=0.02)
+
+
+@pytest.mark.slow
+def test_a_calibration_point_flown_again_agrees_with_the_shipped_costs(table):
+    """Fly moderate turbulence at mid-band on two seeds the calibration did not use: each
+    flight's energy-corrected factor lies within 4 sigma of the shipped row's (sigma: the
+    rows' seed-to-seed spread), and the climb ratio within 4 of its sigma."""
+    import csv
+
+    from bench.calibration.turbulence import corrected_flow_kg_s, fly_point
+
+    alt, mass, frac = 3000.0, 1000.0, 0.5
+    with open(_shipped_path(), encoding="utf-8") as fh:
+        rows = [r for r in csv.DictReader(line for line in fh if not line.startswith("#"))]
+    row = next(r for r in rows if int(r["severity"]) == 4 and float(r["alt_m"]) == alt
+               and float(r["mass_kg"]) == mass and float(r["tas_fraction"]) == frac)
+    tas = float(row["tas_cmd_mps"])
     calm = fly_point(severity=0, seed=0, alt_m=alt, mass_kg=mass, tas_mps=tas, settle_s=120.0,
-                     measure_s=1800.0)
-    costs = TurbulenceCosts(4)
+                     measure_s=900.0)
+    calm_flow = corrected_flow_kg_s(calm, table)
     for seed in (11, 12):
         f = fly_point(severity=4, seed=seed, alt_m=alt, mass_kg=mass, tas_mps=tas,
-                      settle_s=120.0, measure_s=1800.0)
-        measured = (f.fuel_kg / f.measure_s) / (
-            calm.fuel_kg / calm.measure_s * float(table.fuel_flow_kg_s(f.tas_mean_mps, alt, mass)
-                                                  / table.fuel_flow_kg_s(calm.tas_mean_mps, alt,
-                                                                         mass)))
-        frac = (f.tas_mean_mps - lo) / (hi - lo)
-        predicted = float(costs.factor(frac, alt, mass))
-        assert measured > 1.0
-        assert abs(measured - predicted) < 3 * 0.05 * math.sqrt(900.0 / 1800.0) + 0.01
+                      settle_s=120.0, measure_s=900.0)
+        at_tas = calm_flow * float(table.fuel_flow_kg_s(f.tas_mean_mps, alt, mass)
+                                   / table.fuel_flow_kg_s(calm.tas_mean_mps, alt, mass))
+        factor = corrected_flow_kg_s(f, table) / at_tas
+        assert factor > 1.0
+        assert abs(factor - float(row["fuel_factor"])) < 4 * float(row["fuel_factor_sd"]) + 0.005
+        c = fly_point(severity=4, seed=seed, alt_m=alt, mass_kg=mass, tas_mps=tas,
+                      settle_s=60.0, measure_s=600.0, climb_cmd_mps=float(row["climb_cmd_mps"]))
+        ratio = c.climb_mps / c.climb_cmd_mps
+        assert abs(ratio - float(row["climb_ratio"])) < 4 * float(row["climb_ratio_sd"]) + 0.02
+
+
+def _shipped_path():
+    from aircraft.sim import PROJECT_ROOT
+
+    return PROJECT_ROOT / "aircraft" / "male" / FILE_NAME
