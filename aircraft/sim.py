@@ -75,6 +75,8 @@ class AircraftState:
     throttle: float
     engine_rpm: float
     thrust_n: float
+    #: contents of each tank (kg, tank order of the model): what per-tank probes measure
+    tank_fuel_kg: tuple[float, ...] = ()
 
     @property
     def ground_speed_mps(self) -> float:
@@ -345,6 +347,8 @@ class Aircraft:
             throttle=r["throttle"],
             engine_rpm=r["rpm"],
             thrust_n=r["thrust_lbf"] * N_PER_LBF,
+            tank_fuel_kg=tuple(self.get(f"propulsion/tank[{i}]/contents-lbs") * KG_PER_LB
+                               for i in range(self._tank_count)),
         )
 
     @property

@@ -64,12 +64,22 @@ def landing_only(mission: Mission, start_node_id: str) -> Mission:
 @dataclass(frozen=True)
 class DegradedPerformance:
     """A performance model after a failure: maximum speed and fuel flow scaled (e.g. 0.8, 1.2),
-    plus a constant fuel loss (a leak, kg/s) that does not depend on the flight condition."""
+    plus a constant fuel loss (a leak, kg/s) that does not depend on the flight condition and
+    flows while the mass is above `extra_flow_min_mass_kg` (a leaking tank that runs dry: its
+    leak stops when the fuel on board has fallen to a known figure; 0, the default: never)."""
 
     base: PerformanceModel
     max_tas_factor: float = 1.0
     fuel_flow_factor: float = 1.0
     extra_flow_kg_s: float = 0.0
+    extra_flow_min_mass_kg: float = 0.0
+
+    def _extra_kg_s(self, mass_kg) -> np.ndarray | float:
+        """The leak at `mass_kg` (kg/s)."""
+        if self.extra_flow_min_mass_kg <= 0.0:
+            return self.extra_flow_kg_s
+        return np.where(np.asarray(mass_kg) > self.extra_flow_min_mass_kg,
+                        self.extra_flow_kg_s, 0.0)
 
     @property
     def broadcasts_arguments(self) -> bool:
@@ -84,7 +94,7 @@ class DegradedPerformance:
     def fuel_flow_kg_s(self, tas_mps: ArrayLike, alt_m, mass_kg, vs_mps=0.0) -> np.ndarray:
         """Base fuel flow scaled, plus the leak (kg/s)."""
         return self.fuel_flow_factor * np.asarray(
-            self.base.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps)) + self.extra_flow_kg_s
+            self.base.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps)) + self._extra_kg_s(mass_kg)
 
     def fuel_flow_slope(self, tas_mps: ArrayLike, alt_m, mass_kg, vs_mps=0.0) -> np.ndarray:
         """Base slope scaled (kg/s per m/s)."""
@@ -98,7 +108,7 @@ class DegradedPerformance:
             return (self.fuel_flow_kg_s(tas_mps, alt_m, mass_kg, vs_mps),
                     self.fuel_flow_slope(tas_mps, alt_m, mass_kg, vs_mps))
         ff, sl = fn(tas_mps, alt_m, mass_kg, vs_mps)
-        return (self.fuel_flow_factor * np.asarray(ff) + self.extra_flow_kg_s,
+        return (self.fuel_flow_factor * np.asarray(ff) + self._extra_kg_s(mass_kg),
                 self.fuel_flow_factor * np.asarray(sl))
 
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:

@@ -45,8 +45,10 @@ _EVENT_REASON = {EventKind.THREAT: ReplanReason.THREAT_FAR,
 
 def _figures_text(f: Figures) -> str:
     """The figures in one phrase, units the reader's (kg/h)."""
-    return (f"leak {f.extra_flow_kg_s * 3600:.2f} kg/h, max TAS x{f.max_tas_factor:.3f}, "
-            f"fuel flow x{f.fuel_flow_factor:.3f}")
+    stop = (f" until {f.extra_flow_min_mass_kg:.1f} kg mass" if f.extra_flow_min_mass_kg > 0
+            else "")
+    return (f"leak {f.extra_flow_kg_s * 3600:.2f} kg/h{stop}, max TAS "
+            f"x{f.max_tas_factor:.3f}, fuel flow x{f.fuel_flow_factor:.3f}")
 
 
 @dataclass(frozen=True)
@@ -136,7 +138,14 @@ class OnboardSystem:
 
     def _figures(self, est: Estimate) -> Figures:
         """The degraded performance after the alarms raised so far, from the estimate now."""
-        return figures_of(est, {a.kind for a in self.alarms}, self.awareness.settings.band)
+        return figures_of(est, {a.kind for a in self.alarms}, self.awareness.settings.band,
+                          empty_mass_kg=self._empty_mass_kg)
+
+    @property
+    def _empty_mass_kg(self) -> float:
+        """The mass without fuel, as the replans' states count it (`_measured`)."""
+        first = self.plans[0].state
+        return first.mass_kg - first.fuel_kg
 
     def _follow_estimate(self, t_s: float, est: Estimate) -> None:
         """After a failure alarm every replan plans with the estimate of now; when no replan is
@@ -150,7 +159,10 @@ class OnboardSystem:
         assumed = Figures.of(self.active.perf)
         kind = self._band.check(t_s, assumed=assumed, current=current,
                                 leak_std_kg_s=est.leak_std_kg_s,
-                                remaining_s=self.active.ev.arrival_s[-1] - t_s)
+                                remaining_s=self.active.ev.arrival_s[-1] - t_s,
+                                mass_kg=self._empty_mass_kg + est.fuel_est_kg,
+                                engine_flow_kg_s=est.engine_flow_kg_s,
+                                stop_std_kg=est.leak_stop_std_kg)
         if kind is None:
             return
         self.recorder.note(t_s, "estimate_update", f"estimate update ({kind}): "

@@ -35,30 +35,46 @@ class Figures:
     extra_flow_kg_s: float = 0.0
     max_tas_factor: float = 1.0
     fuel_flow_factor: float = 1.0
+    extra_flow_min_mass_kg: float = 0.0  # the leak stops at this mass (0: never)
 
     def as_dict(self) -> dict[str, float]:
         """The keywords of `DegradedPerformance` (and the replan record's `performance`)."""
         return {"max_tas_factor": self.max_tas_factor, "fuel_flow_factor": self.fuel_flow_factor,
-                "extra_flow_kg_s": self.extra_flow_kg_s}
+                "extra_flow_kg_s": self.extra_flow_kg_s,
+                "extra_flow_min_mass_kg": self.extra_flow_min_mass_kg}
 
     @classmethod
     def of(cls, perf: object) -> Figures:
         """The figures a performance model was made with (nominal for the healthy table)."""
         return cls(float(getattr(perf, "extra_flow_kg_s", 0.0)),
                    float(getattr(perf, "max_tas_factor", 1.0)),
-                   float(getattr(perf, "fuel_flow_factor", 1.0)))
+                   float(getattr(perf, "fuel_flow_factor", 1.0)),
+                   float(getattr(perf, "extra_flow_min_mass_kg", 0.0)))
+
+    def leak_fuel_kg(self, *, mass_kg: float, engine_flow_kg_s: float, within_s: float
+                     ) -> float:
+        """Fuel the leak takes in the next `within_s` from `mass_kg`, at the engine flow
+        `engine_flow_kg_s` (kg): until the stop mass when there is one."""
+        leak, t = self.extra_flow_kg_s, max(within_s, 0.0)
+        if self.extra_flow_min_mass_kg > 0.0 and leak > 0.0:
+            t = min(t, max(mass_kg - self.extra_flow_min_mass_kg, 0.0)
+                    / (leak + max(engine_flow_kg_s, 0.0)))
+        return leak * t
 
 
-def figures_of(est: Estimate, alarms: set[AlarmKind], settings: EstimateBandSettings
-               ) -> Figures:
-    """What the planner is given after the alarms raised so far (see module docstring)."""
+def figures_of(est: Estimate, alarms: set[AlarmKind], settings: EstimateBandSettings, *,
+               empty_mass_kg: float = 0.0) -> Figures:
+    """What the planner is given after the alarms raised so far (see module docstring); the
+    leak's stop (fuel on board) becomes a mass with `empty_mass_kg`, the mass without fuel."""
     leak = max(0.0, est.leak_est_kg_s) if AlarmKind.FUEL_LEAK in alarms else 0.0
+    stop_mass = (empty_mass_kg + est.leak_stop_fuel_kg
+                 if leak > 0.0 and est.leak_stop_fuel_kg > 0.0 else 0.0)
     if AlarmKind.POWER_LOSS not in alarms:
-        return Figures(extra_flow_kg_s=leak)
+        return Figures(extra_flow_kg_s=leak, extra_flow_min_mass_kg=stop_mass)
     flow = est.fuel_flow_factor
     return Figures(extra_flow_kg_s=leak, max_tas_factor=min(1.0, est.max_tas_factor),
                    fuel_flow_factor=flow if flow > 1.0 + settings.flow_factor_dead_band
-                   else 1.0)
+                   else 1.0, extra_flow_min_mass_kg=stop_mass)
 
 
 class EstimateBand:
@@ -74,10 +90,14 @@ class EstimateBand:
         self._last_s, self._run = t_s, 0
 
     def check(self, t_s: float, *, assumed: Figures, current: Figures, leak_std_kg_s: float,
-              remaining_s: float) -> AlarmKind | None:
+              remaining_s: float, mass_kg: float = 0.0, engine_flow_kg_s: float = 0.0,
+              stop_std_kg: float = 0.0) -> AlarmKind | None:
         """The alarm kind whose estimate has left the band of the plan in force (`assumed`,
-        `remaining_s` of it left) for long enough: ask for a replan now; else None."""
-        reason = self._outside(assumed, current, leak_std_kg_s, remaining_s)
+        `remaining_s` of it left) for long enough: ask for a replan now; else None. `mass_kg`
+        (the estimated mass now), `engine_flow_kg_s` and `stop_std_kg` (the sigma of the stop,
+        kg of fuel) judge a leak that stops."""
+        reason = self._outside(assumed, current, leak_std_kg_s, remaining_s, mass_kg,
+                               engine_flow_kg_s, stop_std_kg)
         self._run = self._run + 1 if reason is not None else 0
         b = self.settings
         if reason is None or self._run < b.confirm_steps or t_s - self._last_s < b.min_interval_s:
@@ -86,14 +106,34 @@ class EstimateBand:
         return reason
 
     def _outside(self, assumed: Figures, current: Figures, leak_std_kg_s: float,
-                 remaining_s: float) -> AlarmKind | None:
+                 remaining_s: float, mass_kg: float, engine_flow_kg_s: float,
+                 stop_std_kg: float) -> AlarmKind | None:
         b = self.settings
-        d_leak = abs(current.extra_flow_kg_s - assumed.extra_flow_kg_s)
-        if (d_leak > b.leak_k_sigma * leak_std_kg_s
-                and d_leak > b.leak_rel * assumed.extra_flow_kg_s
-                and d_leak * max(remaining_s, 0.0) > b.fuel_abs_kg):
+        if self._leak_outside(assumed, current, leak_std_kg_s, remaining_s, mass_kg,
+                              engine_flow_kg_s, stop_std_kg):
             return AlarmKind.FUEL_LEAK
         if (abs(current.max_tas_factor - assumed.max_tas_factor) > b.max_tas_abs
                 or abs(current.fuel_flow_factor - assumed.fuel_flow_factor) > b.flow_factor_abs):
             return AlarmKind.POWER_LOSS
         return None
+
+    def _leak_outside(self, assumed: Figures, current: Figures, leak_std_kg_s: float,
+                      remaining_s: float, mass_kg: float, engine_flow_kg_s: float,
+                      stop_std_kg: float) -> bool:
+        """The leak's fuel over the plan's remaining time, the plan's against the estimate's
+        (each until its stop, if any), differs by more than `leak_k_sigma` of its sigma (the
+        leak's sigma over the remaining leak time, and the stop's in kg of fuel turned into
+        leak fuel), by more than `leak_rel` of the plan's, and by more than `fuel_abs_kg`.
+        With no stop on either side this is the leak rate's band times the remaining time."""
+        b = self.settings
+        kw = {"mass_kg": mass_kg, "engine_flow_kg_s": engine_flow_kg_s,
+              "within_s": remaining_s}
+        planned, now = assumed.leak_fuel_kg(**kw), current.leak_fuel_kg(**kw)
+        leak = max(current.extra_flow_kg_s, assumed.extra_flow_kg_s)
+        t_now = now / current.extra_flow_kg_s if current.extra_flow_kg_s > 0 else 0.0
+        if current.extra_flow_min_mass_kg <= 0.0 and assumed.extra_flow_min_mass_kg <= 0.0:
+            t_now = max(remaining_s, 0.0)  # no stop: the rate's band times the remaining time
+        sigma = math.hypot(leak_std_kg_s * t_now,
+                           stop_std_kg * leak / max(leak + engine_flow_kg_s, 1e-12))
+        d = abs(now - planned)
+        return d > b.leak_k_sigma * sigma and d > b.leak_rel * planned and d > b.fuel_abs_kg

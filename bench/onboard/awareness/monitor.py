@@ -15,6 +15,7 @@ from bench.onboard.awareness.leak_tracker import LeakTracker
 from bench.onboard.awareness.power import G_MPS2, MaxSpeed, PowerSample, power_sample
 from bench.onboard.awareness.sensors import Measurement, Sensors
 from bench.onboard.awareness.settings import AwarenessSettings
+from bench.onboard.awareness.tanks import TankPrediction, TankWatch
 from bench.onboard.awareness.types import Alarm, AlarmKind, Estimate, Truth
 
 
@@ -94,6 +95,11 @@ class Awareness:
         self.leak = LeakTracker(self._residual, noise_var_kg2=self.fuel.gauge_variance_kg2,
                                 settings=settings.leak_fit, specs=settings.sensors)
         self._next_refresh_s = math.inf
+        self.tanks: TankWatch | None = None  # from the first sample with per-tank probes
+        self._engine_flow = _Ema(settings.tanks.flow_tau_s)
+        self.stop: TankPrediction | None = None  # the leaking tank's, latest (frozen at stop)
+        self.stopped_s: float | None = None  # sim time the leak was taken as stopped
+        self._knots_at_stop = 0
 
     def update(self, truth: Truth) -> tuple[Estimate, list[Alarm]]:
         """Current estimate and the alarms newly raised at this call (each kind once)."""
@@ -107,6 +113,14 @@ class Awareness:
         if self._residual.n:
             self._burnt_kg += m.fuel_flow_kg_s * dt
         self._residual.append(m.time_s, m.gauge_kg + self._burnt_kg, self._burnt_kg)
+        self._engine_flow.update(m.fuel_flow_kg_s, dt)
+        if m.tank_gauge_kg:
+            if self.tanks is None:
+                self.tanks = TankWatch(len(m.tank_gauge_kg), self.fuel_kg0,
+                                       specs=self.settings.sensors,
+                                       settings=self.settings.tanks,
+                                       tare_s=self.settings.fuel_filter.tare_s)
+            self.tanks.append(m.time_s, m.tank_gauge_kg, m.fuel_flow_kg_s, dt)
         mass_kg = self._mass0 - (self.fuel_kg0 - fe.fuel_kg)
         tas_prev = self._tas.value
         tas_s = self._tas.update(m.tas_mps, dt)
@@ -137,11 +151,16 @@ class Awareness:
         fraction = min(max(1.0 - deficit, 0.0), 1.0) if "power_loss" in self._alarms else 1.0
         max_tas = self.max_speed.max_tas_mps(fraction, m.alt_m, mass_kg)
         healthy_max = self.max_speed.healthy_mps(m.alt_m, mass_kg)
+        stop = self.stop if self.stopped_s is None else None  # stopped: no leak, no bound
         est = Estimate(time_s=truth.time_s, fuel_est_kg=fe.fuel_kg, fuel_std_kg=fe.fuel_std_kg,
                        leak_est_kg_s=fe.leak_kg_s, leak_std_kg_s=fe.leak_std_kg_s,
                        thrust_deficit_frac=deficit, max_tas_est_mps=max_tas,
                        max_tas_factor=min(max_tas / healthy_max, 1.0),
-                       fuel_flow_factor=flow_ratio, alarms=tuple(self._alarms))
+                       fuel_flow_factor=flow_ratio, alarms=tuple(self._alarms),
+                       leak_stop_fuel_kg=stop.stop_fuel_kg if stop else 0.0,
+                       leak_stop_std_kg=self.stop.stop_fuel_std_kg if self.stop else 0.0,
+                       leak_tank=self.stop.tank if self.stop else -1,
+                       engine_flow_kg_s=self._engine_flow.value or 0.0)
         self.last_power = ps
         return est, [Alarm(kind=AlarmKind(k), time_s=truth.time_s, message=_message(k, est, m),
                            estimate=est) for k in raised]
@@ -163,10 +182,49 @@ class Awareness:
             if not started:
                 track = self.leak.refresh()
             self._next_refresh_s = time_s + lf.refresh_s
-            gauge_kg = self._residual.r0_kg + track.residual_now_kg - self._burnt_kg
-            self.fuel.reset_fuel(gauge_kg - self.fuel.tare_kg, track.residual_now_std_kg)
-        self.fuel.reset_leak(track.leak_kg_s, track.leak_std_kg_s)
+            if self._fit_holds():
+                gauge_kg = self._residual.r0_kg + track.residual_now_kg - self._burnt_kg
+                self.fuel.reset_fuel(gauge_kg - self.fuel.tare_kg, track.residual_now_std_kg)
+            self._watch_tank(time_s, track.onset_s, track.leak_kg_s)
+        if self.stopped_s is not None:
+            self.fuel.reset_leak(0.0, track.leak_std_kg_s)  # the leaking tank is empty
+        else:
+            self.fuel.reset_leak(track.leak_kg_s, track.leak_std_kg_s)
         return self.fuel.estimate()
+
+    def _fit_holds(self) -> bool:
+        """The tracker's fit describes the residual now: not between a predicted stop and the
+        tracker's own knot for it (its straight line would bend the fuel through the stop)."""
+        return self.stopped_s is None or len(self.leak.knots_s) > self._knots_at_stop
+
+    def _watch_tank(self, time_s: float, onset_s: float, leak_kg_s: float) -> None:
+        """The leaking tank's prediction at a refresh; the leak taken as stopped once the fuel
+        estimate reaches the fuel at which it is empty, and given back to the tracker if the
+        tracker sees no change within `stop_confirm_s` (README "The leaking tank")."""
+        if self.tanks is None:
+            return
+        ts = self.settings.tanks
+        fuel_kg = self.fuel.estimate().fuel_kg
+        if self.stopped_s is None:
+            pred = self.tanks.predict(onset_s=onset_s, leak_kg_s=max(leak_kg_s, 0.0),
+                                      fuel_now_kg=fuel_kg,
+                                      flow_kg_s=self._engine_flow.value or 0.0)
+            if pred is None:
+                return
+            self.stop = pred
+            if fuel_kg <= pred.stop_fuel_kg:
+                self.stopped_s = time_s
+                self._knots_at_stop = len(self.leak.knots_s)
+                self.tanks.empty.add(pred.tank)
+            return
+        th = self.settings.thresholds
+        seen = len(self.leak.knots_s) > self._knots_at_stop
+        track = self.leak.track
+        flowing = (track.leak_kg_s > th.leak_floor_kg_s
+                   and track.leak_kg_s > th.leak_k_sigma * track.leak_std_kg_s)
+        if (seen and flowing) or (not seen and time_s - self.stopped_s > ts.stop_confirm_s):
+            self.tanks.empty.discard(self.stop.tank)
+            self.stopped_s, self.stop = None, None
 
 
 def _message(kind: str, est: Estimate, m: Measurement) -> str:

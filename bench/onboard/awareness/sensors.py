@@ -26,11 +26,36 @@ class Measurement:
     alt_m: float
     throttle: float
     rpm: float
+    tank_gauge_kg: tuple[float, ...] = ()  # per-tank probes (their sum is `gauge_kg`)
+
+
+class _TankProbes:
+    """Per-tank capacitive probes (`SensorSpecs.tank_*`): each its own offset, scale and slosh,
+    drawn from their own generator (spawned from the flight's, so that the other sensors'
+    draws do not depend on the number of tanks)."""
+
+    def __init__(self, specs: SensorSpecs, rng: np.random.Generator, n: int):
+        s = specs
+        self._rng = rng
+        self.offset_kg = rng.normal(0.0, s.tank_gauge_offset_sigma_kg, size=n)
+        self.scale = rng.normal(0.0, s.tank_gauge_scale_sigma, size=n)
+        self._slosh_kg = rng.normal(0.0, s.tank_gauge_slosh_sigma_kg, size=n)
+
+    def read(self, specs: SensorSpecs, contents_kg: tuple[float, ...], rho: float
+             ) -> tuple[float, ...]:
+        """One reading of every probe, kg, clipped to 0..full scale."""
+        s, rng, n = specs, self._rng, len(contents_kg)
+        self._slosh_kg = rho * self._slosh_kg + math.sqrt(1 - rho * rho) * rng.normal(
+            0.0, s.tank_gauge_slosh_sigma_kg, size=n)
+        g = (np.asarray(contents_kg) * (1.0 + self.scale) + self.offset_kg + self._slosh_kg
+             + s.tank_gauge_white_sigma_kg * rng.normal(0.0, 1.0, size=n))
+        return tuple(float(x) for x in np.clip(g, 0.0, s.tank_full_scale_kg))
 
 
 class Sensors:
     """Biases drawn at construction; `measure` adds noise (the slosh state makes it a
-    sequence: call it once per sample, in time order)."""
+    sequence: call it once per sample, in time order). A Truth with tank contents is gauged
+    tank by tank (the first such Truth fixes the number of tanks)."""
 
     def __init__(self, specs: SensorSpecs, rng: np.random.Generator):
         self.specs = specs
@@ -43,6 +68,8 @@ class Sensors:
         self.alt_offset_m = float(rng.normal(0.0, s.alt_offset_sigma_m))
         self._slosh_kg = float(rng.normal(0.0, s.gauge_slosh_sigma_kg))
         self._last_t: float | None = None
+        self._tank_rng = rng.spawn(1)[0]
+        self._tanks: _TankProbes | None = None
 
     def measure(self, truth: Truth) -> Measurement:
         """Sensor readings for `truth`."""
@@ -53,8 +80,16 @@ class Sensors:
         self._slosh_kg = rho * self._slosh_kg + math.sqrt(1 - rho * rho) * float(
             rng.normal(0.0, s.gauge_slosh_sigma_kg))
         w = rng.normal(0.0, 1.0, size=7)
-        gauge = (truth.fuel_kg * (1.0 + self.gauge_scale) + self.gauge_offset_kg
-                 + self._slosh_kg + s.gauge_white_sigma_kg * w[0])
+        tanks: tuple[float, ...] = ()
+        if truth.tank_fuel_kg:
+            if self._tanks is None:
+                self._tanks = _TankProbes(s, self._tank_rng, len(truth.tank_fuel_kg))
+            tanks = self._tanks.read(s, truth.tank_fuel_kg,
+                                     math.exp(-dt / s.gauge_slosh_tau_s))
+            gauge = sum(tanks)
+        else:
+            gauge = (truth.fuel_kg * (1.0 + self.gauge_scale) + self.gauge_offset_kg
+                     + self._slosh_kg + s.gauge_white_sigma_kg * w[0])
         flow = truth.fuel_flow_kg_s * (1.0 + self.flow_scale + s.flow_white_frac * w[1])
         return Measurement(
             time_s=truth.time_s,
@@ -65,4 +100,4 @@ class Sensors:
             vs_mps=truth.vs_mps + s.vs_white_sigma_mps * w[4],
             alt_m=truth.alt_m + self.alt_offset_m + s.alt_white_sigma_m * w[5],
             throttle=truth.throttle,
-            rpm=truth.rpm * (1.0 + s.rpm_white_frac * w[6]))
+            rpm=truth.rpm * (1.0 + s.rpm_white_frac * w[6]), tank_gauge_kg=tanks)

@@ -17,7 +17,17 @@ class SensorSpecs:
     read-out noise. Flowmeter: turbine flowmeters are specified at about +-1 % of reading:
     0.5 % scale-factor sigma (2 sigma = 1 %) and 1 % white noise. Air data: 0.5 m/s TAS offset,
     0.3 m/s noise; GNSS ground speed 0.1 m/s; vertical speed 0.2 m/s; baro altitude 10 m offset,
-    1 m noise; rpm 0.5 %. The throttle is the autopilot's own command: exact."""
+    1 m noise; rpm 0.5 %. The throttle is the autopilot's own command: exact.
+
+    The `gauge_*` figures are those of the total. When the truth gives the tanks' contents, each
+    tank has its own probe (a MALE fuel system gauges every tank) and the total is their sum, as
+    a fuel-quantity system computes it: per probe (150 kg full scale) an offset sigma of 2.12 kg
+    (1.4 % of its full scale), a 1 % scale sigma, slosh 0.71 kg (20 s) and 0.21 kg white, all
+    independent between tanks: with the model's two tanks the sum has the total's 3 kg offset,
+    1 kg slosh and 0.3 kg white noise that every leak threshold was tuned on (its scale error,
+    independent per tank, is 0.71 % at equal contents: less than the 1 % the filter assumes).
+    A dry tank's probe keeps its slosh and read-out noise (conservative: a real empty tank does
+    not slosh)."""
 
     gauge_full_scale_kg: float = 300.0
     gauge_offset_sigma_kg: float = 3.0
@@ -34,6 +44,11 @@ class SensorSpecs:
     alt_offset_sigma_m: float = 10.0
     alt_white_sigma_m: float = 1.0
     rpm_white_frac: float = 0.005
+    tank_full_scale_kg: float = 150.0
+    tank_gauge_offset_sigma_kg: float = 2.12
+    tank_gauge_scale_sigma: float = 0.01
+    tank_gauge_slosh_sigma_kg: float = 0.71
+    tank_gauge_white_sigma_kg: float = 0.21
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -110,6 +125,23 @@ class LeakFitSettings:
 
 
 @dataclass(frozen=True, kw_only=True)
+class TankSettings:
+    """The leaking tank (`tanks`, README "The leaking tank"). Located once its residual falls
+    faster than every other tank's by `locate_z` (3) sigmas of the difference, over at least
+    `min_samples` (120) samples since the onset; the engine's flow for the time to empty is the
+    flowmeter smoothed over `flow_tau_s` (300 s: several racetrack legs' worth of noise, short
+    against the 1-h drain of a 40 kg/h leak). Once the fuel estimate reaches the predicted
+    fuel at which the tank is empty, the leak is taken as stopped; if the tracker has seen no
+    change within `stop_confirm_s` (900 s: it saw 40 kg/h leaks stop 240-500 s after), the
+    stop is withdrawn and the leak is the tracker's again."""
+
+    locate_z: float = 3.0
+    min_samples: int = 120
+    flow_tau_s: float = 300.0
+    stop_confirm_s: float = 900.0
+
+
+@dataclass(frozen=True, kw_only=True)
 class EstimateBandSettings:
     """When a refined estimate asks for a replan (`estimate_band`, README "Estimates after the
     alarm"). Leak: the plan's figure outside the estimate's `leak_k_sigma` interval (2: the
@@ -147,3 +179,4 @@ class AwarenessSettings:
     thresholds: Thresholds = field(default_factory=Thresholds)
     leak_fit: LeakFitSettings = field(default_factory=LeakFitSettings)
     band: EstimateBandSettings = field(default_factory=EstimateBandSettings)
+    tanks: TankSettings = field(default_factory=TankSettings)

@@ -24,7 +24,8 @@ ALARM_KINDS = tuple(k.value for k in AlarmKind)
 @dataclass(frozen=True)
 class Truth:
     """What JSBSim says, SI; `fuel_flow_kg_s` is the engine's burn (what a flowmeter sees,
-    a leak not included), `vs_mps` positive up, `throttle` 0..1."""
+    a leak not included), `vs_mps` positive up, `throttle` 0..1; `tank_fuel_kg` the contents
+    of each tank (empty: one gauge reads the total, as before per-tank probes)."""
 
     time_s: float
     fuel_kg: float
@@ -36,6 +37,7 @@ class Truth:
     mass_kg: float
     throttle: float
     rpm: float
+    tank_fuel_kg: tuple[float, ...] = ()
 
     @classmethod
     def from_state(cls, st: AircraftState) -> Truth:
@@ -43,7 +45,7 @@ class Truth:
         return cls(time_s=st.time_s, fuel_kg=st.fuel_kg, fuel_flow_kg_s=st.fuel_flow_kg_s,
                    tas_mps=st.tas_mps, gs_mps=st.ground_speed_mps, vs_mps=st.vs_mps,
                    alt_m=st.alt_m, mass_kg=st.mass_kg, throttle=st.throttle,
-                   rpm=st.engine_rpm)
+                   rpm=st.engine_rpm, tank_fuel_kg=tuple(st.tank_fuel_kg))
 
 
 @dataclass(frozen=True)
@@ -52,7 +54,8 @@ class Estimate:
     deficit (fraction of what a healthy engine gives at the same throttle), the estimated
     maximum level TAS (m/s) and its ratio to the healthy one, the ratio of the engine's fuel
     flow to the healthy table's at the same condition (a leak is not in it: it is
-    `leak_est_kg_s`), and the latched alarms."""
+    `leak_est_kg_s`), the latched alarms, and the leak's bound: the fuel on board at which
+    the leaking tank runs dry."""
 
     time_s: float
     fuel_est_kg: float
@@ -64,6 +67,12 @@ class Estimate:
     max_tas_factor: float
     fuel_flow_factor: float
     alarms: tuple[str, ...]
+    #: fuel on board (kg, this estimate's scale) at which the leaking tank is predicted empty
+    #: and the leak stops, and its sigma; 0: no bound known (the leak flows until landing)
+    leak_stop_fuel_kg: float = 0.0
+    leak_stop_std_kg: float = 0.0
+    leak_tank: int = -1  # the tank located as leaking, -1 while none is
+    engine_flow_kg_s: float = 0.0  # the flowmeter smoothed (`TankSettings.flow_tau_s`)
 
     def as_log(self) -> dict:
         """Message for topic /awareness (schema bench.Awareness)."""
