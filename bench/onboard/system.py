@@ -213,6 +213,10 @@ class OnboardSystem:
         present flow, straight flight at the present ground velocity)."""
         first = self.plans[0].state
         fuel_now = self.estimate.fuel_est_kg if self.estimate is not None else first.fuel_kg
+        if any(a.kind is AlarmKind.FUEL_LEAK for a in self.alarms):
+            # fuel is leaving unmetered: plan with what the estimate can vouch for, its lower
+            # bound (the band's k sigma), so that a plan flown to the reserve keeps it
+            fuel_now -= self.awareness.settings.band.leak_k_sigma * self.estimate.fuel_std_kg
         burn = float(np.asarray(self._perf().fuel_flow_kg_s(
             np.array([s.tas_mps]), s.alt_m, s.mass_kg))[0])
         fuel = fuel_now - burn * latency_s

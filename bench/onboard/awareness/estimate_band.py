@@ -124,7 +124,8 @@ class EstimateBand:
         (each until its stop, if any), differs by more than `leak_k_sigma` of its sigma (the
         leak's sigma over the remaining leak time, and the stop's in kg of fuel turned into
         leak fuel), by more than `leak_rel` of the plan's, and by more than `fuel_abs_kg`.
-        With no stop on either side this is the leak rate's band times the remaining time."""
+        With no stop on either side this is the leak rate's band times the remaining time. Or
+        the rate alone, as that band, over the time the estimate's leak still flows."""
         b = self.settings
         kw = {"mass_kg": mass_kg, "engine_flow_kg_s": engine_flow_kg_s,
               "within_s": remaining_s}
@@ -136,4 +137,11 @@ class EstimateBand:
         sigma = math.hypot(leak_std_kg_s * t_now,
                            stop_std_kg * leak / max(leak + engine_flow_kg_s, 1e-12))
         d = abs(now - planned)
-        return d > b.leak_k_sigma * sigma and d > b.leak_rel * planned and d > b.fuel_abs_kg
+        if d > b.leak_k_sigma * sigma and d > b.leak_rel * planned and d > b.fuel_abs_kg:
+            return True
+        # the rate while the leak flows: a plan with the right stop but the wrong rate has the
+        # right leak fuel in all, in the wrong legs
+        d_rate = abs(current.extra_flow_kg_s - assumed.extra_flow_kg_s)
+        return (current.extra_flow_kg_s > 0.0 and d_rate > b.leak_k_sigma * leak_std_kg_s
+                and d_rate > b.leak_rel * assumed.extra_flow_kg_s
+                and d_rate * t_now > b.fuel_abs_kg)

@@ -104,6 +104,13 @@ class FuelFilter:
         kf.P[0, 0] = float(fuel_std_kg) ** 2
         kf.P[0, 1] = kf.P[1, 0] = 0.0
 
+    def shift_tare(self, error_kg: float) -> None:
+        """A part of the gauge reading found to be no fuel (kg: an empty tank's probe): the
+        tare takes it, and the fuel state, in tared units, loses it."""
+        if self.tare_kg is not None:
+            self.tare_kg += float(error_kg)
+            self._kf.x[0, 0] -= float(error_kg)
+
     @property
     def gauge_variance_kg2(self) -> float:
         """Variance the filter assigns to one gauge reading (kg^2)."""

@@ -100,6 +100,7 @@ class Awareness:
         self.stop: TankPrediction | None = None  # the leaking tank's, latest (frozen at stop)
         self.stopped_s: float | None = None  # sim time the leak was taken as stopped
         self._knots_at_stop = 0
+        self._empty_tared = False
 
     def update(self, truth: Truth) -> tuple[Estimate, list[Alarm]]:
         """Current estimate and the alarms newly raised at this call (each kind once)."""
@@ -225,6 +226,11 @@ class Awareness:
         if (seen and flowing) or (not seen and time_s - self.stopped_s > ts.stop_confirm_s):
             self.tanks.empty.discard(self.stop.tank)
             self.stopped_s, self.stop = None, None
+        elif seen and not self._empty_tared:
+            error = self.tanks.empty_reading_kg(self.stop.tank, self.stopped_s)
+            if error is not None:  # the empty tank's probe: its reading is no fuel
+                self.fuel.shift_tare(error)
+                self._empty_tared = True
 
 
 def _message(kind: str, est: Estimate, m: Measurement) -> str:

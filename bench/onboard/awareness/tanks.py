@@ -138,3 +138,12 @@ class TankWatch:
         return TankPrediction(tank=i, contents_kg=contents, contents_std_kg=std,
                               stop_fuel_kg=fuel_now_kg - max(contents, 0.0) * ratio,
                               stop_fuel_std_kg=std * ratio)
+
+    def empty_reading_kg(self, tank: int, since_s: float) -> float | None:
+        """Mean tared reading of a tank declared empty since `since_s` (kg): what its probe
+        reads with nothing in it, an error of the total gauge; None with too few samples."""
+        first = bisect.bisect_left(self._times, since_s)
+        sums = self._sums[-1][:, tank] - self._sums[first][:, tank]
+        if sums[0] < self.settings.min_samples or self.tare_kg is None:
+            return None
+        return float(sums[3] / sums[0] - self._burnt[tank] - self.tare_kg[tank])
