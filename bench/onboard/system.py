@@ -143,9 +143,18 @@ class OnboardSystem:
 
     @property
     def _empty_mass_kg(self) -> float:
-        """The mass without fuel, as the replans' states count it (`_measured`)."""
+        """The mass without fuel, as the replans' states count it (`_measured`), less the
+        fuel's caution: a leak's stop, in fuel on board, is counted from the same fuel."""
         first = self.plans[0].state
-        return first.mass_kg - first.fuel_kg
+        return first.mass_kg - first.fuel_kg - self._fuel_caution_kg()
+
+    def _fuel_caution_kg(self) -> float:
+        """After a leak alarm fuel leaves unmetered: replans plan with what the estimate can
+        vouch for, its lower bound (the band's k sigma), so that a plan flown down to the
+        reserve keeps it (replan_failure seeds 1, 2 landed 0.9 and 0.4 kg under it without)."""
+        if self.estimate is None or not any(a.kind is AlarmKind.FUEL_LEAK for a in self.alarms):
+            return 0.0
+        return self.awareness.settings.band.leak_k_sigma * self.estimate.fuel_std_kg
 
     def _follow_estimate(self, t_s: float, est: Estimate) -> None:
         """After a failure alarm every replan plans with the estimate of now; when no replan is
@@ -213,10 +222,7 @@ class OnboardSystem:
         present flow, straight flight at the present ground velocity)."""
         first = self.plans[0].state
         fuel_now = self.estimate.fuel_est_kg if self.estimate is not None else first.fuel_kg
-        if any(a.kind is AlarmKind.FUEL_LEAK for a in self.alarms):
-            # fuel is leaving unmetered: plan with what the estimate can vouch for, its lower
-            # bound (the band's k sigma), so that a plan flown to the reserve keeps it
-            fuel_now -= self.awareness.settings.band.leak_k_sigma * self.estimate.fuel_std_kg
+        fuel_now -= self._fuel_caution_kg()
         burn = float(np.asarray(self._perf().fuel_flow_kg_s(
             np.array([s.tas_mps]), s.alt_m, s.mass_kg))[0])
         fuel = fuel_now - burn * latency_s
