@@ -2,8 +2,10 @@
 before landing) and the 4 kg/h leak of replan_leak_small. Every replan after the alarm is given
 the estimate logged at the moment it was computed (so the plan in force always carries the
 estimate of its own making), each estimate update is logged with its reason, and at landing the
-plan in force agrees with the final estimate within the band, and that estimate with the leak
-JSBSim flew (fuel lost beyond the engine's burn over the last ten minutes) within 2 sigma."""
+plan in force agrees with the final estimate within the band (the plan's leak at the mass now:
+a plan that bounds the leak by its tank running dry predicts none after it), and that estimate
+with the leak JSBSim flew (fuel lost beyond the engine's burn over the last ten minutes) within
+2 sigma."""
 
 import re
 from pathlib import Path
@@ -66,6 +68,11 @@ def test_at_landing_the_plan_in_force_agrees_with_the_final_estimate(flight):
     last = [r for r in result.replans if not r.get("superseded")][-1]
     planned = last["performance"]["extra_flow_kg_s"]
     end = awareness[-1]
+    stop_mass = last["performance"].get("extra_flow_min_mass_kg", 0.0)
+    if stop_mass > 0.0:  # a leak the plan bounds: what it predicts now, at the mass on board
+        empty = last["start"]["mass_kg"] - last["start"]["fuel_kg"]
+        mass_now = empty + end["fuel_est_kg"] - 2.0 * end["fuel_std_kg"]  # as replans count it
+        planned = planned if mass_now > stop_mass else 0.0
     band = max(2.0 * end["leak_std_kg_s"], 0.1 * planned)
     assert abs(max(end["leak_est_kg_s"], 0.0) - planned) <= band, (planned, end)
     t = np.array([s["time_s"] for s in states])
