@@ -45,8 +45,10 @@ _EVENT_REASON = {EventKind.THREAT: ReplanReason.THREAT_FAR,
 
 def _figures_text(f: Figures) -> str:
     """The figures in one phrase, units the reader's (kg/h)."""
-    return (f"leak {f.extra_flow_kg_s * 3600:.2f} kg/h, max TAS x{f.max_tas_factor:.3f}, "
-            f"fuel flow x{f.fuel_flow_factor:.3f}")
+    stop = (f" until {f.extra_flow_min_mass_kg:.1f} kg mass" if f.extra_flow_min_mass_kg > 0
+            else "")
+    return (f"leak {f.extra_flow_kg_s * 3600:.2f} kg/h{stop}, max TAS "
+            f"x{f.max_tas_factor:.3f}, fuel flow x{f.fuel_flow_factor:.3f}")
 
 
 @dataclass(frozen=True)
@@ -140,7 +142,23 @@ class OnboardSystem:
 
     def _figures(self, est: Estimate) -> Figures:
         """The degraded performance after the alarms raised so far, from the estimate now."""
-        return figures_of(est, {a.kind for a in self.alarms}, self.awareness.settings.band)
+        return figures_of(est, {a.kind for a in self.alarms}, self.awareness.settings.band,
+                          empty_mass_kg=self._empty_mass_kg)
+
+    @property
+    def _empty_mass_kg(self) -> float:
+        """The mass without fuel, as the replans' states count it (`_measured`), less the
+        fuel's caution: a leak's stop, in fuel on board, is counted from the same fuel."""
+        first = self.plans[0].state
+        return first.mass_kg - first.fuel_kg - self._fuel_caution_kg()
+
+    def _fuel_caution_kg(self) -> float:
+        """After a leak alarm fuel leaves unmetered: replans plan with what the estimate can
+        vouch for, its lower bound (the band's k sigma), so that a plan flown down to the
+        reserve keeps it (replan_failure seeds 1, 2 landed 0.9 and 0.4 kg under it without)."""
+        if self.estimate is None or not any(a.kind is AlarmKind.FUEL_LEAK for a in self.alarms):
+            return 0.0
+        return self.awareness.settings.band.leak_k_sigma * self.estimate.fuel_std_kg
 
     def _follow_estimate(self, t_s: float, est: Estimate) -> None:
         """After a failure alarm every replan plans with the estimate of now; when no replan is
@@ -154,7 +172,10 @@ class OnboardSystem:
         assumed = Figures.of(self.active.perf)
         kind = self._band.check(t_s, assumed=assumed, current=current,
                                 leak_std_kg_s=est.leak_std_kg_s,
-                                remaining_s=self.active.ev.arrival_s[-1] - t_s)
+                                remaining_s=self.active.ev.arrival_s[-1] - t_s,
+                                mass_kg=self._empty_mass_kg + est.fuel_est_kg,
+                                engine_flow_kg_s=est.engine_flow_kg_s,
+                                stop_std_kg=est.leak_stop_std_kg)
         if kind is None:
             return
         self.recorder.note(t_s, "estimate_update", f"estimate update ({kind}): "
@@ -206,6 +227,7 @@ class OnboardSystem:
         present flow, straight flight at the present ground velocity)."""
         first = self.plans[0].state
         fuel_now = self.estimate.fuel_est_kg if self.estimate is not None else first.fuel_kg
+        fuel_now -= self._fuel_caution_kg()
         burn = float(np.asarray(self._perf().fuel_flow_kg_s(
             np.array([s.tas_mps]), s.alt_m, s.mass_kg))[0])
         fuel = fuel_now - burn * latency_s
