@@ -186,15 +186,18 @@ class TurbulentPerformance:
                 * self._climb_ratio(tas_mps, alt_m, mass_kg))
 
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
-        """The climb rate flown (m/s): the calm profile's rate, commanded to the autopilot as
-        `climb_command_mps`, times the fraction of it the calibration's climbs achieved."""
-        return self.climb_command_mps(tas_mps, alt_m, mass_kg) * self._climb_ratio(
+        """The climb rate flown (m/s): the calm profile's rate, commanded to the autopilot
+        (`climb_command_mps`), times the fraction of it the calibration's climbs achieved."""
+        return self.table.climb_rate_mps(tas_mps, alt_m, mass_kg) * self._climb_ratio(
             tas_mps, alt_m, mass_kg)
 
-    def climb_command_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
-        """The autopilot's climb-rate limit that flies `climb_rate_mps` in this turbulence:
-        the calm profile's rate, as the calibration commanded it (m/s)."""
-        return self.table.climb_rate_mps(tas_mps, alt_m, mass_kg)
+    def climb_command_mps(self, rate_mps: float, tas_mps: float, alt_m: float,
+                          mass_kg: float) -> float:
+        """The autopilot's climb-rate limit (m/s) that flies `rate_mps` in this turbulence:
+        the rate over the fraction flown (the calibration found the fraction about the same
+        whatever the limit: 0.50-0.56 at 45 m/s for limits of 0.5-1.5 m/s, moderate)."""
+        ratio = self._climb_ratio(tas_mps, alt_m, mass_kg)
+        return rate_mps / ratio if ratio > 0 else rate_mps
 
     def descent_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """The table's descent rate (m/s down)."""

@@ -115,10 +115,12 @@ class DegradedPerformance:
         """Base climb rate (m/s)."""
         return self.base.climb_rate_mps(tas_mps, alt_m, mass_kg)
 
-    def climb_command_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
-        """The base model's climb-rate limit for guidance (its climb rate if it has none)."""
-        fn = getattr(self.base, "climb_command_mps", self.base.climb_rate_mps)
-        return fn(tas_mps, alt_m, mass_kg)
+    def climb_command_mps(self, rate_mps: float, tas_mps: float, alt_m: float,
+                          mass_kg: float) -> float:
+        """The base model's climb-rate limit that flies `rate_mps` (the rate itself if the
+        base has no such rule)."""
+        fn = getattr(self.base, "climb_command_mps", None)
+        return rate_mps if fn is None else fn(rate_mps, tas_mps, alt_m, mass_kg)
 
     def descent_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Base descent rate (m/s)."""

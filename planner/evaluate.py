@@ -19,7 +19,7 @@ from planner.flight_path import leg_lengths_m, start_turn
 from planner.geometry import flown_detour
 from planner.mission import Mission, NodeType
 from planner.observations import Ledger, visit
-from planner.performance import PerformanceModel
+from planner.performance import PerformanceModel, profile_rate_mps
 from planner.plan import Plan, PlanState
 
 
@@ -124,7 +124,6 @@ def _split_leg(perf: PerformanceModel, mission: Mission, u: np.ndarray, wind: np
     both ends for a climb, of its top (start) for a descent; the level TAS in the end's band."""
     viol = []
     dz = float(q[2] - p[2])
-    alt_c = 0.5 * float(p[2] + q[2])
     vmins = [perf.tas_limits_mps(float(a), mass)[0] for a in (p[2], q[2])]
     tops = (p[2],) if dz < 0 else (p[2], q[2])
     vmax = min(perf.tas_limits_mps(float(a), mass)[1] for a in tops) * (
@@ -132,8 +131,7 @@ def _split_leg(perf: PerformanceModel, mission: Mission, u: np.ndarray, wind: np
     if v_vert < max(vmins) * (1 - rel_tol) or v_vert > vmax * (1 + rel_tol):
         viol.append(f"{where}: vertical-phase tas {v_vert:.3f} m/s outside [{max(vmins):.3f}, "
                     f"{vmax:.3f}]")
-    rate = perf.climb_rate_mps(v_vert, alt_c, mass) if dz > 0 else perf.descent_rate_mps(
-        v_vert, alt_c, mass)
+    rate = profile_rate_mps(perf, v_vert, float(p[2]), float(q[2]), mass)[0]
     climb_s = abs(dz) / rate if rate > 0 else math.inf
     w_along = float(wind @ u)
     w_cross = float(wind[0] * u[1] - wind[1] * u[0])
@@ -263,12 +261,8 @@ def evaluate(
                 if tas < vmin * (1 - rel_tol) or tas > vmax * (1 + rel_tol):
                     viol.append(f"{where}: tas {tas:.3f} m/s outside [{vmin:.3f}, "
                                 f"{vmax:.3f}] at {alt:.0f} m")
-            if dz > 0:
-                vs = perf.climb_rate_mps(tas, alt_c, mass)
-            elif dz < 0:
-                vs = -perf.descent_rate_mps(tas, alt_c, mass)
-            else:
-                vs = 0.0
+            vs = (math.copysign(profile_rate_mps(perf, tas, float(p[2]), float(q[2]), mass)[0],
+                                dz) if dz != 0 else 0.0)
             climb_s = abs(dz) / abs(vs) if vs != 0 else (0.0 if dz == 0 else math.inf)
             if climb_s > dur * (1 + rel_tol):
                 viol.append(f"{where}: altitude change needs {climb_s:.1f} s, "
@@ -280,8 +274,11 @@ def evaluate(
                                                time_frac=climb_s / dur)
         fuel_before = fuel_used
         v_phase = tas if math.isnan(v_vert) else v_vert
-        leg_command.append(0.0 if vs <= 0 else float(command(v_phase, alt_c, mass))
-                           if command is not None else vs)
+        if vs > 0 and command is not None:  # the limit that flies vs where it is set
+            alt_set = profile_rate_mps(perf, v_phase, float(p[2]), float(q[2]), mass)[1]
+            leg_command.append(float(command(vs, v_phase, alt_set, mass)))
+        else:
+            leg_command.append(max(vs, 0.0))
         for phase, (phase_s, alt, rate, v) in enumerate(((climb_s, alt_c, vs, v_phase),
                                                          (dur - climb_s, float(q[2]), 0.0, tas))):
             if phase == 1:

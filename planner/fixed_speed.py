@@ -17,7 +17,7 @@ from planner.leg_fuel import leg_fuel_kg, leg_speeds, tas_from_duration
 from planner.mission import Mission
 from planner.observations import Ledger, advance, observation
 from planner.path_problem import _arc_entry
-from planner.performance import PerformanceModel
+from planner.performance import PerformanceModel, profile_rate_mps
 from planner.plan import PlanState
 
 
@@ -86,9 +86,8 @@ def extend(
     dz, alt_c = a1 - a0, 0.5 * (a0 + a1)
     climb, vs = 0.0, 0.0
     if dz != 0:
-        rate_fn = perf.climb_rate_mps if dz > 0 else perf.descent_rate_mps
-        rate = rate_fn(band.vertical_tas_mps if band.split else float(tas[0]), alt_c,
-                       prev.mass_kg)
+        rate = profile_rate_mps(perf, band.vertical_tas_mps if band.split else float(tas[0]),
+                                a0, a1, prev.mass_kg)[0]
         if not rate > 0:
             return None
         climb, vs = min(abs(dz) / rate, t), (rate if dz > 0 else -rate)

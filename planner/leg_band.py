@@ -25,10 +25,9 @@ only and stays cacheable, and the speed optimisation keeps one variable per leg.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
-from planner.performance import PerformanceModel
+from planner.performance import PerformanceModel, profile_rate_mps
 
 
 @dataclass(frozen=True)
@@ -108,12 +107,10 @@ def _one_tas_band(a0, a1, ground, along, cross, perf, masses_kg, band_margin, vm
     lo, hi = b
     dz = a1 - a0
     if dz != 0:
-        rate_fn = perf.climb_rate_mps if dz > 0 else perf.descent_rate_mps
-        alt = 0.5 * (a0 + a1)
 
         def slack(t_s: float) -> float:
             v = math.hypot(ground / t_s - along, cross)
-            r = min(rate_fn(v, alt, m) for m in masses_kg)
+            r = min(profile_rate_mps(perf, v, a0, a1, m)[0] for m in masses_kg)
             return t_s - abs(dz) / r if r > 0 else -math.inf
 
         t_min = _shortest_leg_with_climb(slack, lo, hi)
@@ -140,12 +137,10 @@ def _split_band(a0, a1, ground, along, cross, perf, masses_kg, band_margin,
     level = _duration_bounds(1.0, along, cross, l_lo, l_hi)  # s per metre of level ground
     if level is None:
         return None
-    rate_fn: Callable[[float, float, float], float] = (
-        perf.climb_rate_mps if a1 > a0 else perf.descent_rate_mps)
     gs_vert = _ground_speed(v_vert, along, cross)
     lo, hi = -math.inf, math.inf
     for m in masses_kg:
-        rate = rate_fn(v_vert, 0.5 * (a0 + a1), m)
+        rate = profile_rate_mps(perf, v_vert, a0, a1, m)[0]
         if not rate > 0:
             return None
         vert_s = abs(a1 - a0) / rate

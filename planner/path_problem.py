@@ -14,7 +14,7 @@ from planner.leg_band import LegBand, leg_band
 from planner.leg_fuel import ground_speed_mps, leg_fuel_kg, leg_speeds, tas_from_duration
 from planner.mission import Mission
 from planner.observations import Ledger, advance, observation
-from planner.performance import PerformanceModel
+from planner.performance import PerformanceModel, profile_rate_mps
 from planner.plan import Leg, PlanState, Status
 
 
@@ -282,8 +282,8 @@ def freeze(
     for _ in range(passes):
         climb, vs = np.zeros(n), np.zeros(n)
         for k in np.nonzero(dz)[0]:
-            rate_fn = perf.climb_rate_mps if dz[k] > 0 else perf.descent_rate_mps
-            rate = rate_fn(float(rate_tas[k]), float(alt_c[k]), float(m_start[k]))
+            rate = profile_rate_mps(perf, float(rate_tas[k]), float(data.alt_start_m[k]),
+                                    float(data.alt_end_m[k]), float(m_start[k]))[0]
             if not rate > 0:
                 return None, Status.SPEED_BAND_EMPTY
             vs[k] = rate if dz[k] > 0 else -rate

@@ -54,3 +54,18 @@ def flows(
     for i in range(len(tas_mps)):
         out[i] = float(fn(tas_mps[i], float(alt_m[i]), float(mass_kg[i]), float(vs_mps[i])))
     return out
+
+
+def profile_rate_mps(perf: PerformanceModel, tas_mps: float, alt_from_m: float,
+                     alt_to_m: float, mass_kg: float) -> tuple[float, float]:
+    """(rate m/s, positive; altitude m it is set at) of a leg's climb or descent from
+    `alt_from_m` to `alt_to_m`: a climb at the smaller of the model's climb rates at its two
+    ends, so that the rate and its power margin hold all the way up (for this turbocharged
+    engine the low end, where the band's top is near, climbs worst); a descent at the
+    model's descent rate at mid-altitude. The one rule of the planner, its evaluator and the
+    flight plan's climb limits."""
+    if alt_to_m > alt_from_m:
+        return min((float(perf.climb_rate_mps(tas_mps, a, mass_kg)), a)
+                   for a in (alt_from_m, alt_to_m))
+    mid = 0.5 * (alt_from_m + alt_to_m)
+    return float(perf.descent_rate_mps(tas_mps, mid, mass_kg)), mid

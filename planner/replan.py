@@ -11,7 +11,7 @@ import numpy as np
 
 from planner.evaluate import evaluate
 from planner.mission import Mission, Node, NodeType, Subset
-from planner.performance import PerformanceModel
+from planner.performance import PerformanceModel, profile_rate_mps
 from planner.plan import Plan, PlanState
 
 
@@ -147,7 +147,5 @@ def _climb_s(mission: Mission, perf: PerformanceModel, state: PlanState, leg: Pl
     if not math.isfinite(tas):
         tas = ground / leg.durations_s[0]
     dz = q[2] - p[2]
-    alt = 0.5 * (p[2] + q[2])
-    rate = (perf.climb_rate_mps(tas, alt, state.mass_kg) if dz > 0
-            else perf.descent_rate_mps(tas, alt, state.mass_kg))
+    rate = profile_rate_mps(perf, tas, float(p[2]), float(q[2]), state.mass_kg)[0]
     return abs(dz) / rate

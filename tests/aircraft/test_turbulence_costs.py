@@ -96,9 +96,10 @@ def test_the_band_top_keeps_the_loss_in_hand_and_the_climb_pays_the_cost(tmp_pat
     assert perf.tas_limits_mps(3000.0, 1000.0) == pytest.approx((lo, hi - TOP_LOSS_FACTOR * 1.2))
     v = 0.5 * (lo + hi)
     # the climb flown is the commanded (calm) rate times the ratio at the TAS fraction (0.5)
-    assert perf.climb_command_mps(v, 3000.0, 1000.0) == table.climb_rate_mps(v, 3000.0, 1000.0)
-    assert perf.climb_rate_mps(v, 3000.0, 1000.0) == pytest.approx(
-        0.5 * table.climb_rate_mps(v, 3000.0, 1000.0))
+    rate = perf.climb_rate_mps(v, 3000.0, 1000.0)
+    assert rate == pytest.approx(0.5 * table.climb_rate_mps(v, 3000.0, 1000.0))
+    assert perf.climb_command_mps(rate, v, 3000.0, 1000.0) == pytest.approx(
+        table.climb_rate_mps(v, 3000.0, 1000.0))
     # held beyond the last climb flown (fraction 0.75: the top of the band flew none)
     assert perf.costs.climb_ratio(1.0, 3000.0, 1000.0) == pytest.approx(0.45)
 
