@@ -127,7 +127,9 @@ class Awareness:
         tas_s = self._tas.update(m.tas_mps, dt)
         dv_dt = 0.0 if tas_prev is None else (tas_s - tas_prev) / dt
         ps = power_sample(self.table, tas_mps=m.tas_mps, alt_m=m.alt_m, mass_kg=mass_kg,
-                          energy_rate_mps=m.vs_mps + tas_s * dv_dt / G_MPS2,
+                          # through the air mass: a downdraft the altitude hold climbs out of
+                          # costs power that a healthy engine gives, not a deficit
+                          energy_rate_mps=m.air_vs_mps + tas_s * dv_dt / G_MPS2,
                           throttle=m.throttle,
                           min_power_w=self.settings.power.min_power_frac
                           * self.max_speed.max_power_w(m.alt_m, mass_kg))

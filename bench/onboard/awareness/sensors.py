@@ -27,6 +27,7 @@ class Measurement:
     throttle: float
     rpm: float
     tank_gauge_kg: tuple[float, ...] = ()  # per-tank probes (their sum is `gauge_kg`)
+    air_vs_mps: float = 0.0  # climb through the air mass: air data (TAS, angle of attack) + AHRS
 
 
 class _TankProbes:
@@ -70,6 +71,7 @@ class Sensors:
         self._last_t: float | None = None
         self._tank_rng = rng.spawn(1)[0]
         self._tanks: _TankProbes | None = None
+        self._air_rng = rng.spawn(1)[0]  # its own stream: the other sensors' noise unchanged
 
     def measure(self, truth: Truth) -> Measurement:
         """Sensor readings for `truth`."""
@@ -100,4 +102,6 @@ class Sensors:
             vs_mps=truth.vs_mps + s.vs_white_sigma_mps * w[4],
             alt_m=truth.alt_m + self.alt_offset_m + s.alt_white_sigma_m * w[5],
             throttle=truth.throttle,
-            rpm=truth.rpm * (1.0 + s.rpm_white_frac * w[6]), tank_gauge_kg=tanks)
+            rpm=truth.rpm * (1.0 + s.rpm_white_frac * w[6]), tank_gauge_kg=tanks,
+            air_vs_mps=(truth.vs_mps if truth.air_vs_mps is None else truth.air_vs_mps)
+            + s.air_vs_white_sigma_mps * float(self._air_rng.normal()))

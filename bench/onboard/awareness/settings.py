@@ -17,7 +17,9 @@ class SensorSpecs:
     read-out noise. Flowmeter: turbine flowmeters are specified at about +-1 % of reading:
     0.5 % scale-factor sigma (2 sigma = 1 %) and 1 % white noise. Air data: 0.5 m/s TAS offset,
     0.3 m/s noise; GNSS ground speed 0.1 m/s; vertical speed 0.2 m/s; baro altitude 10 m offset,
-    1 m noise; rpm 0.5 %. The throttle is the autopilot's own command: exact.
+    1 m noise; rpm 0.5 %. Climb through the air mass (TAS x sin of the air-path angle, from the
+    angle-of-attack vane and the AHRS): 0.3 m/s noise (a vane to about 0.3 deg at 55 m/s).
+    The throttle is the autopilot's own command: exact.
 
     The `gauge_*` figures are those of the total. When the truth gives the tanks' contents, each
     tank has its own probe (a MALE fuel system gauges every tank) and the total is their sum, as
@@ -44,6 +46,7 @@ class SensorSpecs:
     alt_offset_sigma_m: float = 10.0
     alt_white_sigma_m: float = 1.0
     rpm_white_frac: float = 0.005
+    air_vs_white_sigma_mps: float = 0.3
     tank_full_scale_kg: float = 150.0
     tank_gauge_offset_sigma_kg: float = 2.12
     tank_gauge_scale_sigma: float = 0.01

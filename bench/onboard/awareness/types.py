@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import TYPE_CHECKING
@@ -25,7 +26,9 @@ ALARM_KINDS = tuple(k.value for k in AlarmKind)
 class Truth:
     """What JSBSim says, SI; `fuel_flow_kg_s` is the engine's burn (what a flowmeter sees,
     a leak not included), `vs_mps` positive up, `throttle` 0..1; `tank_fuel_kg` the contents
-    of each tank (empty: one gauge reads the total, as before per-tank probes)."""
+    of each tank (empty: one gauge reads the total, as before per-tank probes); `air_vs_mps`
+    the climb rate through the air mass, TAS x sin(air-path angle) (None: taken as `vs_mps`,
+    i.e. no vertical wind), what a vertical gust makes differ from `vs_mps`."""
 
     time_s: float
     fuel_kg: float
@@ -38,6 +41,7 @@ class Truth:
     throttle: float
     rpm: float
     tank_fuel_kg: tuple[float, ...] = ()
+    air_vs_mps: float | None = None
 
     @classmethod
     def from_state(cls, st: AircraftState) -> Truth:
@@ -45,7 +49,19 @@ class Truth:
         return cls(time_s=st.time_s, fuel_kg=st.fuel_kg, fuel_flow_kg_s=st.fuel_flow_kg_s,
                    tas_mps=st.tas_mps, gs_mps=st.ground_speed_mps, vs_mps=st.vs_mps,
                    alt_m=st.alt_m, mass_kg=st.mass_kg, throttle=st.throttle,
-                   rpm=st.engine_rpm, tank_fuel_kg=tuple(st.tank_fuel_kg))
+                   rpm=st.engine_rpm, tank_fuel_kg=tuple(st.tank_fuel_kg),
+                   air_vs_mps=st.tas_mps * air_path_sin(st))
+
+
+def air_path_sin(st: AircraftState) -> float:
+    """Sine of the air-path angle from attitude and the air angles (the flight-mechanics
+    identity sin g = cos a cos b sin t - (sin f sin b + cos f sin a cos b) cos t, with t, f
+    pitch and roll, a, b angle of attack and sideslip)."""
+    ca, sa = math.cos(st.alpha_rad), math.sin(st.alpha_rad)
+    cb, sb = math.cos(st.beta_rad), math.sin(st.beta_rad)
+    ct, stt = math.cos(st.pitch_rad), math.sin(st.pitch_rad)
+    cf, sf = math.cos(st.roll_rad), math.sin(st.roll_rad)
+    return ca * cb * stt - (sf * sb + cf * sa * cb) * ct
 
 
 @dataclass(frozen=True)
