@@ -188,3 +188,30 @@ def _shipped_path():
     from aircraft.sim import PROJECT_ROOT
 
     return PROJECT_ROOT / "aircraft" / "male" / FILE_NAME
+
+
+def test_the_shipped_rows_are_recomputed_from_the_shipped_flights(table, tmp_path):
+    """turbulence.csv is what its evidence, turbulence_flights.csv, gives: rows rebuilt from
+    the flights read the same, value for value to the flights' 6 written digits."""
+    from bench.calibration.turbulence import (
+        FLIGHTS_FILE_NAME,
+        TurbulenceGrid,
+        cost_rows,
+        read_flights,
+        write_costs,
+    )
+
+    shipped = _shipped_path()
+    flights = read_flights(shipped.with_name(FLIGHTS_FILE_NAME))
+    write_costs(tmp_path / FILE_NAME, cost_rows(flights, TurbulenceGrid(), table),
+                TurbulenceGrid(), "male")
+
+    def rows(path):
+        lines = [line for line in path.read_text(encoding="utf-8").splitlines()
+                 if not line.startswith("#")]
+        return [[float(v) for v in line.split(",")] for line in lines[1:]], lines[0]
+
+    (again, head_again), (mine, head) = rows(tmp_path / FILE_NAME), rows(shipped)
+    assert head_again == head and len(again) == len(mine) == 90
+    # differences of two mean speeds (~50 m/s to 6 digits) carry 1e-4 m/s
+    np.testing.assert_allclose(np.array(again), np.array(mine), rtol=2e-4, atol=2e-4)
