@@ -161,6 +161,13 @@ class PerformanceTable:
         ff = self._blend_alt_mass(self._spline(tas), alt_m, mass_kg)
         return self._axes.vs.copy(), tp[:, 0], tp[:, 1], ff
 
+    def climb_fuel_slope(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
+        """Fuel flow per m/s of climb at level flight (kg/s per m/s, central difference on the
+        climb-rate axis): what a sink the altitude hold climbs out of costs."""
+        vs, _, _, ff = self.climb_curves(tas_mps, alt_m, mass_kg)
+        i = int(np.argmin(np.abs(vs)))
+        return float((ff[i + 1] - ff[i - 1]) / (vs[i + 1] - vs[i - 1]))
+
     def throttle(self, tas_mps: ArrayLike, alt_m: float, mass_kg: float,
                  vs_mps: float = 0.0) -> np.ndarray:
         """Trimmed throttle (0..1) a healthy engine needs in steady flight, vectorised in TAS."""

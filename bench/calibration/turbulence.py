@@ -34,7 +34,7 @@ from aircraft.loading import EMPTY_MASS_KG, NOMINAL_PAYLOAD_KG
 from aircraft.performance import PerformanceTable
 from aircraft.sim import PROJECT_ROOT, Aircraft
 from aircraft.turbulence import FILE_NAME, FORMAT_VERSION, SEVERITY_NAMES, THROTTLE_CAP
-from aircraft.units import KG_PER_LB, M_PER_FT
+from aircraft.units import G0_MPS2, KG_PER_LB, M_PER_FT
 from bench.sim.loop import FlightLoop
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.guide import Guidance
@@ -136,7 +136,7 @@ def fly_point(*, severity: int, seed: int, alt_m: float, mass_kg: float, tas_mps
 
     loop.fly(guidance, until_time_s=t0 + measure_s, monitor=sample)
     s1 = loop.read()
-    g = 9.80665
+    g = G0_MPS2
     tas_a, thr_a = np.asarray(tas), np.asarray(thr)
     return PointFlight(
         severity=severity, seed=seed, alt_m=alt_m, mass_kg=mass_kg, tas_cmd_mps=tas_mps,
@@ -159,8 +159,8 @@ class CostRow:
     """One row of `turbulence.csv`: at (severity, alt, mass, TAS fraction of the calm band),
     the commanded and the mean flown TAS (m/s), the fuel-flow factor against calm air at the
     flown TAS (mean over the seeds, and its standard deviation; corrected by each flight's
-    energy balance, and raw),
-    the throttle's mean and standard deviation, the TAS the turbulence lost against calm air
+    energy balance, and raw), the throttle's mean and standard deviation, the TAS the
+    turbulence lost against calm air
     (m/s, positive = slower) and the fraction of time at the throttle cap; the calm profile's
     climb rate (m/s) flown as the autopilot's limit, and the fraction of it achieved (mean
     over the seeds and its standard deviation; 1 where no climb was flown)."""
@@ -204,19 +204,10 @@ def _jobs(grid: TurbulenceGrid, table: PerformanceTable) -> list[dict]:
     return jobs
 
 
-def climb_flow_slope(table: PerformanceTable, tas_mps: float, alt_m: float,
-                     mass_kg: float) -> float:
-    """The table's fuel flow per m/s of climb in level flight (kg/s per m/s): what a sink the
-    altitude hold climbs out of costs."""
-    vs, _, _, ff = table.climb_curves(tas_mps, alt_m, mass_kg)
-    i = int(np.argmin(np.abs(vs)))
-    return float((ff[i + 1] - ff[i - 1]) / (vs[i + 1] - vs[i - 1]))
-
-
 def corrected_flow_kg_s(f: PointFlight, table: PerformanceTable) -> float:
     """A flight's mean fuel flow (kg/s) less what its energy balance paid: the mean downward
     gust and the energy height gained per second, at the table's fuel flow per m/s of climb."""
-    k = climb_flow_slope(table, f.tas_mean_mps, f.alt_m, f.mass_kg)
+    k = table.climb_fuel_slope(f.tas_mean_mps, f.alt_m, f.mass_kg)
     return f.fuel_kg / f.measure_s - k * (f.turb_down_mean_mps
                                           + f.energy_height_gain_m / f.measure_s)
 

@@ -7,8 +7,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from aircraft.flight import start_trimmed
 from aircraft.performance import PerformanceTable
 from aircraft.sim import Aircraft, AircraftState
@@ -96,10 +94,8 @@ class World:
         self.exposure_trace.append((t_s, self.exposure))
         if self.table is not None and self._gust_m:
             st = self.ac.state()
-            vs, _, _, ff = self.table.climb_curves(st.tas_mps, st.alt_m, st.mass_kg)
-            i = int(np.argmin(np.abs(vs)))
-            per_mps = (ff[i + 1] - ff[i - 1]) / (vs[i + 1] - vs[i - 1])
-            self.gust_fuel_kg += float(per_mps) * self._gust_m
+            self.gust_fuel_kg += self.table.climb_fuel_slope(st.tas_mps, st.alt_m,
+                                                             st.mass_kg) * self._gust_m
             self._gust_m = 0.0
 
     def inject_failure(self, t_s: float, event: Event) -> None:
