@@ -209,7 +209,10 @@ def test_stop_signals_give_3_one_line_and_a_finished_log(tmp_path, signals):
     proc = _flying(tmp_path)
     for s in signals:
         proc.send_signal(s)
-        time.sleep(0.01)
+        # CPython runs the handlers of signals pending together in signal-number order
+        # (SIGINT before SIGTERM, whatever came first): space them so the first is handled
+        # first (at 10 ms, SIGTERM then SIGINT once read "interrupted (SIGINT)" on a clean CI)
+        time.sleep(0.25)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 3, err
     name = signal.Signals(signals[0]).name
