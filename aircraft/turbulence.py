@@ -98,12 +98,16 @@ class TurbulenceCosts:
                     self.climb_fracs[i][j] = np.array([f for f, _ in climbed])
                     self.climb_ratios[i][j] = np.clip([c for _, c in climbed], 0.0, 1.0)
 
-    def _blend(self, grid: np.ndarray, alt_m: float, mass_kg: float) -> np.ndarray:
+    def _corners(self, alt_m: float, mass_kg: float) -> tuple[tuple[int, int, float], ...]:
+        """The four (altitude index, mass index, weight) of the bilinear blend, clamped."""
         ia, wa = _bracket(self.alt_axis, alt_m)
         im, wm = _bracket(self.mass_axis, mass_kg)
         ia1, im1 = min(ia + 1, len(self.alt_axis) - 1), min(im + 1, len(self.mass_axis) - 1)
-        return ((1 - wa) * ((1 - wm) * grid[ia, im] + wm * grid[ia, im1])
-                + wa * ((1 - wm) * grid[ia1, im] + wm * grid[ia1, im1]))
+        return ((ia, im, (1 - wa) * (1 - wm)), (ia, im1, (1 - wa) * wm),
+                (ia1, im, wa * (1 - wm)), (ia1, im1, wa * wm))
+
+    def _blend(self, grid: np.ndarray, alt_m: float, mass_kg: float) -> np.ndarray:
+        return sum(w * grid[i, j] for i, j, w in self._corners(alt_m, mass_kg))
 
     def factor(self, fraction: ArrayLike, alt_m: float, mass_kg: float) -> np.ndarray:
         """Fuel-flow factor at a TAS fraction of the calm band (clamped to 0..1)."""
@@ -121,16 +125,9 @@ class TurbulenceCosts:
     def climb_ratio(self, fraction: float, alt_m: float, mass_kg: float) -> float:
         """Fraction of the commanded (calm-profile) climb rate flown in this turbulence, at a
         TAS fraction of the calm band: linear between the climbs flown, held beyond them."""
-        ia, wa = _bracket(self.alt_axis, alt_m)
-        im, wm = _bracket(self.mass_axis, mass_kg)
-        ia1, im1 = min(ia + 1, len(self.alt_axis) - 1), min(im + 1, len(self.mass_axis) - 1)
         f = float(fraction)
-
-        def at(i: int, j: int) -> float:
-            return float(np.interp(f, self.climb_fracs[i][j], self.climb_ratios[i][j]))
-
-        return ((1 - wa) * ((1 - wm) * at(ia, im) + wm * at(ia, im1))
-                + wa * ((1 - wm) * at(ia1, im) + wm * at(ia1, im1)))
+        return float(sum(w * np.interp(f, self.climb_fracs[i][j], self.climb_ratios[i][j])
+                         for i, j, w in self._corners(alt_m, mass_kg)))
 
     def top_loss(self, alt_m: float, mass_kg: float) -> float:
         """Mean TAS lost at full throttle (m/s), against calm air."""

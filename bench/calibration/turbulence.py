@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import csv
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -185,22 +185,29 @@ class CostRow:
     seeds: int
 
 
-def _jobs(grid: TurbulenceGrid, table: PerformanceTable) -> list[dict]:
-    jobs = []
+def _points(grid: TurbulenceGrid, table: PerformanceTable
+            ) -> Iterator[tuple[float, float, float, float, float]]:
+    """Every grid point: (alt m, mass kg, TAS fraction, TAS m/s, the TAS commanded and
+    written, rounded to the mm/s that identifies the point's flights)."""
     for alt in grid.alt_m:
         for mass in grid.mass_kg:
             lo, hi = table.tas_limits_mps(alt, mass)
             for frac in grid.tas_fraction:
                 tas = lo + frac * (hi - lo)
-                climb = table.climb_rate_mps(tas, alt, mass)
-                for sev, seed in [(0, 0)] + [(s, k) for s in grid.severities for k in grid.seeds]:
-                    jobs.append({"severity": sev, "seed": seed, "alt_m": alt, "mass_kg": mass,
-                                 "tas_mps": round(tas, 3), "settle_s": grid.settle_s,
-                                 "measure_s": grid.measure_s})
-                    if climb >= MIN_CLIMB_MPS:  # the calm profile's climb, commanded
-                        jobs.append({**jobs[-1], "climb_cmd_mps": round(climb, 3),
-                                     "settle_s": CLIMB_SETTLE_S,
-                                     "measure_s": grid.climb_measure_s})
+                yield alt, mass, frac, tas, round(tas, 3)
+
+
+def _jobs(grid: TurbulenceGrid, table: PerformanceTable) -> list[dict]:
+    jobs = []
+    for alt, mass, _, tas, tas_cmd in _points(grid, table):
+        climb = table.climb_rate_mps(tas, alt, mass)
+        for sev, seed in [(0, 0)] + [(s, k) for s in grid.severities for k in grid.seeds]:
+            jobs.append({"severity": sev, "seed": seed, "alt_m": alt, "mass_kg": mass,
+                         "tas_mps": tas_cmd, "settle_s": grid.settle_s,
+                         "measure_s": grid.measure_s})
+            if climb >= MIN_CLIMB_MPS:  # the calm profile's climb, commanded
+                jobs.append({**jobs[-1], "climb_cmd_mps": round(climb, 3),
+                             "settle_s": CLIMB_SETTLE_S, "measure_s": grid.climb_measure_s})
     return jobs
 
 
@@ -258,13 +265,9 @@ def cost_rows(flights: Iterable[PointFlight], grid: TurbulenceGrid,
         by_point.setdefault((f.alt_m, f.mass_kg, f.tas_cmd_mps), {}).setdefault(
             f.severity, []).append(f)
     rows = []
-    for alt in grid.alt_m:
-        for mass in grid.mass_kg:
-            lo, hi = table.tas_limits_mps(alt, mass)
-            for frac in grid.tas_fraction:
-                tas = round(lo + frac * (hi - lo), 3)
-                rows += _point_rows(by_point[(alt, mass, tas)], grid.severities, alt, mass,
-                                    frac, tas, table)
+    for alt, mass, frac, _, tas_cmd in _points(grid, table):
+        rows += _point_rows(by_point[(alt, mass, tas_cmd)], grid.severities, alt, mass, frac,
+                            tas_cmd, table)
     return rows
 
 

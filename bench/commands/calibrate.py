@@ -42,10 +42,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"  {msg}", file=sys.stderr)
 
     if args.turbulence:
-        from bench.calibration.turbulence import calibrate_turbulence
+        from bench.calibration.turbulence import FLIGHTS_FILE_NAME, calibrate_turbulence
         path = calibrate_turbulence(args.out, model=args.model, jobs=args.jobs,
                                     progress=progress)
-        print(f"wrote {path}\nwrote {path.with_name('turbulence_flights.csv')}")
+        print(f"wrote {path}\nwrote {path.with_name(FLIGHTS_FILE_NAME)}")
         return ExitCode.OK
     perf, env = calibrate(args.out, model=args.model, jobs=args.jobs, progress=progress)
     print(f"wrote {perf}\nwrote {env}")
