@@ -12,7 +12,8 @@ from bench.exit_codes import ExitCode
 
 NAME = "calibrate"
 HELP = ("trim the JSBSim model over the TAS/altitude/mass/climb-rate grid and write the table; "
-        "--turbulence: fly it in turbulence and write what turbulence costs")
+        "--turbulence: fly it in turbulence and write what turbulence costs; --takeoff: fly "
+        "take-offs and write what they cost")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -23,6 +24,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--turbulence", action="store_true",
                         help="only the turbulence costs (turbulence.csv, about 300 flights of "
                              "17 min simulated each, from the current table's speed band)")
+    parser.add_argument("--takeoff", action="store_true",
+                        help="only the take-off costs (takeoff.csv, 100 take-offs flown from "
+                             "rest to 500 m above the runway)")
     parser.add_argument("--out", type=Path, default=None,
                         help="output folder (default: beside the model, aircraft/MODEL/)")
 
@@ -41,6 +45,14 @@ def run(args: argparse.Namespace) -> int:
     def progress(msg: str) -> None:
         print(f"  {msg}", file=sys.stderr)
 
+    if args.turbulence and args.takeoff:
+        print("bench calibrate: error: --turbulence and --takeoff: one at a time",
+              file=sys.stderr)
+        return ExitCode.BAD_INPUT
+    if args.takeoff:
+        from bench.calibration.takeoff import calibrate_takeoff
+        print(f"wrote {calibrate_takeoff(args.out, model=args.model, jobs=args.jobs, progress=progress)}")
+        return ExitCode.OK
     if args.turbulence:
         from bench.calibration.turbulence import FLIGHTS_FILE_NAME, calibrate_turbulence
         path = calibrate_turbulence(args.out, model=args.model, jobs=args.jobs,
