@@ -51,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
         return ExitCode.BAD_INPUT
     if args.takeoff:
         from bench.calibration.takeoff import calibrate_takeoff
-        print(f"wrote {calibrate_takeoff(args.out, model=args.model, jobs=args.jobs, progress=progress)}")
+        path = calibrate_takeoff(args.out, model=args.model, jobs=args.jobs, progress=progress)
+        print(f"wrote {path}")
         return ExitCode.OK
     if args.turbulence:
         from bench.calibration.turbulence import FLIGHTS_FILE_NAME, calibrate_turbulence

@@ -91,8 +91,8 @@ def fly_takeoff(ac: Aircraft, runway: Runway, settings: TakeoffSettings, *,
     speed and heading. The controller runs at every JSBSim step (its laws were tuned so);
     `observer` sees the state every `observe_every_steps` steps, `on_phase(name, sim_s)` each
     phase as it begins; the crossing of each of `record_heights_agl_m` (ascending, at most
-    `climb_out_agl_m`) in the climb is recorded. TakeoffFailed when the climb-out height is not reached within
-    `max_time_s`."""
+    `climb_out_agl_m`) in the climb is recorded. TakeoffFailed when the climb-out height is
+    not reached within `max_time_s`."""
     ctl = TakeoffController(runway, settings, ac.dt_s)
     wheels = [ac.node(f"gear/unit[{i}]/WOW") for i in WHEELS]
     structure = [ac.node(f"contact/unit[{i}]/WOW") for i in STRUCTURE]
