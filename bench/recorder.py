@@ -86,6 +86,17 @@ class Recorder:
         track (the map's trace) once per `track_period_s`; the set-points, on the leg they name
         in `waypoints`, when guidance has made new ones since the last call (a repeat would say
         nothing new)."""
+        self.aircraft_state(t_s, s, logged)
+        write = self.log.write_encoded
+        if sp is not self._last_setpoints:
+            self._last_setpoints = sp
+            write(_SETPOINTS, t_s, self._setpoints.encode(
+                t_s, waypoints[sp.leg].name, waypoints[sp.leg + 1].name, sp.tas_mps,
+                sp.altitude_m, sp.course_rad, sp.bank_rad, sp.xtrack_m))
+
+    def aircraft_state(self, t_s: float, s: GuidanceInput, logged: tuple[float, ...]) -> None:
+        """The aircraft state alone (/state, and /track once per `track_period_s`): what is
+        logged when no guidance flies (the take-off's direct control)."""
         heading, roll, pitch, vs, fuel, flow, throttle, rpm = logged
         write = self.log.write_encoded
         write(_STATE, t_s, encode_state((
@@ -95,17 +106,14 @@ class Recorder:
         if t_s >= self._next_track_s:
             self._next_track_s = t_s + self.track_period_s - 1e-9
             write(_TRACK, t_s, encode_track(t_s, s.lat_deg, s.lon_deg, s.alt_m, heading))
-        if sp is not self._last_setpoints:
-            self._last_setpoints = sp
-            write(_SETPOINTS, t_s, self._setpoints.encode(
-                t_s, waypoints[sp.leg].name, waypoints[sp.leg + 1].name, sp.tas_mps,
-                sp.altitude_m, sp.course_rad, sp.bank_rad, sp.xtrack_m))
 
-    def supervisor(self, t_s: float, marking: dict, fired: str | None, phase: str) -> None:
-        """The supervisor's marking after a firing (or at start)."""
+    def supervisor(self, t_s: float, marking: dict, fired: str | None, phase: str,
+                   sub_phase: str | None = None) -> None:
+        """The supervisor's marking after a firing (or at start, or a sub-phase of TO or
+        GO2LW)."""
         t = max(t_s, 0.0)
         self.log.write(Topic.SUPERVISOR, t, {"time_s": t, "marking": marking, "fired": fired,
-                                             "phase": phase})
+                                             "phase": phase, "sub_phase": sub_phase})
 
     def awareness(self, t_s: float, estimate_log: Mapping[str, Any]) -> None:
         """The awareness estimate (schema bench.Awareness)."""

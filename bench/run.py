@@ -12,11 +12,13 @@ from pathlib import Path
 
 from aircraft.calibrate import EMPTY_MASS_KG
 from aircraft.performance import PerformanceTable
+from aircraft.units import MPS_PER_KT
 from bench.clock import MissionClock
+from bench.departure import Departure, planning_start
 from bench.errors import InputError
 from bench.evaluation.checks import CheckResult, flight_checks, plan_checks
 from bench.evaluation.flown import judge_flight
-from bench.evaluation.record import FlightRecord, detection_delays_s
+from bench.evaluation.record import FlightRecord, TakeoffRecord, detection_delays_s
 from bench.mcaplog import LogWriteError, RunLogWriter, log_path, package_versions
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.awareness import Awareness
@@ -31,13 +33,11 @@ from bench.recorder import Recorder, aircraft_card, finite_or_none
 from bench.scenario import Scenario
 from bench.scenario.draw import realise
 from bench.scenario.mission import (
-    build_mission,
-    initial_state,
     origin_frame,
     planning_performance,
     wind_east_north_mps,
 )
-from bench.sim.flight import Flight, FlightEnd
+from bench.sim.flight import Flight, FlightEnd, take_off
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline, event_summaries
 from bench.sim.world import World, WorldSettings
@@ -109,6 +109,7 @@ class RunResult:
     unfired_events: list[dict] = field(default_factory=list)  # {id, type, trigger}: not fired
     mcap: str = ""
     drawn: dict[str, float] = field(default_factory=dict)  # the seed's draw of the ranges
+    takeoff: dict | None = None  # `takeoff_figures` of a flight that began on a runway
     planner: str = BUILT_IN  # who made the initial plan (each replan says its own)
 
     def mission_figures(self) -> dict[str, str]:
@@ -137,7 +138,7 @@ class RunResult:
             "events": self.events, "replans": self.replans,
             "unfired_events": self.unfired_events,
             "realtime_factor": self.realtime_factor, "mcap": self.mcap, "drawn": self.drawn,
-            "planner": self.planner,
+            "planner": self.planner, "takeoff": self.takeoff,
         })
 
 
@@ -172,6 +173,8 @@ class InitialPlan:
     #: whether it made this plan (not so for a plan file's)
     external: LoadedPlanner | None = None
     by_external: bool = False
+    #: the take-off the plan starts after (None: the flight starts airborne over the TOW)
+    departure: Departure | None = None
 
 
 def run_scenario(sc: Scenario, *, seed: int | None = None, out_dir: Path = Path("logs"),
@@ -186,8 +189,7 @@ def run_scenario(sc: Scenario, *, seed: int | None = None, out_dir: Path = Path(
     result = RunResult(scenario=sc.name, seed=seed, drawn=dict(sc.drawn))
     table = PerformanceTable(payload_kg=sc.payload_kg)
     perf = planning_performance(sc, table)  # the planner's model: in turbulence, its costs
-    mission = build_mission(sc, perf)
-    state = initial_state(sc)
+    mission, state, departure = planning_start(sc, perf, table)
     external = load_planner(sc.planner_module, sc.path)  # None: the built-in search
     found = initial_plan(external, mission, state, perf, sc.algorithm,
                          budget_nodes=sc.budget_nodes)
@@ -201,7 +203,8 @@ def run_scenario(sc: Scenario, *, seed: int | None = None, out_dir: Path = Path(
     stats = found.stats
     initial = InitialPlan(mission, state, plan, ev, len(ev.violations), found.status,
                           stats.nodes_developed, stats.first_g, stats.best_g,
-                          external=external, by_external=external is not None)
+                          external=external, by_external=external is not None,
+                          departure=departure)
     return fly_initial_plan(sc, initial, result, seed=seed, table=table, perf=perf,
                             out_dir=out_dir, settings=settings, progress=progress)
 
@@ -235,7 +238,10 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
             table, mission, model="male", empty_kg=EMPTY_MASS_KG, payload_kg=sc.payload_kg,
             fuel_kg=sc.fuel_kg), track_period_s=1.0 / settings.track_hz)
         recorder.mission(0.0, "initial", mission)
-        world = _start_world(sc, seed, mission, plan, ev.leg_tas_mps[0], frame, table)
+        departure = initial.departure
+        world = (_start_world(sc, seed, mission, plan, ev.leg_tas_mps[0], frame, table)
+                 if departure is None else _runway_world(sc, seed, mission, departure, frame,
+                                                         table))
         clock = MissionClock(world.ac.time_s)
         if initial.flight_plan is None:
             fp, leg_of = flight_plan_of(frame, mission, plan, ev,
@@ -255,11 +261,20 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
                                         for z in sc.zones])
         onboard = _onboard_system(sc, seed, table, perf, frame, clock, active, recorder,
                                   external)
+        takeoff = None
+        if departure is not None:
+            flown = take_off(world, onboard, recorder, clock, runway=departure.runway,
+                             vr_mps=departure.vr_mps, vy_mps=departure.vy_mps,
+                             climb_out_agl_m=departure.climb_out_agl_m,
+                             state_hz=settings.state_hz)
+            takeoff = TakeoffRecord(departure.runway_id, plan.node_ids[0],
+                                    departure.cost.time_s, departure.cost.fuel_kg, flown)
         timeline = Timeline(sc.events, frame)
         hook = None if progress is None else (lambda t: progress(t, ev.duration_s))
         record, realtime_factor = _fly(sc, settings, world, onboard, recorder, clock, timeline,
                                        max_time_s=settings.time_limit_factor * ev.duration_s
-                                       + settings.time_limit_margin_s, progress=hook)
+                                       + settings.time_limit_margin_s, progress=hook,
+                                       takeoff=takeoff)
         result.fuel_gust_kg = world.gust_fuel_kg
         _alarm_delays(recorder.events, record)
         result.realtime_factor = realtime_factor
@@ -267,6 +282,8 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
         result.replans = [r.as_dict() for r in recorder.replans]
         result.unfired_events = timeline.unfired_events()
         result.path = list(onboard.active.plan.labels)
+        if takeoff is not None:
+            result.takeoff = takeoff_figures(takeoff, departure)
         _judge(sc, record, recorder, result)
         log.add_metadata(MISSION_METADATA, result.mission_figures())
     result.mcap = str(log.path)  # the name the file got (NAME-2.mcap, ... if NAME.mcap exists)
@@ -293,6 +310,41 @@ def _start_world(sc: Scenario, seed: int, mission: Mission, plan: Plan, tas_mps:
         settings=WorldSettings(turbulence_wind_20ft_mps=sc.turbulence_wind_20ft_mps))
 
 
+def _runway_world(sc: Scenario, seed: int, mission: Mission, departure: Departure,
+                  frame: LocalFrame, table: PerformanceTable) -> World:
+    """The aircraft at rest at the start of the departure's runway, before brake release; the
+    world's floor below the climb-out (the runway is the ground there)."""
+    rw = departure.runway
+    floor = min(WorldSettings.floor_m, rw.elevation_m + 0.5 * departure.climb_out_agl_m)
+    return World.on_runway(
+        frame=frame, zones=mission.zones, lat_deg=rw.threshold_lat_deg,
+        lon_deg=rw.threshold_lon_deg, elevation_m=rw.elevation_m, heading_rad=rw.heading_rad,
+        fuel_kg=sc.fuel_kg, payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc),
+        turbulence=sc.turbulence, seed=seed, table=table,
+        settings=WorldSettings(turbulence_wind_20ft_mps=sc.turbulence_wind_20ft_mps,
+                               floor_m=floor))
+
+
+def takeoff_figures(to: TakeoffRecord, departure: Departure) -> dict:
+    """The `takeoff` object of `bench run --json`: the ground roll and lift-off speed flown,
+    the take-off's time and fuel planned and flown (run-up to climb-out), and how far from the
+    planned climb-out point (the plan's TOW) the take-off ended (m)."""
+    f = to.flown
+    c = departure.cost
+    return {"runway": to.runway_id, "ground_roll_m": f.ground_roll_m,
+            "ground_roll_planned_m": c.ground_roll_m,
+            "liftoff_kt": f.liftoff_tas_mps / MPS_PER_KT,
+            "liftoff_planned_kt": c.liftoff_tas_mps / MPS_PER_KT,
+            "vr_kt": departure.vr_mps / MPS_PER_KT, "vy_kt": departure.vy_mps / MPS_PER_KT,
+            "time_planned_s": c.time_s, "time_flown_s": f.time_s,
+            "fuel_planned_kg": c.fuel_kg, "fuel_flown_kg": f.fuel_kg,
+            "climb_out_along_error_m": f.end_along_m - c.along_m,
+            "climb_out_xtrack_m": f.end_xtrack_m,
+            "centreline_max_m": f.max_xtrack_on_ground_m,
+            "structure_contact": f.structure_contact,
+            "phases": [{"phase": p, "time_s": t - f.start_sim_s} for p, t in f.phases]}
+
+
 def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: PerformanceModel,
                     frame: LocalFrame, clock: MissionClock, initial: ActivePlan,
                     recorder: Recorder, external: LoadedPlanner | None = None) -> OnboardSystem:
@@ -304,7 +356,8 @@ def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: Perf
     supervisor.plan_ready(0.0)
     return OnboardSystem(
         initial=initial, table=table, planning=perf, frame=frame, clock=clock,
-        awareness=Awareness(table, seed=seed, fuel_kg0=sc.fuel_kg), supervisor=supervisor,
+        awareness=Awareness(table, seed=seed, fuel_kg0=initial.state.fuel_kg),
+        supervisor=supervisor,
         recorder=recorder, settings=ReplanSettings(
             algorithm=sc.algorithm, budget_nodes=sc.budget_nodes,
             close_budget_nodes=sc.close_budget_nodes, replan_latency_s=sc.replan_latency_s,
@@ -313,8 +366,8 @@ def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: Perf
 
 def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSystem,
          recorder: Recorder, clock: MissionClock, timeline: Timeline, *,
-         max_time_s: float, progress: Callable[[float], None] | None = None
-         ) -> tuple[FlightRecord, float]:
+         max_time_s: float, progress: Callable[[float], None] | None = None,
+         takeoff: TakeoffRecord | None = None) -> tuple[FlightRecord, float]:
     """Fly to the end; the flight record and the loop's realtime factor."""
     logged_state, t0_sim_s = world.ac.logged_state, clock.t0_sim_s
 
@@ -333,7 +386,8 @@ def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSyst
         end_sim_s=loop.time_s, exposure=world.exposure,
         exposure_trace=tuple(world.exposure_trace), failures=tuple(world.failures),
         alarm_times_s=tuple(onboard.alarm_times_s),
-        replans=tuple(recorder.replans), fallback_unsafe=onboard.fallback_unsafe)
+        replans=tuple(recorder.replans), fallback_unsafe=onboard.fallback_unsafe,
+        takeoff=takeoff)
     return record, loop.realtime_factor
 
 
@@ -382,11 +436,12 @@ def fly_plan(sc: Scenario, plan_path: Path, *, seed: int | None = None,
     result = RunResult(scenario=sc.name, seed=seed, drawn=dict(sc.drawn))
     table = PerformanceTable(payload_kg=sc.payload_kg)
     perf = planning_performance(sc, table)
-    state = initial_state(sc)
-    bound = bind_plan(pf, sc, build_mission(sc, perf), perf, state)
+    mission, state, departure = planning_start(sc, perf, table)
+    bound = bind_plan(pf, sc, mission, perf, state)
     result.planner = PLAN_FILE
     initial = InitialPlan(bound.mission, state, bound.plan, bound.claimed,
                           len(bound.violations), "file", flight_plan=bound.flight_plan,
-                          external=load_planner(sc.planner_module, sc.path))
+                          external=load_planner(sc.planner_module, sc.path),
+                          departure=departure)
     return fly_initial_plan(sc, initial, result, seed=seed, table=table, perf=perf,
                             out_dir=out_dir, settings=settings, progress=progress), bound

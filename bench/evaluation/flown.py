@@ -12,7 +12,7 @@ import numpy as np
 from bench.evaluation.checks import FlightMeasures
 from bench.evaluation.legs import leg_rows, mission_planned, segments
 from bench.evaluation.outcome import Outcome, outcome
-from bench.evaluation.record import FlightRecord, detection_delays_s
+from bench.evaluation.record import FlightRecord, TakeoffRecord, detection_delays_s
 
 
 @dataclass(frozen=True)
@@ -23,6 +23,19 @@ class FlownMission:
     legs: tuple[tuple[float, dict], ...]
     measures: FlightMeasures
     outcome: Outcome
+
+
+def takeoff_row(to: TakeoffRecord) -> dict:
+    """The take-off as the per-leg comparison's first row (runway to climb-out point); its
+    tracking figures are the centreline's on the ground."""
+    f = to.flown
+    return {"plan": None, "from": to.runway_id, "to": to.tow_id,
+            "fuel_planned_kg": to.planned_fuel_kg, "fuel_flown_kg": f.fuel_kg,
+            "time_planned_s": to.planned_time_s, "time_flown_s": f.time_s,
+            "arrival_error_s": f.time_s - to.planned_time_s, "xtrack_rms_m": None,
+            "xtrack_max_m": f.max_xtrack_on_ground_m, "alt_err_rms_m": None,
+            "tas_err_rms_kt": None, "tas_plan_err_rms_kt": None, "turn_excess_deg": None,
+            "cut": False}
 
 
 def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) -> FlownMission:
@@ -39,6 +52,12 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
     legs = tuple((seg.end_s, row) for seg in segs
                  for row in leg_rows(seg, samples, rec.arrivals, clock))
     fuel_planned, end_planned, expo_planned = mission_planned(segs)
+    fuel_start = samples[0].fuel_kg
+    to = rec.takeoff
+    if to is not None:  # the take-off is the mission's first part: planned and flown
+        fuel_planned += to.planned_fuel_kg
+        fuel_start = to.flown.fuel_start_kg
+        legs = ((clock.mission_s(to.flown.end_sim_s), takeoff_row(to)), *legs)
     worst_window = 0.0
     for k, wp, t in rec.arrivals:
         p = rec.plans[k]
@@ -54,7 +73,7 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
         landed=landed, fuel_min_kg=min(fuel_t), worst_window_s=worst_window,
         exposure_planned=expo_planned, exposure_flown=rec.exposure,
         fuel_planned_kg=fuel_planned,
-        fuel_flown_kg=samples[0].fuel_kg - float(np.interp(end_t, times, fuel_t)),
+        fuel_flown_kg=fuel_start - float(np.interp(end_t, times, fuel_t)),
         duration_planned_s=end_planned, duration_flown_s=clock.mission_s(end_t),
         replans=sum(1 for r in rec.replans if not r.superseded),
         fallback_unsafe=rec.fallback_unsafe, supervised=supervised,

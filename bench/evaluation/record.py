@@ -12,8 +12,21 @@ import numpy as np
 from bench.clock import MissionClock
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.records import ReplanRecord
+from bench.sim.takeoff import TakeoffFlown
 from bench.sim.world import FailureOnset
 from guidance.tracking import TrackSample
+
+
+@dataclass(frozen=True)
+class TakeoffRecord:
+    """The take-off a whole flight began with: what the plan was told it would cost (s, kg,
+    from the run-up to the climb-out point) and what was flown."""
+
+    runway_id: str
+    tow_id: str  # the plan's take-off waypoint: the climb-out point
+    planned_time_s: float
+    planned_fuel_kg: float
+    flown: TakeoffFlown
 
 
 @dataclass(frozen=True)
@@ -33,6 +46,7 @@ class FlightRecord:
     alarm_times_s: tuple[float, ...]
     replans: tuple[ReplanRecord, ...]
     fallback_unsafe: bool  # some replan found no admissible plan, or none guidance could fly
+    takeoff: TakeoffRecord | None = None  # None: the flight began airborne over the TOW
 
     def exposure_at(self, t_s: float) -> float:
         """Flown exposure by mission time t_s (from the trace; the total beyond its end)."""

@@ -92,9 +92,15 @@ class OnboardSystem:
         self._assumed: tuple[ActivePlan, Figures] | None = None  # the active plan's figures
 
     # ----- what the on-board system hears -----------------------------------------------------
-    def start(self) -> None:
-        """The first leg of the initial plan begins."""
-        self._leg_started(self.active, 0, self.active.start_sim_s)
+    def start(self, sim_s: float | None = None) -> None:
+        """The first leg of the initial plan begins (at simulation time `sim_s`; None: when
+        the plan starts, i.e. the mission's start)."""
+        self._leg_started(self.active, 0, self.active.start_sim_s if sim_s is None else sim_s)
+
+    def takeoff_step(self, t_s: float, name: str) -> None:
+        """A step of the take-off begins at mission time `t_s` (the supervisor's TO
+        sub-phases: runup, roll, rotate, climb)."""
+        self.supervisor.enter_sub_phase(t_s, name)
 
     def arrivals(self, t_s: float, sim_s: float,
                  arrivals: Iterable[tuple[int, int, float]]) -> None:

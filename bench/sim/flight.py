@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 from enum import StrEnum
 
+from aircraft.units import MPS_PER_KT
 from bench.clock import MissionClock
 from bench.mcaplog import LogLevel
 from bench.onboard.system import OnboardSystem
@@ -14,9 +15,11 @@ from bench.recorder import Recorder
 from bench.scenario.events import ThreatEvent, WindEvent
 from bench.scenario.mission import threat_zone
 from bench.sim.loop import FlightLoop, LoopOutcome
+from bench.sim.takeoff import TakeoffFlown, fly_takeoff
 from bench.sim.timeline import Timeline
 from bench.sim.world import World
 from guidance.guide import Guidance, GuidanceInput, Setpoints
+from guidance.takeoff import Runway, TakeoffSettings
 from planner.performance import PerformanceModel
 
 
@@ -26,6 +29,38 @@ class FlightEnd(StrEnum):
     FINISHED = "finished"  # the last plan's last waypoint was reached
     TIMEOUT = "timeout"  # the time limit came first
     ENDED = "ended"  # the world stopped it (below the floor)
+
+
+def take_off(world: World, onboard: OnboardSystem, recorder: Recorder, clock: MissionClock, *,
+             runway: Runway, vr_mps: float, vy_mps: float, climb_out_agl_m: float,
+             state_hz: float) -> TakeoffFlown:
+    """The take-off phase, before any guidance flies: brake release to the climb-out height
+    under the take-off controller, each of its steps told to the on-board system (the
+    supervisor's TO sub-phases) and the state logged at `state_hz`; then the autopilot holds
+    the climb-out until the flight loop's guidance takes over. The world's floor, exposure and
+    the awareness are not run on the runway (the take-off is direct control; awareness
+    begins with the plan's first leg)."""
+    ac = world.ac
+    logged = ac.logged_state
+
+    def observe(s: GuidanceInput, _cmd) -> None:
+        recorder.aircraft_state(clock.mission_s(s.time_s), s, logged())
+
+    def step(name: str, sim_s: float) -> None:
+        t = clock.mission_s(sim_s)
+        recorder.note(t, "takeoff_phase", f"take-off: {name}", LogLevel.INFO, phase=name)
+        onboard.takeoff_step(t, name)
+
+    flown = fly_takeoff(ac, runway, TakeoffSettings(vr_mps=vr_mps, vy_mps=vy_mps),
+                        climb_out_agl_m=climb_out_agl_m, observer=observe,
+                        observe_every_steps=max(1, round(1.0 / (state_hz * ac.dt_s))),
+                        on_phase=step)
+    recorder.note(clock.mission_s(flown.end_sim_s), "takeoff_done",
+                  f"climb-out at {flown.end_alt_m - runway.elevation_m:.0f} m above the runway: "
+                  f"ground roll {flown.ground_roll_m:.0f} m, lift-off at "
+                  f"{flown.liftoff_tas_mps / MPS_PER_KT:.1f} kt TAS, {flown.time_s:.1f} s and "
+                  f"{flown.fuel_kg:.3f} kg from the run-up", LogLevel.INFO)
+    return flown
 
 
 class Flight:
@@ -44,7 +79,7 @@ class Flight:
     def fly(self, *, max_time_s: float) -> FlightEnd:
         """Fly until the plan in force is finished or `max_time_s` of mission time."""
         guidance = Guidance(self.onboard.active.fp, envelope=self.envelope)
-        self.onboard.start()
+        self.onboard.start(self.loop.time_s)
         until = self.clock.sim_s(max_time_s)
         while True:
             outcome = self.loop.fly(guidance, until_time_s=until, monitor=self._tick)

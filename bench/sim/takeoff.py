@@ -9,6 +9,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from aircraft.errors import AircraftError
 from aircraft.flight import engage_autopilot_from_manual
 from aircraft.sim import Aircraft
 from guidance.guide import GuidanceInput
@@ -31,8 +32,9 @@ _COMMANDS = (("fcs/throttle-cmd-norm[0]", "throttle"), ("fcs/left-brake-cmd-norm
              ("fcs/elevator-cmd-norm", "elevator_norm"))
 
 
-class TakeoffFailed(RuntimeError):
-    """The take-off could not be completed (no lift-off, or no climb-out, in the time allowed)."""
+class TakeoffFailed(AircraftError):
+    """The take-off could not be completed (no lift-off, or no climb-out, in the time allowed):
+    the run cannot go on (exit 3, as a diverged simulation)."""
 
 
 @dataclass(frozen=True)
@@ -88,11 +90,11 @@ def fly_takeoff(ac: Aircraft, runway: Runway, settings: TakeoffSettings, *,
                 max_time_s: float = 900.0) -> TakeoffFlown:
     """Fly a take-off from the aircraft at rest on `runway` (aircraft.flight.start_on_runway)
     to `climb_out_agl_m` above the runway, then engage the autopilot holding the climb-out
-    speed and heading. The controller runs at every JSBSim step (its laws were tuned so);
-    `observer` sees the state every `observe_every_steps` steps, `on_phase(name, sim_s)` each
-    phase as it begins; the crossing of each of `record_heights_agl_m` (ascending, at most
-    `climb_out_agl_m`) in the climb is recorded. TakeoffFailed when the climb-out height is
-    not reached within `max_time_s`."""
+    speed and climb rate, wings level. The controller runs at every JSBSim step (its laws
+    were tuned so); `observer` sees the state every `observe_every_steps` steps and
+    `on_phase(name, sim_s)` each phase as it begins; the crossing of each height of
+    `record_heights_agl_m` (ascending, at most `climb_out_agl_m`) in the climb is recorded.
+    TakeoffFailed when the climb-out height is not reached within `max_time_s`."""
     ctl = TakeoffController(runway, settings, ac.dt_s)
     wheels = [ac.node(f"gear/unit[{i}]/WOW") for i in WHEELS]
     structure = [ac.node(f"contact/unit[{i}]/WOW") for i in STRUCTURE]
@@ -139,7 +141,7 @@ def fly_takeoff(ac: Aircraft, runway: Runway, settings: TakeoffSettings, *,
         ac.step()
         step += 1
         s = ac.state()
-    engage_autopilot_from_manual(ac, heading_rad=runway.heading_rad)
+    engage_autopilot_from_manual(ac)
     assert liftoff is not None and release_along is not None  # climbing implies both
     return TakeoffFlown(
         start_sim_s=start_s, release_sim_s=ctl.release_time_s, liftoff_sim_s=liftoff[0],

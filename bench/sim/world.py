@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from aircraft.flight import start_trimmed
+from aircraft.flight import start_on_runway, start_trimmed
 from aircraft.performance import PerformanceTable
 from aircraft.sim import Aircraft, AircraftState
 from aircraft.units import M_PER_FT
@@ -69,6 +69,26 @@ class World:
         start_trimmed(ac, lat_rad=math.radians(lat_deg), lon_rad=math.radians(lon_deg),
                       alt_m=alt_m, tas_mps=tas_mps, heading_rad=heading_rad, fuel_kg=fuel_kg,
                       payload_kg=payload_kg)
+        ac.set_wind_ned(wind_en_mps[1], wind_en_mps[0])
+        if turbulence:
+            ac.set_turbulence(severity=turbulence,
+                              wind_20ft_mps=settings.turbulence_wind_20ft_mps, seed=seed)
+        return cls(ac=ac, frame=frame, zones=list(zones), settings=settings,
+                   table=table if turbulence else None)
+
+    @classmethod
+    def on_runway(cls, *, frame: LocalFrame, zones: tuple[DangerZone, ...], lat_deg: float,
+                  lon_deg: float, elevation_m: float, heading_rad: float, fuel_kg: float,
+                  payload_kg: float, wind_en_mps: tuple[float, float], turbulence: int,
+                  seed: int, settings: WorldSettings | None = None,
+                  table: PerformanceTable | None = None) -> World:
+        """The aircraft at rest on a runway (elevation m MSL, true heading rad) before brake
+        release, wind and seeded turbulence set; as `start` otherwise."""
+        settings = settings or WorldSettings()
+        ac = Aircraft()
+        start_on_runway(ac, lat_rad=math.radians(lat_deg), lon_rad=math.radians(lon_deg),
+                        elevation_m=elevation_m, heading_rad=heading_rad, fuel_kg=fuel_kg,
+                        payload_kg=payload_kg)
         ac.set_wind_ned(wind_en_mps[1], wind_en_mps[0])
         if turbulence:
             ac.set_turbulence(severity=turbulence,

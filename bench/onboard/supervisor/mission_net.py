@@ -133,12 +133,18 @@ def mission_guards(fast_reasons: Collection[str] = DEFAULT_FAST_REASONS
 
 MISSION_NET = mission_net()
 
-OnChange = Callable[[float, dict[str, int], str | None, str], None]
+OnChange = Callable[[float, dict[str, int], str | None, str, str | None], None]
+#: The phases flown in steps of their own, and the steps (`Supervisor.sub_phase`): the take-off
+#: controller's (guidance.takeoff) and the landing's
+SUB_PHASES = {"TO": ("runup", "roll", "rotate", "climb"),
+              "GO2LW": ("approach", "final", "flare", "touchdown", "rollout", "stopped",
+                        "go_around")}
 
 
 class Supervisor:
-    """Plays `MISSION_NET` for the bench loop; `on_change(time_s, marking, fired, phase)` is
-    called at start and after every firing (self-loops included: they are logged events)."""
+    """Plays `MISSION_NET` for the bench loop; `on_change(time_s, marking, fired, phase,
+    sub_phase)` is called at start, after every firing (self-loops included: they are logged
+    events) and at every sub-phase of a phase flown in steps (`SUB_PHASES`)."""
 
     def __init__(self, on_change: OnChange | None = None, *,
                  fast_reasons: Collection[str] = DEFAULT_FAST_REASONS):
@@ -150,6 +156,7 @@ class Supervisor:
         self._on_change = on_change
         self._time_s: float | None = None
         self.history: list[tuple[float, str]] = []
+        self._sub_phase: str | None = None
 
     @property
     def phase(self) -> str:
@@ -186,6 +193,22 @@ class Supervisor:
         self._check_type("from_type", from_type)
         self._check_type("to_type", to_type)
         self._signal(time_s, "leg_started", {"from_type": from_type, "to_type": to_type})
+
+    @property
+    def sub_phase(self) -> str | None:
+        """The step of the phase in progress (`SUB_PHASES`), None when it has none."""
+        return self._sub_phase
+
+    def enter_sub_phase(self, time_s: float, name: str) -> None:
+        """A step of the phase in progress begins (e.g. TO: "roll" at brake release); logged.
+        SupervisorError when the phase has no such step."""
+        steps = SUB_PHASES.get(self.phase, ())
+        if name not in steps:
+            raise SupervisorError(f"sub-phase {name!r} at {time_s:.1f} s: phase {self.phase} "
+                                  f"has {list(steps) or 'none'}")
+        self._time_s = float(time_s)
+        self._sub_phase = name
+        self._notify(None)
 
     def waypoint_reached(self, time_s: float, node_type: str) -> None:
         """The current leg's destination, of `node_type`, is reached."""
@@ -247,5 +270,7 @@ class Supervisor:
         return ", ".join(items) or "nothing (mission over)"
 
     def _notify(self, fired: str | None) -> None:
+        if fired is not None:
+            self._sub_phase = None  # a firing ends the step (a new phase starts at its first)
         if self._on_change is not None:
-            self._on_change(self._time_s, self.marking, fired, self.phase)
+            self._on_change(self._time_s, self.marking, fired, self.phase, self._sub_phase)
