@@ -20,8 +20,8 @@ from bench.errors import ScenarioError
 
 MAX_FILES = 8
 """Longest `extends` chain, the loaded file included."""
-MERGED_TABLES = ("origin", "aircraft", "environment", "costs", "planner", "checks")
-BY_ID_ARRAYS = ("waypoints", "subsets", "objectives", "danger_zones", "stations")
+MERGED_TABLES = ("origin", "aircraft", "environment", "costs", "planner", "checks", "flight")
+BY_ID_ARRAYS = ("waypoints", "subsets", "objectives", "danger_zones", "stations", "runways")
 APPENDED_ARRAYS = ("events",)
 OWN_KEYS = ("name", "description")
 

@@ -106,3 +106,49 @@ WIND_20FT_TOL_KT = 0.01
 TURBULENCE_LEVELS = {"light": 3, "moderate": 4, "severe": 6}
 """The named turbulence levels and their JSBSim milspec index: the rows of MIL-F-8785C's
 probability-of-exceedance figure (light 1e-2, moderate 1e-3, severe 1e-5)."""
+
+
+RUNWAY_ELEVATION_M = (-400.0, 4500.0)
+"""A runway's (and `[flight] field_elevation_m`'s) elevation, m MSL: from the lowest land
+airfields (the Dead Sea shore, about -400 m) to the highest (about 4,400 m); beyond, a typing
+error (feet for metres, or a sign)."""
+
+RUNWAY_LENGTH_M = (300.0, 5000.0)
+"""A runway's length, m: a short strip a MALE UAV of about 1 t still uses (300 m) to the longest
+paved runways (about 5,000 m)."""
+
+RUNWAY_WIDTH_M = (10.0, 100.0)
+"""A runway's width, m: a narrow strip (10 m) to the widest paved runways (about 100 m)."""
+
+DEFAULT_RUNWAY_WIDTH_M = 30.0
+"""`width_m` when absent: a common paved runway width (ICAO code letter C or more)."""
+
+DERIVED_RUNWAY_LENGTH_M = 1500.0
+"""The length of a runway derived at a TOW or an LW (`[flight]` on, no `runway` given), m: a
+plain regional runway, several times the ground roll of a MALE UAV of about 1 t."""
+
+MAX_RUNWAY_OFFSET_KM = 30.0
+"""Farthest a TOW's or an LW's runway threshold may lie from that waypoint, km (horizontal,
+on the ellipsoid): the take-off climbs out to the TOW and the approach starts at the LW, a few
+minutes of flight; a runway farther away is another airfield, most likely a wrong id or a
+typing error in its position."""
+
+MIN_CENTROID_DISTANCE_M = 1.0
+"""A derived runway's heading is the bearing between its waypoint and a centroid of other
+waypoints; closer than this (m) the bearing is undefined, and the runway must be given."""
+
+FLIGHT_CLIMB_OUT_AGL_M = (50.0, 500.0)
+"""`[flight] climb_out_agl_m`, m above the runway: where the take-off phase ends (gear and flaps
+up, climb at Vy): from a low 50 m to 500 m."""
+
+FLIGHT_PATTERN_AGL_M = (150.0, 1000.0)
+"""`[flight] pattern_agl_m`, m above the runway: the circuit height, from a low 150 m (about
+500 ft) to 1,000 m (about 3,300 ft)."""
+
+FLIGHT_GLIDE_PATH_DEG = (2.5, 5.0)
+"""`[flight] glide_path_deg`: a stabilised approach is flown on a 3° path; 2.5-5° spans the
+published glide slopes (steep approaches up to about 5°, issue #15: 3-5°)."""
+
+FLIGHT_CROSSWIND_LIMIT_KT = (0.0, 40.0)
+"""`[flight] crosswind_limit_kt`: the demonstrated crosswinds of light aircraft and MALE UAVs
+are 10-25 kt; 40 kt is beyond any of them (0: no crosswind allowed)."""

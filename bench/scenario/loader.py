@@ -35,6 +35,14 @@ from bench.scenario.limits import (
 )
 from bench.scenario.mission import origin_frame_at
 from bench.scenario.positions import enu_to_lat_lon
+from bench.scenario.runways import (
+    added_waypoints,
+    check_heights,
+    parse_flight,
+    parse_runways,
+    read_runway_ref,
+    resolve_runways,
+)
 from bench.scenario.spec import (
     NODE_TYPES,
     Checks,
@@ -78,7 +86,7 @@ _KM_FROM_ORIGIN: Rule = (lambda v: abs(v) <= MAX_RANGE_FROM_ORIGIN_KM,
                          "(the mission's flat ENU frame)")
 TOP_KEYS = ("name", "description", "seed", "origin", "aircraft", "environment", "costs",
             "planner", "checks", "stations", "waypoints", "subsets", "objectives",
-            "danger_zones", "events")
+            "danger_zones", "events", "runways", "flight")
 """The keys of a scenario's top level (`extends` is read and removed by `extends.resolve`)."""
 _SECTION_KEYS = {
     "origin": ("lat_deg", "lon_deg"),
@@ -127,7 +135,10 @@ def _build(p: str, raw: dict[str, Any], sources: tuple[tuple[str, str], ...]) ->
     stations = parse_stations(array(p, top, "stations"), position)
     _check_unique(p, "stations", [s.id for s in stations])
     _check_range(p, "stations", origin, [(s.lat_deg, s.lon_deg) for s in stations])
-    waypoints = _waypoints(p, top, position, stations)
+    flight = parse_flight(p, top)
+    runways = parse_runways(p, array(p, top, "runways"), position, frame)
+    _check_range(p, "runways", origin, [(r.lat_deg, r.lon_deg) for r in runways])
+    waypoints, runway_refs = _waypoints(p, top, position, stations)
     _check_range(p, "waypoints", origin, [(w.lat_deg, w.lon_deg) for w in waypoints])
     ids = [w.id for w in waypoints]
     subsets = _subsets(p, top, ids)
@@ -143,9 +154,13 @@ def _build(p: str, raw: dict[str, Any], sources: tuple[tuple[str, str], ...]) ->
     top.done()
     _check_partition(p, waypoints, subsets)
     _check_low_turbulence(p, fields, waypoints, events)
+    all_runways, waypoint_runways = resolve_runways(p, waypoints, runway_refs, subsets, runways,
+                                                    flight, frame)
+    check_heights(p, waypoints, added_waypoints(events), all_runways, waypoint_runways, flight)
     return Scenario(path=p, **fields, waypoints=tuple(waypoints), subsets=tuple(subsets),
                     objectives=tuple(objectives), zones=tuple(zones), events=events,
-                    text=sources[-1][1], sources=sources, stations=tuple(stations))
+                    text=sources[-1][1], sources=sources, stations=tuple(stations),
+                    runways=all_runways, waypoint_runways=waypoint_runways, flight=flight)
 
 
 def _origin(p: str, top: Table) -> dict[str, Any]:
@@ -303,10 +318,12 @@ def _checks(p: str, top: Table) -> dict[str, Any]:
 
 
 def _waypoints(p: str, top: Table, position: Callable[[Table], tuple[float, float]],
-               stations: list[StationSpec]) -> list[WaypointSpec]:
+               stations: list[StationSpec]) -> tuple[list[WaypointSpec], dict[str, str]]:
+    """The waypoints, and waypoint id -> the runway it names (`runway`, a TOW's or an LW's)."""
     waypoints = []
+    refs: dict[str, str] = {}
     for t in array(p, top, "waypoints"):
-        t.expect(("id", "type", "alt_m", "window_s", "in_station_range"),
+        t.expect(("id", "type", "alt_m", "window_s", "in_station_range", "runway"),
                  required=("id", "type", "alt_m"), position=True)
         wid = t.get("id", str)
         wtype = t.get("type", str, check=lambda v: v in NODE_TYPES,
@@ -317,11 +334,14 @@ def _waypoints(p: str, top: Table, position: Callable[[Table], tuple[float, floa
         window = t.window("window_s")
         flag = station_flag(p, t.where, wid, wtype, lat, lon,
                             t.get("in_station_range", bool, default=None), stations)
+        ref = read_runway_ref(t, wtype)
+        if ref is not None:
+            refs[wid] = ref
         waypoints.append(WaypointSpec(id=wid, type=wtype, lat_deg=lat, lon_deg=lon, alt_m=alt,
                                       window_s=window, in_station_range=flag))
         t.done()
     _check_unique(p, "waypoints", [w.id for w in waypoints])
-    return waypoints
+    return waypoints, refs
 
 
 def _subsets(p: str, top: Table, ids: list[str]) -> list[SubsetSpec]:

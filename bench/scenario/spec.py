@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from aircraft.units import MPS_PER_KT
 from bench.scenario.events import Event
 from bench.scenario.ranges import Uniform
 
@@ -64,6 +65,47 @@ class StationSpec:
     lat_deg: float
     lon_deg: float
     range_m: float
+
+
+@dataclass(frozen=True)
+class RunwaySpec:
+    """A runway: its threshold (deg, and m east / north in the mission's ENU frame,
+    `bench.scenario.mission.origin_frame`), elevation (m MSL), true heading (deg, [0, 360): the
+    direction of take-off and landing from the threshold), length and width (m), and its far
+    end (the point `length_m` from the threshold along `heading_deg` on the ellipsoid; deg and
+    mission ENU m). `derived`: made by the loader at a TOW or LW that names no runway
+    (`[flight]` take-off or landing on), not written in the file."""
+
+    id: str
+    lat_deg: float
+    lon_deg: float
+    east_m: float
+    north_m: float
+    elevation_m: float
+    heading_deg: float
+    length_m: float
+    width_m: float
+    end_lat_deg: float
+    end_lon_deg: float
+    end_east_m: float
+    end_north_m: float
+    derived: bool = False
+
+
+@dataclass(frozen=True)
+class FlightSpec:
+    """`[flight]`: which ends of the whole flight are flown (default neither: an airborne start
+    over the TOW, the end on reaching the LW) and their settings: the default runway elevation
+    (m MSL), the heights above the runway where the take-off phase ends and of the circuit (m),
+    the approach's glide path (deg) and the crosswind limit (m/s; kt in the file)."""
+
+    takeoff: bool = False
+    landing: bool = False
+    field_elevation_m: float = 0.0
+    climb_out_agl_m: float = 150.0
+    pattern_agl_m: float = 300.0
+    glide_path_deg: float = 3.0
+    crosswind_limit_mps: float = 15.0 * MPS_PER_KT
 
 
 @dataclass(frozen=True)
@@ -134,3 +176,17 @@ class Scenario:
     turbulence_wind_20ft_mps: float = 15.0
     #: what `realise` drew for a seed: (draw key, value in the file's unit), sorted by key
     drawn: tuple[tuple[str, float], ...] = ()
+    #: `[[runways]]` in the file's order, then the runways derived at a TOW or LW (`derived`)
+    runways: tuple[RunwaySpec, ...] = ()
+    #: (waypoint id, runway id) of every TOW and LW that has a runway (named or derived)
+    waypoint_runways: tuple[tuple[str, str], ...] = ()
+    #: `[flight]`: take-off and landing flown or not, and their settings
+    flight: FlightSpec = FlightSpec()
+
+    def runway_of(self, waypoint_id: str) -> RunwaySpec | None:
+        """The runway of a TOW or LW (named by its `runway`, or derived), None if it has none
+        (no `runway` and `[flight]` takeoff / landing off, or not a TOW / LW)."""
+        runway_id = dict(self.waypoint_runways).get(waypoint_id)
+        if runway_id is None:
+            return None
+        return next(r for r in self.runways if r.id == runway_id)
