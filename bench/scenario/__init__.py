@@ -1,7 +1,7 @@
 """Scenario files: typed TOML access (`toml_table`), the frozen specs (`spec`), the timeline of
 events (`events`), `extends` chains (`extends`), positions in km (`positions`), ground stations
-(`stations`), ranges and their per-seed draw (`ranges`, `draw.realise`) and the loader
-(`loader.load_scenario`)."""
+(`stations`), runways and `[flight]` (`runways`), ranges and their per-seed draw (`ranges`,
+`draw.realise`) and the loader (`loader.load_scenario`)."""
 
 from bench.scenario.events import (
     AbortEvent,
@@ -24,7 +24,9 @@ from bench.scenario.spec import (
     Checks,
     DangerZoneSpec,
     Expectations,
+    FlightSpec,
     ObjectiveSpec,
+    RunwaySpec,
     Scenario,
     StationSpec,
     SubsetSpec,
@@ -40,11 +42,13 @@ __all__ = [
     "Event",
     "EventKind",
     "Expectations",
+    "FlightSpec",
     "FuelLeakEvent",
     "NewWaypoint",
     "ObjectiveEvent",
     "ObjectiveSpec",
     "PowerLossEvent",
+    "RunwaySpec",
     "Scenario",
     "StationSpec",
     "SubsetSpec",
