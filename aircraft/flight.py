@@ -73,9 +73,9 @@ def start_on_runway(
 def engage_autopilot_from_manual(ac: Aircraft) -> None:
     """Hand the controls from direct commands (the take-off) to the autopilot without a jump:
     the trim biases are set so that every loop's output equals the present command (pitch at
-    the present attitude and climb rate, elevator and throttle where they are), the set-points
-    hold the present airspeed and climb rate with the wings level, and the integrators start
-    at 0. Guidance then moves the set-points."""
+    the present attitude and climb rate, elevator and throttle where they are), altitude hold
+    engaged with its set-point asking the present climb rate, the present airspeed held, wings
+    level, and the integrators start at 0. Guidance then moves the set-points."""
     vs = -ac.get("velocities/v-down-fps") * M_PER_FT
     tas = ac.get("velocities/vtrue-fps") * M_PER_FT
     theta = ac.get("attitude/theta-rad")
@@ -88,6 +88,8 @@ def engage_autopilot_from_manual(ac: Aircraft) -> None:
     for cmd in ("fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm", "fcs/steer-cmd-norm",
                 "fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm"):
         ac.set(cmd, 0.0)
-    ac.set_autopilot(vs_mps=vs, tas_mps=tas, roll_rad=0.0)
+    # altitude hold, its set-point where the hold's law (0.1 /s) asks the present climb rate
+    ac.set_autopilot(altitude_m=ac.get("position/h-sl-ft") * M_PER_FT + vs / 0.1, tas_mps=tas,
+                     roll_rad=0.0)
     ac.engage_autopilot(alpha_rad=pitch_trim, elevator_norm=elevator_trim,
                         throttle=throttle_trim)

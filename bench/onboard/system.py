@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -93,9 +93,12 @@ class OnboardSystem:
 
     # ----- what the on-board system hears -----------------------------------------------------
     def start(self, sim_s: float | None = None) -> None:
-        """The first leg of the initial plan begins (at simulation time `sim_s`; None: when
-        the plan starts, i.e. the mission's start)."""
-        self._leg_started(self.active, 0, self.active.start_sim_s if sim_s is None else sim_s)
+        """The first leg of the initial plan begins: at simulation time `sim_s` when the plan
+        takes over after a take-off (it then is in force from `sim_s`), else (None) at the
+        mission's start."""
+        if sim_s is not None and sim_s != self.active.start_sim_s:
+            self.active = self.plans[0] = replace(self.active, start_sim_s=sim_s)
+        self._leg_started(self.active, 0, self.active.start_sim_s)
 
     def takeoff_step(self, t_s: float, name: str) -> None:
         """A step of the take-off begins at mission time `t_s` (the supervisor's TO

@@ -60,8 +60,9 @@ class Recorder:
     def __init__(self):
         self.calls = []
 
-    def __call__(self, time_s, marking, fired, phase):
+    def __call__(self, time_s, marking, fired, phase, sub_phase=None):
         self.calls.append((time_s, marking, fired, phase))
+        self.sub_phases = getattr(self, "sub_phases", []) + [(time_s, phase, sub_phase)]
 
 
 def fly(sup: Supervisor, types: list[str], t0: float = 0.0, legs: int | None = None) -> float:
@@ -282,3 +283,23 @@ def test_net_is_deterministic_over_every_documented_context():
         for event, ctxs in contexts.items():
             for ctx in ctxs:
                 assert len(enabled(MISSION_NET, m, event, guards, ctx)) <= 1, (m.marked(), ctx)
+
+
+def test_take_off_sub_phases_are_logged_in_to_and_refused_elsewhere():
+    rec = Recorder()
+    sup = Supervisor(on_change=rec)
+    sup.start(0.0)
+    with pytest.raises(SupervisorError, match="phase INIT_PLANNING has none"):
+        sup.enter_sub_phase(0.0, "roll")
+    sup.plan_ready(0.0)
+    for t, name in ((0.0, "runup"), (3.0, "roll"), (25.0, "rotate"), (30.0, "climb")):
+        sup.enter_sub_phase(t, name)
+        assert sup.phase == "TO" and sup.sub_phase == name
+    with pytest.raises(SupervisorError, match="'flare'.*phase TO has"):
+        sup.enter_sub_phase(31.0, "flare")
+    sup.leg_started(67.0, "TOW", "ENU")
+    assert sup.phase == "GO2ENU" and sup.sub_phase is None  # a firing ends the step
+    assert [s for _, _, s in rec.sub_phases] == [None, None, "runup", "roll", "rotate", "climb",
+                                                 None]
+    with pytest.raises(SupervisorError, match="phase GO2ENU has none"):
+        sup.enter_sub_phase(70.0, "climb")
