@@ -3,12 +3,14 @@ take-off speeds, the climb-out height and the take-off's cost from the calibrate
 (aircraft.takeoff_table), and the state the mission plan starts from.
 
 The take-off ends at the climb-out point: `climb_out_agl_m` above the runway, `along_m` past
-the start of the roll on the runway's heading. That point is the plan's take-off waypoint: the
-mission's TOW node is moved there (position and altitude), and the plan starts at the take-off's
-predicted time and fuel, heading along the runway (it begins with a turn onto its first leg,
-`PlanState.course_rad`). A runway the scenario derived at the TOW (no runway given) is placed so
-that its climb-out point is the TOW the scenario wrote; a given runway keeps its threshold, and
-the TOW node moves to its climb-out point. SI, mission ENU (m)."""
+the start of the roll on the runway's heading. The plan starts there, at the take-off's
+predicted time and fuel, on the runway's heading, from a start node `DEPARTURE_NODE` (type IW)
+whose one successor is the TOW: its first leg, the departure, climbs from the climb-out point
+to the TOW at the TOW's altitude, priced and flown as any leg (the supervisor's TO phase lasts
+to the TOW). A runway the scenario derived at the TOW (none given) is placed on its heading
+before the TOW, so that the departure leg is long enough to climb to the TOW's altitude in
+the lower half of the speed band; a given runway whose departure is too short to climb at the
+band's slowest speed is refused. SI, mission ENU."""
 
 from __future__ import annotations
 
@@ -18,12 +20,12 @@ from dataclasses import dataclass
 
 from aircraft.performance import PerformanceTable
 from aircraft.takeoff_table import TakeoffCost, TakeoffTable, takeoff_speeds
+from bench.errors import ScenarioError
 from bench.scenario import Scenario
 from bench.scenario.mission import build_mission, initial_state, origin_frame, wind_east_north_mps
-from guidance.frames import LocalFrame
 from guidance.takeoff import Runway
-from planner.mission import Mission
-from planner.performance import PerformanceModel
+from planner.mission import Mission, Node, NodeType, Subset
+from planner.performance import PerformanceModel, profile_rate_mps
 from planner.plan import PlanState
 
 
@@ -31,8 +33,8 @@ from planner.plan import PlanState
 class Departure:
     """The planned take-off: where it rolls from (`runway`: the start of the roll is its
     threshold), its speeds (m/s TAS), the climb-out height above the runway (m), the headwind
-    along the runway (m/s), its predicted cost, and the climb-out point (mission ENU m, the
-    plan's TOW)."""
+    along the runway (m/s), its predicted cost, and the climb-out point (mission ENU m: the
+    plan's start node, `DEPARTURE_NODE`)."""
 
     runway_id: str
     runway: Runway
@@ -51,40 +53,40 @@ def headwind_mps(wind_en_mps: tuple[float, float], heading_rad: float) -> float:
     return -(wind_en_mps[0] * math.sin(heading_rad) + wind_en_mps[1] * math.cos(heading_rad))
 
 
-def plan_departure(*, runway_id: str, threshold_enu_m: tuple[float, float],
-                   elevation_m: float, heading_rad: float, length_m: float, derived: bool,
-                   tow_enu_m: tuple[float, float],
-                   climb_out_agl_m: float, mass_kg: float, wind_en_mps: tuple[float, float],
-                   frame: LocalFrame, table: PerformanceTable,
-                   takeoff_table: TakeoffTable) -> Departure:
-    """The take-off from a runway (threshold in mission ENU, elevation m MSL, true heading rad,
-    length m) at `mass_kg` in the steady wind; `derived`: the scenario placed the runway at
-    the TOW (`tow_enu_m`), so its threshold moves back along the heading until the climb-out
-    point is the TOW."""
-    vr, vy = takeoff_speeds(table, elevation_m, mass_kg)
-    head = headwind_mps(wind_en_mps, heading_rad)
-    cost = takeoff_table.cost(mass_kg=mass_kg, elevation_m=elevation_m, headwind_mps=head,
-                              climb_out_agl_m=climb_out_agl_m)
-    ux, uy = math.sin(heading_rad), math.cos(heading_rad)
-    if derived:
-        threshold_enu_m = (tow_enu_m[0] - cost.along_m * ux, tow_enu_m[1] - cost.along_m * uy)
-    lat, lon, _ = frame.to_geodetic(threshold_enu_m[0], threshold_enu_m[1], 0.0)
-    end = (threshold_enu_m[0] + cost.along_m * ux, threshold_enu_m[1] + cost.along_m * uy,
-           elevation_m + climb_out_agl_m)
-    return Departure(runway_id=runway_id,
-                     runway=Runway(float(lat), float(lon), elevation_m, heading_rad, length_m),
-                     derived=derived, vr_mps=vr, vy_mps=vy, climb_out_agl_m=climb_out_agl_m,
-                     headwind_mps=head, cost=cost, climb_out_enu_m=end)
+#: the plan's start node of a whole flight: the climb-out point
+DEPARTURE_NODE = "DEP"
+#: a derived runway's departure leg is as long as the climb to the TOW's altitude takes at
+#: this fraction of the speed band at the climb-out (from its bottom: the lower half of the
+#: band can fly it; the climb rate falls to 0 at the top), and at least `MIN_DEPARTURE_M`
+DEPARTURE_BAND_FRACTION = 0.5
+MIN_DEPARTURE_M = 3000.0
+
+
+def departure_distance_m(perf: PerformanceModel, *, tas_mps: float, alt_from_m: float,
+                         alt_to_m: float, mass_kg: float, tailwind_mps: float) -> float:
+    """Ground distance (m) the departure leg's climb (or descent) from `alt_from_m` to
+    `alt_to_m` takes at `tas_mps` with the wind along the track, at the planner's profile
+    rate (planner.performance.profile_rate_mps: the rule every leg is priced by)."""
+    if alt_to_m == alt_from_m:
+        return 0.0
+    rate, _ = profile_rate_mps(perf, tas_mps, alt_from_m, alt_to_m, mass_kg)
+    if rate <= 0.0:
+        return math.inf
+    return (tas_mps + tailwind_mps) * abs(alt_to_m - alt_from_m) / rate
 
 
 def depart(mission: Mission, state: PlanState, departure: Departure) -> tuple[Mission, PlanState]:
-    """The mission with its TOW node at the climb-out point, and the state there after the
-    take-off's predicted time and fuel, on the runway's heading."""
-    nodes = tuple(dataclasses.replace(n, pos_m=departure.climb_out_enu_m)
-                  if n.id == state.node_id else n for n in mission.nodes)
+    """The mission with the departure's start node at the climb-out point (successor: the
+    TOW's subset), and the state there after the take-off's predicted time and fuel, on the
+    runway's heading."""
+    tow_subset = mission.subsets[mission.subset_of[mission.index[state.node_id]]].id
+    node = Node(DEPARTURE_NODE, NodeType.IW, departure.climb_out_enu_m)
+    sub = Subset(f"W_{DEPARTURE_NODE}", (DEPARTURE_NODE,), True, (tow_subset,))
     fuel = departure.cost.fuel_kg
-    return (dataclasses.replace(mission, nodes=nodes),
-            dataclasses.replace(state, time_s=state.time_s + departure.cost.time_s,
+    return (dataclasses.replace(mission, nodes=(*mission.nodes, node),
+                                subsets=(*mission.subsets, sub)),
+            dataclasses.replace(state, node_id=DEPARTURE_NODE,
+                                time_s=state.time_s + departure.cost.time_s,
                                 fuel_kg=state.fuel_kg - fuel, mass_kg=state.mass_kg - fuel,
                                 course_rad=departure.runway.heading_rad))
 
@@ -92,17 +94,48 @@ def depart(mission: Mission, state: PlanState, departure: Departure) -> tuple[Mi
 def planning_start(sc: Scenario, perf: PerformanceModel, table: PerformanceTable
                    ) -> tuple[Mission, PlanState, Departure | None]:
     """The mission, the state its plan starts from and the take-off before it (None: the
-    flight starts airborne over the TOW, `[flight] takeoff` off): what `bench run`, `bench
-    fly` and `bench plan` plan and fly alike."""
+    flight starts airborne over the TOW, `[flight] takeoff` off): what `bench run` and `bench
+    plan` plan and fly alike. ScenarioError when a given runway's departure leg is too short
+    to climb to the TOW's altitude."""
     mission, state = build_mission(sc, perf), initial_state(sc)
     if not sc.flight.takeoff:
         return mission, state, None
     rw = sc.runway_of(state.node_id)
     tow = mission.node(state.node_id).pos_m
-    departure = plan_departure(
-        runway_id=rw.id, threshold_enu_m=(rw.east_m, rw.north_m), elevation_m=rw.elevation_m,
-        heading_rad=math.radians(rw.heading_deg), length_m=rw.length_m, derived=rw.derived,
-        tow_enu_m=(tow[0], tow[1]), climb_out_agl_m=sc.flight.climb_out_agl_m,
-        mass_kg=state.mass_kg, wind_en_mps=wind_east_north_mps(sc), frame=origin_frame(sc),
-        table=table, takeoff_table=TakeoffTable())
+    heading = math.radians(rw.heading_deg)
+    wind = wind_east_north_mps(sc)
+    vr, vy = takeoff_speeds(table, rw.elevation_m, state.mass_kg)
+    cost = TakeoffTable().cost(mass_kg=state.mass_kg, elevation_m=rw.elevation_m,
+                               headwind_mps=headwind_mps(wind, heading),
+                               climb_out_agl_m=sc.flight.climb_out_agl_m)
+    out_alt = rw.elevation_m + sc.flight.climb_out_agl_m
+    mass = state.mass_kg - cost.fuel_kg
+    ux, uy = math.sin(heading), math.cos(heading)
+    tail = -headwind_mps(wind, heading)
+    lo, hi = table.tas_limits_mps(out_alt, mass)
+    if rw.derived:
+        need = departure_distance_m(perf, tas_mps=lo + DEPARTURE_BAND_FRACTION * (hi - lo),
+                                    alt_from_m=out_alt, alt_to_m=tow[2], mass_kg=mass,
+                                    tailwind_mps=tail)
+        back = cost.along_m + max(need, MIN_DEPARTURE_M)
+        threshold = (tow[0] - back * ux, tow[1] - back * uy)
+    else:
+        threshold = (rw.east_m, rw.north_m)
+    out = (threshold[0] + cost.along_m * ux, threshold[1] + cost.along_m * uy, out_alt)
+    if not rw.derived:
+        need = departure_distance_m(perf, tas_mps=lo, alt_from_m=out_alt,
+                                    alt_to_m=tow[2], mass_kg=mass, tailwind_mps=tail)
+        have = math.hypot(tow[0] - out[0], tow[1] - out[1])
+        if have < need:
+            raise ScenarioError(sc.path, f"runways[{rw.id}]",
+                                f"the TOW is {have / 1000:.1f} km from the runway's climb-out "
+                                f"point; climbing from there ({out_alt:.0f} m) to the TOW's "
+                                f"{tow[2]:.0f} m needs at least {need / 1000:.1f} km")
+    frame = origin_frame(sc)
+    lat, lon, _ = frame.to_geodetic(threshold[0], threshold[1], 0.0)
+    departure = Departure(
+        runway_id=rw.id, runway=Runway(float(lat), float(lon), rw.elevation_m, heading,
+                                       rw.length_m),
+        derived=rw.derived, vr_mps=vr, vy_mps=vy, climb_out_agl_m=sc.flight.climb_out_agl_m,
+        headwind_mps=-tail, cost=cost, climb_out_enu_m=out)
     return (*depart(mission, state, departure), departure)

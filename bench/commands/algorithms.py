@@ -41,25 +41,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run every variant and print the table; exit 1 when a variant found no plan."""
+    from aircraft.performance import PerformanceTable
+    from bench.departure import planning_start
     from bench.run import scenario_seed
     from bench.scenario.draw import realise
-    from bench.scenario.mission import build_mission, initial_state, planning_performance
+    from bench.scenario.mission import planning_performance
     from planner.report import compare_variants, table1_text
     from planner.strategy import PAPER_VARIANTS
 
     names = PAPER_VARIANTS if args.variants is None else args.variants  # checked by argparse
     sc = load_scenario_input(args.scenario)
     sc = realise(sc, scenario_seed(sc, args.seed))  # a ranged scenario: this seed's draw
+    table = PerformanceTable(payload_kg=sc.payload_kg)
     if args.performance == "table":
-        from aircraft.performance import PerformanceTable
-        perf = planning_performance(sc, PerformanceTable(payload_kg=sc.payload_kg))
+        perf = planning_performance(sc, table)
     else:
         from planner.analytic_performance import AnalyticPerformance
         perf = AnalyticPerformance()
     budget = ({"budget_s": args.budget_s} if args.budget_s is not None
               else {"budget_nodes": sc.budget_nodes if args.budget_nodes is None
                     else args.budget_nodes})
-    rows = compare_variants(build_mission(sc, perf), initial_state(sc), perf, names, **budget)
+    mission, state, _ = planning_start(sc, perf, table)  # a whole flight: after its take-off
+    rows = compare_variants(mission, state, perf, names, **budget)
     if args.json:
         print(dumps_json({"scenario": sc.name, "performance": args.performance,
                           "budget": budget, "rows": rows}))

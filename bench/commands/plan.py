@@ -55,9 +55,10 @@ def run(args: argparse.Namespace) -> int:
         return _run_optw(args)
     from aircraft.performance import PerformanceTable
     from bench.commands import tables
+    from bench.departure import planning_start
     from bench.run import scenario_seed
     from bench.scenario.draw import realise
-    from bench.scenario.mission import build_mission, initial_state, planning_performance
+    from bench.scenario.mission import planning_performance
     from planner.report import result_to_dict, table1_text
     from planner.search import search
     from planner.strategy import parse_strategy
@@ -74,8 +75,9 @@ def run(args: argparse.Namespace) -> int:
     budget = ({"budget_s": args.budget_s} if args.budget_s is not None
               else {"budget_nodes": sc.budget_nodes if args.budget_nodes is None
                     else args.budget_nodes})
-    perf = planning_performance(sc, PerformanceTable(payload_kg=sc.payload_kg))
-    mission, state = build_mission(sc, perf), initial_state(sc)
+    table = PerformanceTable(payload_kg=sc.payload_kg)
+    perf = planning_performance(sc, table)
+    mission, state, departure = planning_start(sc, perf, table)  # whole flight: after take-off
     result = search(mission, state, perf, name, **budget)
     if args.plan_out is not None and result.plan is not None:
         from bench.planfile import write_plan_file
@@ -84,11 +86,25 @@ def run(args: argparse.Namespace) -> int:
     out = result_to_dict(result)
     out.update(tables.plan_dict(mission, perf, state, result.plan))
     out.update(seed=draw_seed, drawn=dict(sc.drawn))
+    if departure is not None:  # the take-off before the plan's first leg (table: calibrated)
+        c = departure.cost
+        out["takeoff"] = {"runway": departure.runway_id, "time_s": c.time_s,
+                          "fuel_kg": c.fuel_kg, "ground_roll_m": c.ground_roll_m,
+                          "climb_out_along_m": c.along_m,
+                          "climb_out_agl_m": departure.climb_out_agl_m,
+                          "vr_mps": departure.vr_mps, "vy_mps": departure.vy_mps}
     if args.json:
         print(dumps_json(out))
     else:
         print(f"{sc.name}: {out['status']} {' '.join(out['path'])}  g = {out['g']}")
         print(table1_text([out]))
+        if departure is not None:
+            t = out["takeoff"]
+            print(f"take-off from {t['runway']}: {t['time_s']:.1f} s, {t['fuel_kg']:.2f} kg, "
+                  f"ground roll {t['ground_roll_m']:.0f} m, climb-out at "
+                  f"{t['climb_out_agl_m']:.0f} m above the runway {t['climb_out_along_m']:.0f} m "
+                  f"from the start of the roll (the plan's first node, DEP); the totals below "
+                  f"are from there")
         if result.plan is not None:
             print(tables.plan_text(out["legs"], out["totals"]))
     return ExitCode.OK if result.plan is not None else ExitCode.CHECK_FAILED

@@ -33,7 +33,7 @@ from guidance.frames import LocalFrame
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from planner.changes import DegradedPerformance
 from planner.geometry import distance_to_zone_edge_m, exposure_rate_per_s
-from planner.mission import Mission
+from planner.mission import Mission, NodeType
 from planner.performance import PerformanceModel
 from planner.replan import Measured
 
@@ -333,5 +333,8 @@ class OnboardSystem:
         self._net_follows = True
         a, b = active.plan.node_ids[leg], active.plan.node_ids[leg + 1]
         m = active.mission
+        if m.node(b).type is NodeType.TOW:  # the departure leg: the take-off's last step
+            self.supervisor.enter_sub_phase(self.clock.mission_s(sim_s), "departure")
+            return
         self.supervisor.leg_started(self.clock.mission_s(sim_s), m.node(a).type.value,
                                     m.node(b).type.value)

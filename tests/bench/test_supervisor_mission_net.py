@@ -59,10 +59,11 @@ def nominal_types() -> list[str]:
 class Recorder:
     def __init__(self):
         self.calls = []
+        self.sub_phases = []
 
     def __call__(self, time_s, marking, fired, phase, sub_phase=None):
         self.calls.append((time_s, marking, fired, phase))
-        self.sub_phases = getattr(self, "sub_phases", []) + [(time_s, phase, sub_phase)]
+        self.sub_phases.append((time_s, phase, sub_phase))
 
 
 def fly(sup: Supervisor, types: list[str], t0: float = 0.0, legs: int | None = None) -> float:
@@ -295,7 +296,7 @@ def test_take_off_sub_phases_are_logged_in_to_and_refused_elsewhere():
     for t, name in ((0.0, "runup"), (3.0, "roll"), (25.0, "rotate"), (30.0, "climb")):
         sup.enter_sub_phase(t, name)
         assert sup.phase == "TO" and sup.sub_phase == name
-    with pytest.raises(SupervisorError, match="'flare'.*phase TO has"):
+    with pytest.raises(SupervisorError, match=r"'flare'.*phase TO has"):
         sup.enter_sub_phase(31.0, "flare")
     sup.leg_started(67.0, "TOW", "ENU")
     assert sup.phase == "GO2ENU" and sup.sub_phase is None  # a firing ends the step

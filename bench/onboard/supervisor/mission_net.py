@@ -135,8 +135,9 @@ MISSION_NET = mission_net()
 
 OnChange = Callable[[float, dict[str, int], str | None, str, str | None], None]
 #: The phases flown in steps of their own, and the steps (`Supervisor.sub_phase`): the take-off
-#: controller's (guidance.takeoff) and the landing's
-SUB_PHASES = {"TO": ("runup", "roll", "rotate", "climb"),
+#: controller's (guidance.takeoff), then the departure leg from the climb-out point to the TOW
+#: (bench.departure), and the landing's
+SUB_PHASES = {"TO": ("runup", "roll", "rotate", "climb", "departure"),
               "GO2LW": ("approach", "final", "flare", "touchdown", "rollout", "stopped",
                         "go_around")}
 
