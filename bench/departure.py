@@ -23,6 +23,7 @@ from aircraft.takeoff_table import TakeoffCost, TakeoffTable, takeoff_speeds
 from bench.errors import ScenarioError
 from bench.scenario import Scenario
 from bench.scenario.mission import build_mission, initial_state, origin_frame, wind_east_north_mps
+from bench.scenario.positions import enu_to_lat_lon
 from guidance.takeoff import Runway
 from planner.mission import Mission, Node, NodeType, Subset
 from planner.performance import PerformanceModel, profile_rate_mps
@@ -131,8 +132,7 @@ def planning_start(sc: Scenario, perf: PerformanceModel, table: PerformanceTable
                                 f"the TOW is {have / 1000:.1f} km from the runway's climb-out "
                                 f"point; climbing from there ({out_alt:.0f} m) to the TOW's "
                                 f"{tow[2]:.0f} m needs at least {need / 1000:.1f} km")
-    frame = origin_frame(sc)
-    lat, lon, _ = frame.to_geodetic(threshold[0], threshold[1], 0.0)
+    lat, lon = enu_to_lat_lon(origin_frame(sc), threshold[0], threshold[1])
     departure = Departure(
         runway_id=rw.id, runway=Runway(float(lat), float(lon), rw.elevation_m, heading,
                                        rw.length_m),
