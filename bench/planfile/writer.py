@@ -28,7 +28,7 @@ def plan_document(sc: Scenario, mission: Mission, perf: PerformanceModel, state:
     legs = []
     for k, duration in enumerate(plan.durations_s):
         target = fp.legs[first_piece[k]]
-        leg = {"tas_mps": ev.leg_tas_mps[k], "rta_s": ev.arrival_s[k + 1] - state.time_s,
+        leg = {"tas_mps": ev.leg_tas_mps[k], "rta_s": ev.arrival_s[k + 1],  # mission s
                "climb_rate_mps": target.climb_rate_mps,
                "descent_rate_mps": target.descent_rate_mps}
         vertical = plan.vertical_tas_of(k)
