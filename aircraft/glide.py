@@ -214,6 +214,21 @@ class GlidePolar:
             return math.nan
         return float(w(np.array([min(max(u, u_lo), u_hi)]))[0]) / scale
 
+    def sinks_mps(self, tas_mps: np.ndarray, mass_kg: float, alt_m: float) -> np.ndarray:
+        """Sinks (m/s, positive down) at an array of TAS, one curve evaluation for all; NaN
+        outside the usable speeds (the planner's `GlideModel` protocol)."""
+        w, u_lo, u_hi, scale = self._curve(alt_m, mass_kg)
+        u = np.asarray(tas_mps, dtype=float) * scale
+        inside = (u >= u_lo - 1e-9) & (u <= u_hi + 1e-9)
+        out = np.full(u.shape, np.nan)
+        out[inside] = w(np.clip(u[inside], u_lo, u_hi)) / scale
+        return out
+
+    def max_tas_mps(self, mass_kg: float, alt_m: float) -> float:
+        """Highest calibrated glide speed (the top of the table's TAS at this mass and altitude)."""
+        _, _, u_hi, scale = self._curve(alt_m, mass_kg)
+        return u_hi / scale
+
     def min_tas_mps(self, mass_kg: float, alt_m: float) -> float:
         """Lowest usable glide speed: 1.2 x stall, or where the propeller still windmills."""
         _, u_lo, _, scale = self._curve(alt_m, mass_kg)
