@@ -366,9 +366,10 @@ def _orbit(model: GlideModel, mass_kg: float, bands: _Bands, wind_en: tuple[floa
     sinks = []
     for h, v in zip(bands.mids, v_orbit, strict=True):
         gs = v + w * np.cos(ang)  # ground speed round the circle (air course ~ ground course)
-        n = np.sqrt(1.0 + (gs**2 / (G0_MPS2 * radius)) ** 2)
+        # bank limited to the orbit's (higher bands fly faster on the same circle)
+        n = np.minimum(np.sqrt(1.0 + (gs**2 / (G0_MPS2 * radius)) ** 2), n_max)
         s = n**1.5 * model.sinks_mps(v / np.sqrt(n), mass_kg, float(h))
-        sinks.append(float(np.nanmean(s)))
+        sinks.append(float(np.mean(s)))
     return v_orbit, np.array(sinks), radius
 
 
@@ -389,8 +390,6 @@ def _option(start: GlideStart, fld: LandingField, wind_en: tuple[float, float], 
     best: GlideOption | None = None
     for direction in (1, -1):
         turn, v_straight = _turn(start, target, wind_en, direction, bands, model, settings)
-        if best is not None and turn.direction == 0:
-            continue
         q = turn.exit_en
         dist = math.hypot(target[0] - q[0], target[1] - q[1])
         course = math.atan2(target[0] - q[0], target[1] - q[1]) if dist > 0 else \

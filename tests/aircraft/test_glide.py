@@ -261,3 +261,24 @@ def test_a_recalibrated_sub_grid_writes_the_shipped_rows(tmp_path):
     by_key = {key(r): r for r in shipped}
     assert fresh and all(by_key[key(r)] == r for r in fresh)
     GlidePolar(path)
+
+
+def test_vectorised_sinks_and_the_speed_band_are_the_scalar_polar(feathered):
+    """`sinks_mps` (the planner's GlideModel call) is `sink_mps` at every speed, NaN outside
+    min_tas_mps..max_tas_mps; the band's top is where the scalar polar ends too (at most the
+    table's fastest trim, 70 m/s, less between nodes, whose normalised ranges overlap)."""
+    import numpy as np
+
+    from planner.glide import GlideModel
+
+    assert isinstance(feathered, GlideModel)
+    for mass, alt in ((700.0, 800.0), (930.0, 3700.0)):
+        lo, hi = feathered.min_tas_mps(mass, alt), feathered.max_tas_mps(mass, alt)
+        assert 60.0 < hi <= 70.0 + 1e-9 and lo < hi
+        assert math.isnan(feathered.sink_mps(hi + 0.01, mass, alt))
+        assert math.isfinite(feathered.sink_mps(hi - 0.01, mass, alt))
+        v = np.array([lo - 1.0, lo, 0.5 * (lo + hi), hi, hi + 1.0])
+        sinks = feathered.sinks_mps(v, mass, alt)
+        assert np.isnan(sinks[0]) and np.isnan(sinks[-1])
+        for tas, sink in zip(v[1:-1], sinks[1:-1], strict=True):
+            assert sink == pytest.approx(feathered.sink_mps(float(tas), mass, alt), rel=1e-12)
