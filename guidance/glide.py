@@ -126,6 +126,8 @@ class GlideController:
         self._line: tuple[float, float, float, float, float] | None = None
         self._integral_mps = 0.0
         self._last_time_s: float | None = None
+        self._last_course_rad: float | None = None
+        self._turned_rad = 0.0  # ground course change in the turn so far, turning way positive
         #: (time s, altitude m MSL) when the track passed abeam the field
         self.arrival: tuple[float, float] | None = None
         #: (time s, east m, north m) when the turn ended
@@ -144,6 +146,9 @@ class GlideController:
         to_field = math.hypot(fe - e, fn - n)
         if self._phase is GlidePhase.TURN:
             bank, xtrack = self._turn(x, e, n, ve, vn)
+            if self._phase is GlidePhase.TURN and to_field <= self.route.orbit_radius_m:
+                self.arrival = (x.time_s, x.alt_m)  # over the field already: orbit
+                self._phase = GlidePhase.ORBIT
         if self._phase is GlidePhase.TRACK:
             if self._line is None:
                 self._line = (e, n, *unit_and_length(e, n, fe, fn))
@@ -172,9 +177,14 @@ class GlideController:
         r, st = self.route, self.settings
         fe, fn = r.field_en
         course = math.atan2(ve, vn)
+        if self._last_course_rad is not None:
+            self._turned_rad += r.turn_direction * _wrap(course - self._last_course_rad)
+        self._last_course_rad = course
         aim = r.turn_direction * _wrap(math.atan2(fe - e, fn - n) - course)
         rate = G0_MPS2 * math.tan(r.turn_bank_rad) / max(x.tas_mps, 1.0)
-        if -st.aim_window_rad <= aim <= rate * st.rollout_lead_s:
+        # a full circle without aiming (a field inside the turn's circle): take the track
+        if -st.aim_window_rad <= aim <= rate * st.rollout_lead_s or \
+                self._turned_rad > 2.0 * math.pi:
             self._phase = GlidePhase.TRACK
             self.turn_end = (x.time_s, e, n)
             return 0.0, 0.0

@@ -70,6 +70,15 @@ class GlideStart:
     heading_rad: float  # air heading (the nose), not the ground track
     tas_mps: float
 
+    @classmethod
+    def from_ground_velocity(cls, east_m: float, north_m: float, alt_m: float, mass_kg: float,
+                             v_east_mps: float, v_north_mps: float,
+                             wind_en_mps: tuple[float, float]) -> GlideStart:
+        """From the ground velocity and the wind: the air velocity is their difference, its
+        direction the heading and its size the (horizontal) TAS."""
+        ae, an = v_east_mps - wind_en_mps[0], v_north_mps - wind_en_mps[1]
+        return cls(east_m, north_m, alt_m, mass_kg, math.atan2(ae, an), math.hypot(ae, an))
+
 
 @dataclass(frozen=True)
 class LandingField:

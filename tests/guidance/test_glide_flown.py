@@ -82,6 +82,25 @@ def test_law_phases_and_speed_by_pitch_on_a_stub():
         GlideController(object(), frame)
 
 
+def test_a_field_already_below_goes_straight_to_the_orbit_and_a_full_circle_ends_the_turn():
+    frame = LocalFrame(LAT0, LON0)
+    near = GlideController(_Route(field_en=(300.0, 0.0), orbit_centre_en=(300.0, 500.0)), frame)
+    c = near.update(_at(frame, 0.0, 0.0, 0.0, 3000.0, 0.0, 38.0, 38.0))
+    assert c.phase is GlidePhase.ORBIT and near.arrival == (0.0, 3000.0)
+    # circling the field clockwise 2 km out (a right turn keeps it 90 deg to the right): the
+    # track never points at it, and the turn gives up after a full circle of course change
+    ctl = GlideController(_Route(field_en=(0.0, 0.0)), frame)
+    phases = []
+    for k in range(80):
+        b = math.radians(10.0 * k)  # bearing of the aircraft from the field
+        c = ctl.update(_at(frame, 0.25 * k, 2000.0 * math.sin(b), 2000.0 * math.cos(b), 3000.0,
+                           38.0 * math.cos(b), -38.0 * math.sin(b), 38.0))
+        phases.append(c.phase)
+        if c.phase is not GlidePhase.TURN:
+            break
+    assert phases[-1] is GlidePhase.TRACK and 36 <= len(phases) <= 40
+
+
 # ----- JSBSim glides -------------------------------------------------------------------------
 
 MASS_KG = 850.0
@@ -236,3 +255,27 @@ def test_a_field_out_of_reach_is_not_reached(short_glide):
     assert glide.arrival_alt_m is None  # never abeam the field
     short_predicted = option.distance_m - option.ground_reach_m
     assert glide.end_distance_m > 0.5 * short_predicted
+
+
+def _sweep() -> None:
+    """Predicted against flown arrival over a spread of headings, winds (15 kt) and fields:
+    `python tests/guidance/test_glide_flown.py` (~20 s)."""
+    global WIND_FROM_DEG
+    cases = ((250.0, 20.0, 3000.0, 24000.0), (90.0, 200.0, -5000.0, 20000.0),
+             (0.0, 110.0, 10000.0, 15000.0), (180.0, 290.0, 8000.0, 27000.0),
+             (45.0, 20.0, 2000.0, 30000.0), (300.0, 200.0, -12000.0, 28000.0),
+             (135.0, 110.0, -8000.0, 18000.0))
+    print("heading wind-from distance turn(deg) turn-loss tas gs planned flown error margin")
+    for heading, wind_from, east, north in cases:
+        WIND_FROM_DEG = wind_from
+        glide, reach = fly_glide(LandingField("X", east, north, 200.0, 300.0), heading)
+        o = reach.best
+        print(f"{heading:5.0f} {wind_from:5.0f} {o.distance_m:8.0f} "
+              f"{math.degrees(o.turn.change_rad):5.0f} {o.turn.height_loss_m:5.0f} "
+              f"{o.tas_mps:6.2f} {o.ground_speed_mps:6.2f} {o.arrival_alt_m:7.0f} "
+              f"{glide.arrival_alt_m:7.0f} {glide.arrival_alt_m - o.arrival_alt_m:+5.0f} "
+              f"{o.margin_m:6.0f}", flush=True)
+
+
+if __name__ == "__main__":
+    _sweep()

@@ -280,3 +280,10 @@ def test_bad_input_is_refused():
         GlideSettings(turn_bank_rad=math.radians(70.0))
     with pytest.raises(ValueError, match="orbit_direction"):
         GlideSettings(orbit_direction=0)
+
+
+def test_start_from_the_ground_velocity_and_the_wind():
+    # flying north at 30 m/s TAS in a 10 m/s wind blowing east: ground velocity (10, 30)
+    s = GlideStart.from_ground_velocity(5.0, 6.0, 3000.0, 850.0, 10.0, 30.0, (10.0, 0.0))
+    assert s.heading_rad == pytest.approx(0.0, abs=1e-12) and s.tas_mps == pytest.approx(30.0)
+    assert (s.east_m, s.north_m, s.alt_m, s.mass_kg) == (5.0, 6.0, 3000.0, 850.0)
