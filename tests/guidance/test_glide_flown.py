@@ -110,8 +110,9 @@ WIND_KT = 15.0
 WIND_FROM_DEG = 20.0  # blowing from NNE: a head/crosswind on a northbound track
 
 
-def _wind_en() -> tuple[float, float]:
-    to = math.radians(WIND_FROM_DEG + 180.0)
+def _wind_en(wind_from_deg: float) -> tuple[float, float]:
+    """(east, north) velocity of a 15 kt wind blowing from `wind_from_deg`."""
+    to = math.radians(wind_from_deg + 180.0)
     return (WIND_KT * KT * math.sin(to), WIND_KT * KT * math.cos(to))
 
 
@@ -131,8 +132,8 @@ class Glide:
     time_s: float
 
 
-def fly_glide(field: LandingField, heading_deg: float, *, stop_at_m: float | None = None
-              ) -> tuple[Glide, object]:
+def fly_glide(field: LandingField, heading_deg: float, *, wind_from_deg: float = WIND_FROM_DEG,
+              stop_at_m: float | None = None) -> tuple[Glide, object]:
     """Cruise at 3,000 m, stop the engine, feather, plan with the feathered polar, fly the plan
     until DONE (or down to `stop_at_m`)."""
     from aircraft.flight import start_trimmed
@@ -146,7 +147,7 @@ def fly_glide(field: LandingField, heading_deg: float, *, stop_at_m: float | Non
     start_trimmed(ac, lat_rad=math.radians(LAT0), lon_rad=math.radians(LON0), alt_m=STOP_ALT_M,
                   tas_mps=CRUISE_TAS_MPS, heading_rad=math.radians(heading_deg), fuel_kg=fuel,
                   payload_kg=payload)
-    we, wn = _wind_en()
+    we, wn = _wind_en(wind_from_deg)
     ac.set_wind_ned(wn, we)
     ac.step(120 * 5)
     ac.stop_engine()
@@ -223,18 +224,13 @@ def short_glide() -> tuple[Glide, object]:
 
 @pytest.mark.slow
 def test_a_field_within_reach_is_reached_with_the_predicted_height(reachable_glide):
+    """Heading 250 deg, the field 24 km NNE into a 15 kt wind from 020: a 114 deg turn (56 m)
+    and 24.0 km at 37 m/s TAS, 29 m/s over the ground. Measured 2026-12-21: planned arrival
+    974 m, flown 981 m (+7 m); over seven headings, winds and fields (`_sweep`) -2..+13 m."""
     glide, reach = reachable_glide
     option = reach.best
     assert option.status is GlideStatus.REACHABLE and option.turn.direction != 0
     assert glide.arrival_alt_m is not None
-    print(f"planned arrival {glide.plan.arrival_alt_m:.0f} m, flown {glide.arrival_alt_m:.0f} m,"
-          f" margin {option.margin_m:.0f} m, tas {option.tas_mps:.2f}, gs "
-          f"{option.ground_speed_mps:.2f}, dist {option.distance_m:.0f} m, turn "
-          f"{math.degrees(option.turn.change_rad):.0f} deg loss {option.turn.height_loss_m:.0f} m,"
-          f" time planned {option.time_to_field_s:.0f} s, orbit err "
-          f"{glide.orbit_radius_error_m:.0f} m, tas err {glide.max_tas_error_mps:.2f} mean "
-          f"{glide.mean_tas_track_mps:.2f}, end {glide.end_alt_m:.0f} {glide.end_distance_m:.0f} "
-          f"turn end {glide.turn_end_en} planned {option.turn.exit_en} t {glide.time_s:.0f}")
     height_used = STOP_ALT_M - glide.plan.arrival_alt_m
     assert glide.arrival_alt_m == pytest.approx(glide.plan.arrival_alt_m,
                                                 abs=max(100.0, 0.1 * height_used))
@@ -242,33 +238,35 @@ def test_a_field_within_reach_is_reached_with_the_predicted_height(reachable_gli
     assert glide.end_alt_m == pytest.approx(glide.plan.approach_alt_m, abs=15.0)
     assert glide.end_distance_m < 2.0 * glide.plan.orbit_radius_m + 200.0
     assert glide.max_tas_error_mps < 2.0
+    assert glide.orbit_radius_error_m < 30.0
 
 
 @pytest.mark.slow
 def test_a_field_out_of_reach_is_not_reached(short_glide):
+    """38 km into the wind: predicted 621 m short of the approach height, the glide reaching
+    the field's elevation 3.81 km before it. Measured 2026-12-21: 3.60 km short (0.6 % of the
+    34 km glided)."""
     glide, reach = short_glide
     option = reach.best
-    print(f"margin {option.margin_m:.0f} m, ground reach {option.ground_reach_m:.0f} of "
-          f"{option.distance_m:.0f} m, flown end {glide.end_distance_m:.0f} m short, "
-          f"alt {glide.end_alt_m:.0f}, t {glide.time_s:.0f}")
     assert option.status is GlideStatus.OUT_OF_REACH and not reach.any_reachable
     assert glide.arrival_alt_m is None  # never abeam the field
+    # it ends on the ground (the field's elevation) short of the field, where predicted
     short_predicted = option.distance_m - option.ground_reach_m
     assert glide.end_distance_m > 0.5 * short_predicted
+    assert glide.end_distance_m == pytest.approx(short_predicted, abs=0.03 * option.distance_m)
 
 
 def _sweep() -> None:
     """Predicted against flown arrival over a spread of headings, winds (15 kt) and fields:
     `python tests/guidance/test_glide_flown.py` (~20 s)."""
-    global WIND_FROM_DEG
     cases = ((250.0, 20.0, 3000.0, 24000.0), (90.0, 200.0, -5000.0, 20000.0),
              (0.0, 110.0, 10000.0, 15000.0), (180.0, 290.0, 8000.0, 27000.0),
              (45.0, 20.0, 2000.0, 30000.0), (300.0, 200.0, -12000.0, 28000.0),
              (135.0, 110.0, -8000.0, 18000.0))
     print("heading wind-from distance turn(deg) turn-loss tas gs planned flown error margin")
     for heading, wind_from, east, north in cases:
-        WIND_FROM_DEG = wind_from
-        glide, reach = fly_glide(LandingField("X", east, north, 200.0, 300.0), heading)
+        glide, reach = fly_glide(LandingField("X", east, north, 200.0, 300.0), heading,
+                                 wind_from_deg=wind_from)
         o = reach.best
         print(f"{heading:5.0f} {wind_from:5.0f} {o.distance_m:8.0f} "
               f"{math.degrees(o.turn.change_rad):5.0f} {o.turn.height_loss_m:5.0f} "
