@@ -57,6 +57,7 @@ class GlideRoute(Protocol):
     schedule_alt_m: Sequence[float]  # ascending
     track_tas_mps: Sequence[float]
     track_sink_mps: Sequence[float]
+    orbit_alt_m: Sequence[float]  # ascending
     orbit_tas_mps: Sequence[float]
     orbit_sink_mps: Sequence[float]
     orbit_centre_en: tuple[float, float]
@@ -118,9 +119,10 @@ class GlideController:
         self.settings = settings or GlideLawSettings()
         self._gains = L1Gains.of(self.settings.l1)
         self._alt = np.asarray(route.schedule_alt_m, dtype=float)
-        self._track = (np.asarray(route.track_tas_mps, float),
+        self._track = (self._alt, np.asarray(route.track_tas_mps, float),
                        np.asarray(route.track_sink_mps, float))
-        self._orbit = (np.asarray(route.orbit_tas_mps, float),
+        self._orbit = (np.asarray(route.orbit_alt_m, float),
+                       np.asarray(route.orbit_tas_mps, float),
                        np.asarray(route.orbit_sink_mps, float))
         self._phase = GlidePhase.TURN if route.turn_direction else GlidePhase.TRACK
         self._line: tuple[float, float, float, float, float] | None = None
@@ -210,8 +212,8 @@ class GlideController:
         """(TAS to fly, planned sink) of the phase at this altitude."""
         if self._phase is GlidePhase.TURN:
             return self.route.turn_tas_mps, self.route.turn_sink_mps
-        tas, sink = self._track if self._phase is GlidePhase.TRACK else self._orbit
-        return float(np.interp(alt_m, self._alt, tas)), float(np.interp(alt_m, self._alt, sink))
+        alt, tas, sink = self._track if self._phase is GlidePhase.TRACK else self._orbit
+        return float(np.interp(alt_m, alt, tas)), float(np.interp(alt_m, alt, sink))
 
     def _speed_by_pitch(self, tas_mps: float, tas_cmd_mps: float, sink_mps: float, dt: float
                         ) -> float:

@@ -154,10 +154,11 @@ class GlidePlan:
     track_en: tuple[tuple[float, float], tuple[float, float]]  # turn exit, field
     field_en: tuple[float, float]
     course_rad: float  # ground course of the track
-    schedule_alt_m: tuple[float, ...]  # ascending
+    schedule_alt_m: tuple[float, ...]  # of the track's speeds, ascending
     track_tas_mps: tuple[float, ...]  # speed-to-fly on the track at those altitudes
     track_sink_mps: tuple[float, ...]
-    orbit_tas_mps: tuple[float, ...]  # in the orbit (calm-air best, kept sqrt(n) above min)
+    orbit_alt_m: tuple[float, ...]  # of the orbit's speeds, ascending (arrival to approach)
+    orbit_tas_mps: tuple[float, ...]  # calm-air best glide, kept sqrt(n) above the minimum
     orbit_sink_mps: tuple[float, ...]  # at the orbit's mean bank
     arrival_alt_m: float  # expected over the field, m MSL
     approach_alt_m: float  # field elevation + approach height, m MSL
@@ -242,20 +243,16 @@ class _Bands:
         inside = vh > abs(cross_mps)
         gs = np.where(inside, np.sqrt(np.maximum(vh**2 - cross_mps**2, 0.0)) + along_mps, -1e9)
         r = gs / s
-        k = np.clip(np.argmax(r, axis=1), 1, r.shape[1] - 2)
-        i = np.arange(r.shape[0])
-        r0, r1, r2 = r[i, k - 1], r[i, k], r[i, k + 1]
+        i, k = np.arange(r.shape[0]), np.argmax(r, axis=1)
+        # a parabola through the best grid point and its neighbours (none at the band's ends)
+        kc = np.clip(k, 1, r.shape[1] - 2)
+        r0, r1, r2 = r[i, kc - 1], r[i, kc], r[i, kc + 1]
         curv = r0 - 2.0 * r1 + r2
-        ok = curv < 0.0
-        delta = np.where(ok, 0.5 * (r0 - r2) / np.where(ok, curv, -1.0), 0.0)
+        interior = (k == kc) & (curv < 0.0)
+        delta = np.where(interior, 0.5 * (r0 - r2) / np.where(interior, curv, -1.0), 0.0)
         delta = np.clip(delta, -1.0, 1.0)
-        edge = np.argmax(r, axis=1)  # an optimum at either end of the band: no refinement
-        at_end = (edge == 0) | (edge == r.shape[1] - 1)
-        k = np.where(at_end, edge, k)
-        delta = np.where(at_end, 0.0, delta)
-        r_best = np.where(at_end, r[i, k], r1 - 0.25 * (r0 - r2) * delta)
-        dv = v[:, 1] - v[:, 0]
-        v_best = v[i, k] + delta * dv
+        r_best = np.where(interior, r1 - 0.25 * (r0 - r2) * delta, r[i, k])
+        v_best = v[i, k] + delta * (v[:, 1] - v[:, 0])
         s_best = np.array([np.interp(vb, vr, sr) for vb, vr, sr in zip(v_best, v, s,
                                                                          strict=True)])
         return r_best, v_best, s_best, r_best * s_best
@@ -359,27 +356,31 @@ def _turn(start: GlideStart, target: tuple[float, float], wind_en: tuple[float, 
 
 
 def _orbit(model: GlideModel, mass_kg: float, bands: _Bands, wind_en: tuple[float, float],
-           settings: GlideSettings, alt_m: float) -> tuple[np.ndarray, np.ndarray, float]:
-    """Orbit TAS and mean sink per band, and the radius (m) at `alt_m` (the arrival): calm-air
-    best glide kept sqrt(n_max) above the minimum speed; the bank over a ground-fixed circle
-    varies with ground speed, tan(phi) = gs^2 / (g R), R sized for the bank limit at TAS + wind."""
+           settings: GlideSettings, low_m: float, high_m: float
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """Orbit from `high_m` (the arrival) down to `low_m` (the approach height): altitudes
+    (ascending band mids), TAS and mean sink there, and the radius (m). TAS: calm-air best
+    glide kept sqrt(n_max) above the minimum speed; the bank over a ground-fixed circle varies
+    with ground speed, tan(phi) = gs^2 / (g R), R sized for the bank limit at TAS + wind."""
     phi = settings.orbit_bank_rad
     n_max = 1.0 / math.cos(phi)
     w = math.hypot(*wind_en)
-    _, v_calm, _, _ = bands.best(0.0, 0.0)
-    v_min = np.array([model.min_tas_mps(mass_kg, float(h)) for h in bands.mids])
+    rows = slice(bands.band_of(high_m + settings.band_m),
+                 bands.band_of(low_m - settings.band_m) + 1)
+    mids = bands.mids[rows]
+    _, v_calm, _, _ = bands.best(0.0, 0.0, rows)
+    v_min = np.array([model.min_tas_mps(mass_kg, float(h)) for h in mids])
     v_orbit = np.maximum(v_calm, v_min * math.sqrt(n_max))
-    b = bands.band_of(alt_m)
-    radius = turn_radius_m(float(v_orbit[b]) + w, phi)
+    radius = turn_radius_m(float(v_orbit[bands.band_of(high_m) - rows.start]) + w, phi)
     ang = np.linspace(0.0, 2.0 * math.pi, 24, endpoint=False)
     sinks = []
-    for h, v in zip(bands.mids, v_orbit, strict=True):
+    for h, v in zip(mids, v_orbit, strict=True):
         gs = v + w * np.cos(ang)  # ground speed round the circle (air course ~ ground course)
         # bank limited to the orbit's (higher bands fly faster on the same circle)
         n = np.minimum(np.sqrt(1.0 + (gs**2 / (G0_MPS2 * radius)) ** 2), n_max)
         s = n**1.5 * model.sinks_mps(v / np.sqrt(n), mass_kg, float(h))
         sinks.append(float(np.mean(s)))
-    return v_orbit, np.array(sinks), radius
+    return mids[::-1], v_orbit[::-1], np.array(sinks[::-1]), radius
 
 
 def _floats(values: np.ndarray) -> tuple[float, ...]:
@@ -393,56 +394,77 @@ def _point_along(a: tuple[float, float], b: tuple[float, float], d_m: float
     return (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]))
 
 
+@dataclass(frozen=True)
+class _Straight:
+    """The straight glide after one turn: course, distance, wind-optimal speeds per band, the
+    cumulative profile and the altitude it starts from (energy and turn included)."""
+
+    turn: GlideTurn
+    course_rad: float
+    distance_m: float
+    tas: np.ndarray
+    sink: np.ndarray
+    gs: np.ndarray
+    profile: _Profile
+    start_alt_m: float
+    arrival_alt_m: float
+
+
+def _straight(start: GlideStart, target: tuple[float, float], wind_en: tuple[float, float],
+              direction: int, bands: _Bands, model: GlideModel, settings: GlideSettings
+              ) -> _Straight:
+    turn, v_straight = _turn(start, target, wind_en, direction, bands, model, settings)
+    q = turn.exit_en
+    dist = math.hypot(target[0] - q[0], target[1] - q[1])
+    course = math.atan2(target[0] - q[0], target[1] - q[1]) if dist > 0 else start.heading_rad
+    per_m, v, s, gs = bands.best(*_wind_parts(course, wind_en))
+    prof = _profile(bands, per_m, s)
+    h1 = (start.alt_m + (start.tas_mps**2 - v_straight**2) / (2.0 * G0_MPS2)
+          - turn.height_loss_m)
+    return _Straight(turn, course, dist, v, s, gs, prof, h1, prof.alt_after(h1, dist))
+
+
 def _option(start: GlideStart, fld: LandingField, wind_en: tuple[float, float], bands: _Bands,
             model: GlideModel, settings: GlideSettings) -> GlideOption:
+    """The field's glide, turning the way that arrives higher."""
     target = (fld.east_m, fld.north_m)
-    best: GlideOption | None = None
-    for direction in (1, -1):
-        turn, v_straight = _turn(start, target, wind_en, direction, bands, model, settings)
-        q = turn.exit_en
-        dist = math.hypot(target[0] - q[0], target[1] - q[1])
-        course = math.atan2(target[0] - q[0], target[1] - q[1]) if dist > 0 else \
-            start.heading_rad
-        along, cross = _wind_parts(course, wind_en)
-        per_m, v, s, gs = bands.best(along, cross)
-        prof = _profile(bands, per_m, s)
-        h1 = (start.alt_m + (start.tas_mps**2 - v_straight**2) / (2.0 * G0_MPS2)
-              - turn.height_loss_m)
-        arrival = prof.alt_after(h1, dist)
-        approach = fld.elevation_m + fld.approach_height_m
-        margin = arrival - approach
-        t_field = turn.time_s + prof.time_at(arrival) - prof.time_at(h1)
-        reach = max(0.0, prof.distance_at(approach) - prof.distance_at(h1))
-        ground = max(0.0, prof.distance_at(fld.elevation_m) - prof.distance_at(h1))
-        b1 = bands.band_of(h1)
-        status = (GlideStatus.REACHABLE if margin >= settings.min_margin_m
-                  else GlideStatus.OUT_OF_REACH)
-        v_orbit, s_orbit, radius = _orbit(model, start.mass_kg, bands, wind_en, settings,
-                                          max(arrival, approach))
-        d_o = settings.orbit_direction
-        centre = (target[0] + d_o * radius * math.cos(course),
-                  target[1] - d_o * radius * math.sin(course))
-        orbit_time = max(0.0, arrival - approach) / float(s_orbit[bands.band_of(arrival)])
-        plan = GlidePlan(
-            field_id=fld.id, status=status, start_en=(start.east_m, start.north_m),
-            turn_direction=turn.direction, turn_bank_rad=turn.bank_rad,
-            turn_tas_mps=turn.tas_mps, turn_sink_mps=turn.sink_mps, track_en=(q, target),
-            field_en=target, course_rad=course, schedule_alt_m=_floats(bands.mids[::-1]),
-            track_tas_mps=_floats(v[::-1]), track_sink_mps=_floats(s[::-1]),
-            orbit_tas_mps=_floats(v_orbit[::-1]), orbit_sink_mps=_floats(s_orbit[::-1]),
-            arrival_alt_m=arrival, approach_alt_m=approach, orbit_centre_en=centre,
-            orbit_radius_m=radius, orbit_direction=d_o, orbit_bank_rad=settings.orbit_bank_rad,
-            time_to_field_s=t_field, orbit_time_s=orbit_time)
-        option = GlideOption(
-            field_id=fld.id, status=status, margin_m=margin, arrival_alt_m=arrival,
-            distance_m=dist, tas_mps=float(v[b1]), ground_speed_mps=float(gs[b1]),
-            time_to_field_s=t_field, reach_m=min(reach, dist),
-            reach_en=_point_along(q, target, min(reach, dist)), ground_reach_m=min(ground, dist),
-            ground_reach_en=_point_along(q, target, min(ground, dist)), turn=turn, plan=plan)
-        if best is None or option.arrival_alt_m > best.arrival_alt_m:
-            best = option
-    assert best is not None
-    return best
+    g = max((_straight(start, target, wind_en, d, bands, model, settings) for d in (1, -1)),
+            key=lambda x: x.arrival_alt_m)
+    prof, h1, turn, q = g.profile, g.start_alt_m, g.turn, g.turn.exit_en
+    approach = fld.elevation_m + fld.approach_height_m
+    margin = g.arrival_alt_m - approach
+    t_field = turn.time_s + prof.time_at(g.arrival_alt_m) - prof.time_at(h1)
+    reach = min(g.distance_m, max(0.0, prof.distance_at(approach) - prof.distance_at(h1)))
+    ground = min(g.distance_m,
+                 max(0.0, prof.distance_at(fld.elevation_m) - prof.distance_at(h1)))
+    status = (GlideStatus.REACHABLE if margin >= settings.min_margin_m
+              else GlideStatus.OUT_OF_REACH)
+    orbit_alt, v_orbit, s_orbit, radius = _orbit(model, start.mass_kg, bands, wind_en,
+                                                 settings, approach,
+                                                 max(g.arrival_alt_m, approach))
+    d_o = settings.orbit_direction
+    centre = (target[0] + d_o * radius * math.cos(g.course_rad),
+              target[1] - d_o * radius * math.sin(g.course_rad))
+    orbit_time = max(0.0, margin) / float(np.interp(0.5 * (g.arrival_alt_m + approach),
+                                                    orbit_alt, s_orbit))
+    plan = GlidePlan(
+        field_id=fld.id, status=status, start_en=(start.east_m, start.north_m),
+        turn_direction=turn.direction, turn_bank_rad=turn.bank_rad, turn_tas_mps=turn.tas_mps,
+        turn_sink_mps=turn.sink_mps, track_en=(q, target), field_en=target,
+        course_rad=g.course_rad, schedule_alt_m=_floats(bands.mids[::-1]),
+        track_tas_mps=_floats(g.tas[::-1]), track_sink_mps=_floats(g.sink[::-1]),
+        orbit_alt_m=_floats(orbit_alt), orbit_tas_mps=_floats(v_orbit),
+        orbit_sink_mps=_floats(s_orbit),
+        arrival_alt_m=g.arrival_alt_m, approach_alt_m=approach, orbit_centre_en=centre,
+        orbit_radius_m=radius, orbit_direction=d_o, orbit_bank_rad=settings.orbit_bank_rad,
+        time_to_field_s=t_field, orbit_time_s=orbit_time)
+    b1 = bands.band_of(h1)
+    return GlideOption(
+        field_id=fld.id, status=status, margin_m=margin, arrival_alt_m=g.arrival_alt_m,
+        distance_m=g.distance_m, tas_mps=float(g.tas[b1]), ground_speed_mps=float(g.gs[b1]),
+        time_to_field_s=t_field, reach_m=reach, reach_en=_point_along(q, target, reach),
+        ground_reach_m=ground, ground_reach_en=_point_along(q, target, ground), turn=turn,
+        plan=plan)
 
 
 def glide_reach(start: GlideStart, wind_en_mps: tuple[float, float],

@@ -33,6 +33,7 @@ class _Route:
     schedule_alt_m: tuple[float, ...] = (0.0, 4000.0)
     track_tas_mps: tuple[float, ...] = (32.0, 40.0)
     track_sink_mps: tuple[float, ...] = (2.0, 2.6)
+    orbit_alt_m: tuple[float, ...] = (0.0, 4000.0)
     orbit_tas_mps: tuple[float, ...] = (33.0, 41.0)
     orbit_sink_mps: tuple[float, ...] = (2.2, 2.8)
     orbit_centre_en: tuple[float, float] = (-500.0, 20000.0)

@@ -257,14 +257,16 @@ def test_plan_orbit_is_tangent_to_the_track_at_the_field():
     ue, un = math.sin(plan.course_rad), math.cos(plan.course_rad)
     assert (ce - fe) * ue + (cn - fn) * un == pytest.approx(0.0, abs=1e-6)
     assert ue * (cn - fn) - un * (ce - fe) > 0.0  # cross product: centre to the left
-    v = float(np.interp(plan.arrival_alt_m, plan.schedule_alt_m, plan.orbit_tas_mps))
+    v = float(np.interp(plan.arrival_alt_m, plan.orbit_alt_m, plan.orbit_tas_mps))
     assert plan.orbit_radius_m == pytest.approx(
         (v + 5.0) ** 2 / (G0_MPS2 * math.tan(plan.orbit_bank_rad)), rel=0.01)
     assert plan.orbit_time_s == pytest.approx(
         (plan.arrival_alt_m - plan.approach_alt_m)
-        / float(np.interp(plan.arrival_alt_m, plan.schedule_alt_m, plan.orbit_sink_mps)),
+        / float(np.interp(plan.arrival_alt_m, plan.orbit_alt_m, plan.orbit_sink_mps)),
         rel=0.01)
     assert list(plan.schedule_alt_m) == sorted(plan.schedule_alt_m)
+    assert list(plan.orbit_alt_m) == sorted(plan.orbit_alt_m)
+    assert plan.orbit_alt_m[0] < plan.approach_alt_m < plan.arrival_alt_m < plan.orbit_alt_m[-1]
 
 
 def test_bad_input_is_refused():
