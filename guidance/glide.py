@@ -146,11 +146,12 @@ class GlideController:
         self._last_time_s = x.time_s
         fe, fn = self.route.field_en
         to_field = math.hypot(fe - e, fn - n)
+        if self._line is None and self._phase in (GlidePhase.TURN, GlidePhase.TRACK) and \
+                to_field <= self.route.orbit_radius_m:
+            self.arrival = (x.time_s, x.alt_m)  # over the field before the track: orbit
+            self._phase = GlidePhase.ORBIT
         if self._phase is GlidePhase.TURN:
             bank, xtrack = self._turn(x, e, n, ve, vn)
-            if self._phase is GlidePhase.TURN and to_field <= self.route.orbit_radius_m:
-                self.arrival = (x.time_s, x.alt_m)  # over the field already: orbit
-                self._phase = GlidePhase.ORBIT
         if self._phase is GlidePhase.TRACK:
             if self._line is None:
                 self._line = (e, n, *unit_and_length(e, n, fe, fn))
