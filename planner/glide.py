@@ -322,12 +322,13 @@ def _turn(start: GlideStart, target: tuple[float, float], wind_en: tuple[float, 
     course = math.atan2(target[0] - p0[0], target[1] - p0[1])
     theta = 0.0
     v_straight = v_turn = v_min
+    s_straight = math.nan
     exit_en = p0
     for _ in range(settings.turn_iterations):
         along, cross = _wind_parts(course, wind_en)
         _, v, s, _ = bands.best(along, cross, b0)
-        v_straight = float(v[0])
-        vh = math.sqrt(max(v_straight**2 - float(s[0]) ** 2, 1e-9))
+        v_straight, s_straight = float(v[0]), float(s[0])
+        vh = math.sqrt(max(v_straight**2 - s_straight**2, 1e-9))
         heading = course + math.asin(max(-1.0, min(1.0, -cross / vh)))
         new = (direction * (heading - start.heading_rad)) % (2.0 * math.pi)
         if new > 2.0 * math.pi - 0.05:  # just past the heading: no turn this way
@@ -347,8 +348,7 @@ def _turn(start: GlideStart, target: tuple[float, float], wind_en: tuple[float, 
             break
         course = new_course
     if theta == 0.0:
-        return GlideTurn(0, phi, v_straight, float(bands.best(0.0, 0.0, b0)[2][0]), 0.0, 0.0,
-                         0.0, 0.0, p0), v_straight
+        return GlideTurn(0, phi, v_straight, s_straight, 0.0, 0.0, 0.0, 0.0, p0), v_straight
     sink = _turn_sink(model, v_turn, n, start.mass_kg, start.alt_m)
     t = theta * v_turn / (G0_MPS2 * math.tan(phi))
     return GlideTurn(direction, phi, v_turn, sink, theta, turn_radius_m(v_turn, phi), t,
