@@ -18,6 +18,8 @@ from pathlib import Path
 
 import pymap3d
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from bench.cli import main
 from bench.errors import ScenarioError
@@ -489,3 +491,51 @@ def test_hostile_values_exit_2_with_one_line(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.strip() == f"bench plan: error: {path}: runways[0].length_m: must be finite"
+
+
+# --- a small fuzz of the new keys ----------------------------------------------------------------
+
+_VALUES = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**6, 10**6),
+                    st.booleans(), st.text(max_size=8),
+                    st.lists(st.floats(-1e4, 1e4), max_size=3), st.none())
+_RUNWAY_KEYS = ("id", "east_km", "north_km", "lat_deg", "elevation_m", "heading_deg",
+                "length_m", "width_m", "lenght_m")
+_FLIGHT_KEYS = ("takeoff", "landing", "field_elevation_m", "climb_out_agl_m", "pattern_agl_m",
+                "glide_path_deg", "crosswind_limit_kt", "crosswind_kt")
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return str(v).lower()
+    if isinstance(v, float):
+        return "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf") if math.isinf(v) \
+            else repr(v)
+    if isinstance(v, str):
+        return '"' + "".join(c if c.isalnum() else "_" for c in v) + '"'
+    if isinstance(v, list):
+        return "[" + ", ".join(repr(x) for x in v) + "]"
+    return repr(v)
+
+
+@settings(max_examples=60, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(runway=st.dictionaries(st.sampled_from(_RUNWAY_KEYS), _VALUES, max_size=4),
+       flight=st.dictionaries(st.sampled_from(_FLIGHT_KEYS), _VALUES, max_size=3),
+       ref=st.sampled_from(["", "R1", "R2", "derived:TOW", "X"]))
+def test_random_runway_and_flight_values_load_or_name_the_key(tmp_path, runway, flight, ref):
+    # each drawn key replaces (None: deletes) R1's or [flight]'s; the TOW may name a runway
+    lines = RUNWAYS.split("\n")
+    for key, value in runway.items():
+        lines = [ln for ln in lines if not ln.startswith(f"{key} =")]
+        if value is not None:
+            lines.insert(3, f"{key} = {_toml_value(value)}")
+    text = BASE + "\n".join(lines) + "\n[flight]\n" + "".join(
+        f"{k} = {_toml_value(v)}\n" for k, v in flight.items() if v is not None)
+    if ref:
+        text = _with_runway(text, "TOW", ref)
+    path = _write(tmp_path, text)
+    try:
+        load_scenario(path)
+    except ScenarioError as exc:
+        assert exc.path == str(path) and "\n" not in str(exc)
+        assert exc.key.split(".")[0].split("[")[0] in ("runways", "flight", "waypoints"), exc
