@@ -137,8 +137,8 @@ def read_runway_ref(t: Table, wtype: str) -> str | None:
     """A waypoint table's `runway` (None if absent); only a TOW or an LW has one."""
     ref = t.get("runway", str, default=None)
     if ref is not None and wtype not in RUNWAY_TYPES:
-        raise ScenarioError(t.path, t._key("runway"), f"a {wtype} has no runway (only a TOW "
-                            "or an LW names one)")
+        raise ScenarioError(t.path, t._key("runway"), f"{wtype} waypoints have no runway "
+                            "(only a TOW or an LW names one)")
     return ref
 
 

@@ -234,7 +234,7 @@ def test_several_waypoints_share_a_runway(tmp_path):
 def test_a_runway_on_another_waypoint_type_is_refused(tmp_path):
     err = _error(tmp_path, _with_runway(BASE + RUNWAYS, "ENU1", "R1"))
     assert err.key == "waypoints[1].runway"
-    assert err.reason.startswith("a ENU has no runway (only a TOW or an LW")
+    assert err.reason == "ENU waypoints have no runway (only a TOW or an LW names one)"
 
 
 def test_an_unknown_runway_is_refused_with_the_closest_id(tmp_path):
