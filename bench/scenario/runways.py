@@ -44,6 +44,7 @@ from bench.scenario.positions import Position, enu_to_lat_lon
 from bench.scenario.spec import FlightSpec, RunwaySpec, SubsetSpec, WaypointSpec
 from bench.scenario.toml_table import Table, unknown_key
 from guidance.frames import LocalFrame
+from guidance.takeoff import Runway
 
 RUNWAY_KEYS = ("id", "elevation_m", "heading_deg", "length_m", "width_m")
 """The keys of a `[[runways]]` entry besides its position (all required but `width_m`)."""
@@ -69,6 +70,12 @@ def _fixed(t: Table, key: str, bounds: tuple[float, float], unit: str, *,
                      why=f"outside [{lo:g}, {hi:g}) {unit}")
     return t.get(key, float, default=default, check=lambda v: lo <= v <= hi,
                  why=f"outside {lo:g}..{hi:g} {unit}")
+
+
+def guidance_runway(r: RunwaySpec) -> Runway:
+    """The runway as guidance's take-off takes it (`guidance.takeoff.Runway`: threshold deg,
+    elevation m, true heading rad, length m)."""
+    return Runway(r.lat_deg, r.lon_deg, r.elevation_m, r.heading_rad, r.length_m)
 
 
 def parse_flight(p: str, top: Table) -> FlightSpec:

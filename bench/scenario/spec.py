@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from aircraft.units import MPS_PER_KT
@@ -90,6 +91,11 @@ class RunwaySpec:
     end_east_m: float
     end_north_m: float
     derived: bool = False
+
+    @property
+    def heading_rad(self) -> float:
+        """The true heading, rad (guidance's unit)."""
+        return math.radians(self.heading_deg)
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,7 @@ from hypothesis import strategies as st
 from bench.cli import main
 from bench.errors import ScenarioError
 from bench.scenario import load_scenario
+from bench.scenario.runways import guidance_runway
 from bench.scenario.spec import FlightSpec
 
 ROOT = Path(__file__).resolve().parents[2] / "scenarios"
@@ -219,6 +220,10 @@ def test_runways_round_trip(tmp_path):
     assert _angle_diff_deg(math.degrees(math.atan2(de, dn)), 150.0) < 0.01
     assert sc.runway_of("TOW") is r1 and sc.runway_of("LW1") is None
     assert sc.waypoint_runways == (("TOW", "R1"),)
+    g = guidance_runway(r1)
+    assert (g.threshold_lat_deg, g.threshold_lon_deg, g.elevation_m, g.length_m) == (
+        r1.lat_deg, r1.lon_deg, 164.0, 1800.0)
+    assert g.heading_rad == pytest.approx(150.0 * math.pi / 180.0, rel=1e-15)
 
 
 def test_several_waypoints_share_a_runway(tmp_path):
