@@ -28,17 +28,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from guidance.frames import LocalFrame
-
-
-@dataclass(frozen=True)
-class Runway:
-    """A runway: threshold (geodetic degrees, elevation m), true heading (rad), length (m)."""
-
-    threshold_lat_deg: float
-    threshold_lon_deg: float
-    elevation_m: float
-    heading_rad: float
-    length_m: float
+from guidance.runway import Runway  # its home; `from guidance.takeoff import Runway` works
 
 
 @dataclass(frozen=True)
