@@ -69,7 +69,8 @@ class LandingSettings:
     glide_path_rad: float = math.radians(3.0)
     aim_point_m: float = 200.0  # where the glide path meets the runway, from the threshold
     engine_out: bool = False
-    crosswind_limit_mps: float = 8.0
+    #: the demonstrated crosswind (tests/guidance/test_landing.py: 10 m/s passes every check)
+    crosswind_limit_mps: float = 10.0
     # gear geometry below the centre of gravity (male.xml: mains 0.90 m below, 0.25 m aft)
     gear_below_cg_m: float = 0.90
     gear_aft_of_cg_m: float = 0.25
