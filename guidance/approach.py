@@ -17,7 +17,7 @@ threshold in the landing direction, `xtrack` positive to its right), at the patt
   `straight_in_sector_rad` of the extended centreline seen from FI, at least two turn radii
   from it, and with room to descend to pattern height on the way to FI;
 - arriving too high to descend to pattern height by DS (at `descent_rate_mps`, using at most
-  `DESCENT_LEG_FRACTION` of each leg, in the wind's ground speed), a descending orbit over
+  `DESCENT_LEG_FRACTION` of each fly-by leg's duration in the wind), a descending orbit over
   the field first: a square of side `downwind_offset_m` between the downwind line and the
   centreline, over the runway's far end, flown in the traffic direction, its last corner DS.
   As many sides are flown as the descent needs; the orbit is entered at the corner that makes
@@ -36,12 +36,15 @@ from dataclasses import dataclass
 
 from guidance.flight_plan import FlightPlan, LegTarget, Waypoint
 from guidance.guide import fly_by_bank_rad
+from guidance.path import path_leg_lengths_m
 from guidance.runway import Runway
 from planner.flight_path import turn_radius_m
 
 #: Fraction of a leg's duration its descent may take: below guidance's flyability limit
 #: (`FlyabilitySettings.climb_leg_fraction_max` = 0.9), with a margin for the ground speed.
 DESCENT_LEG_FRACTION = 0.8
+#: More orbit sides than this (a 40-lap orbit) is a unit error in the arrival's altitude.
+MAX_ORBIT_SIDES = 160
 
 
 @dataclass(frozen=True)
@@ -125,54 +128,51 @@ def plan_approach(runway: Runway, arrival_lat_deg: float, arrival_lon_deg: float
     fi = (st.faf_along_m - st.final_straight_m, 0.0)
     arrival = runway.along_xtrack_m(arrival_lat_deg, arrival_lon_deg)
 
-    def leg_drop_m(a: tuple[float, float], b: tuple[float, float]) -> float:
-        """Height the descent can lose on the leg a -> b (runway frame, m)."""
-        da, dx = b[0] - a[0], b[1] - a[1]
-        length = math.hypot(da, dx)
-        if length < 1.0:
-            return 0.0
-        course = runway.heading_rad + math.atan2(dx, da)
-        return (DESCENT_LEG_FRACTION * st.descent_rate_mps * length
-                / _ground_speed_mps(tas_mps, course, wind_en_mps))
+    def build(kind: str, orbit: list[tuple[float, float]]) -> tuple[FlightPlan, list]:
+        """The plan through `orbit` and the pattern (or straight in), its altitudes the
+        lowest each fly-by leg's descent reaches, never below pattern height."""
+        path = [*orbit, *([(runway.length_m, st.side * st.downwind_offset_m),
+                             (fi[0], st.side * st.downwind_offset_m)]
+                            if kind == "pattern" else []), fi, faf]
+        points = [arrival, *path]
+        names = ["ARR", *[f"ORB{i + 1}" for i in range(len(orbit))],
+                 *(["DS", "DE"] if kind == "pattern" else []), "FI", "FAF"]
+        where = [(arrival_lat_deg, arrival_lon_deg)]
+        where += [runway.geodetic_of(a, x)[:2] for a, x in path]
+        flat = FlightPlan(tuple(Waypoint(n, la, lo, pattern_alt)
+                                for n, (la, lo) in zip(names, where, strict=True)),
+                          tuple(LegTarget(tas_mps=tas_mps) for _ in path),
+                          turn_radius_m=radius, start_course_rad=arrival_course_rad)
+        lengths = path_leg_lengths_m(flat, radius)
+        alts = [arrival_alt_m]  # a low arrival climbs on its first leg
+        for (a, b), length in zip(itertools.pairwise(points), lengths, strict=True):
+            course = runway.heading_rad + math.atan2(b[1] - a[1], b[0] - a[0])
+            drop = (DESCENT_LEG_FRACTION * st.descent_rate_mps * length
+                    / _ground_speed_mps(tas_mps, course, wind_en_mps))
+            alts.append(max(pattern_alt, alts[-1] - drop))
+        waypoints = tuple(Waypoint(w.name, w.lat_deg, w.lon_deg, alt)
+                          for w, alt in zip(flat.waypoints, alts, strict=True))
+        legs = tuple(LegTarget(tas_mps=tas_mps, climb_rate_mps=st.climb_rate_mps,
+                               descent_rate_mps=st.descent_rate_mps) for _ in path)
+        return FlightPlan(waypoints, legs, turn_radius_m=radius,
+                          start_course_rad=arrival_course_rad), points
 
-    excess = arrival_alt_m - pattern_alt
     behind = fi[0] - arrival[0]
-    in_sector = (behind > 2.0 * radius
-                 and abs(math.atan2(arrival[1], behind)) <= st.straight_in_sector_rad)
-    if in_sector and excess <= leg_drop_m(arrival, fi):
-        kind, orbit, path = "straight_in", [], [fi, faf]
-    else:
-        s, w, x0 = st.side, st.downwind_offset_m, runway.length_m
-        ds, de = (x0, s * w), (fi[0], s * w)
-        corners = [ds, (x0 - w, s * w), (x0 - w, 0.0), (x0, 0.0)]  # in the traffic direction
-        orbit = []
-        while True:  # the fewest orbit sides that lose the height before DS
-            n = len(orbit)
-            entry = corners[(-n) % 4]
-            drop = leg_drop_m(arrival, entry) + n * leg_drop_m(corners[0], corners[1])
-            if excess <= drop or n >= 400:
-                break
-            orbit.insert(0, corners[(-n - 1) % 4])
-        if excess > drop:
-            raise ValueError(f"arrival {excess:.0f} m above pattern height: too high to plan")
-        kind, path = "pattern", [*orbit, ds, de, fi, faf]
-    points = [arrival, *path]
-    # altitudes: descend as early as each leg allows, never below pattern height; a low
-    # arrival climbs on its first leg
-    alts = [arrival_alt_m]
-    for a, b in itertools.pairwise(points):
-        alts.append(max(pattern_alt, alts[-1] - leg_drop_m(a, b)))
-    names = ["ARR", *[f"ORB{i + 1}" for i in range(len(orbit))],
-             *(["DS", "DE"] if kind == "pattern" else []), "FI", "FAF"]
-    waypoints = []
-    for name, (along, xtrack), alt in zip(names, points, alts, strict=True):
-        if name == "ARR":
-            lat, lon = arrival_lat_deg, arrival_lon_deg
-        else:
-            lat, lon, _ = runway.geodetic_of(along, xtrack)
-        waypoints.append(Waypoint(name, lat, lon, alt))
-    legs = tuple(LegTarget(tas_mps=tas_mps, climb_rate_mps=st.climb_rate_mps,
-                           descent_rate_mps=st.descent_rate_mps) for _ in waypoints[1:])
-    plan = FlightPlan(tuple(waypoints), legs, turn_radius_m=radius,
-                      start_course_rad=arrival_course_rad)
+    if (behind > 2.0 * radius
+            and abs(math.atan2(arrival[1], behind)) <= st.straight_in_sector_rad):
+        plan, points = build("straight_in", [])
+        if plan.waypoints[1].alt_m <= pattern_alt + 1e-6:  # at pattern height by FI
+            return Approach("straight_in", 0, plan, radius, st.faf_along_m, tuple(points))
+    s, w, x0 = st.side, st.downwind_offset_m, runway.length_m
+    corners = [(x0, s * w), (x0 - w, s * w), (x0 - w, 0.0), (x0, 0.0)]  # traffic direction
+    orbit: list[tuple[float, float]] = []
+    while True:  # the fewest orbit sides that bring it down to pattern height by DS
+        plan, points = build("pattern", orbit)
+        if plan.waypoints[len(orbit) + 1].alt_m <= pattern_alt + 1e-6:
+            break
+        if len(orbit) >= MAX_ORBIT_SIDES:
+            raise ValueError(f"arrival {arrival_alt_m - pattern_alt:.0f} m above pattern "
+                             f"height: more than {MAX_ORBIT_SIDES} orbit sides to lose it")
+        orbit.insert(0, corners[(-len(orbit) - 1) % 4])
+    kind = "pattern"
     return Approach(kind, len(orbit), plan, radius, st.faf_along_m, tuple(points))
