@@ -153,13 +153,12 @@ class Landing:
     braking_speed_mps: float  # ground speed when the brakes reached their full setting
     braking_m: float  # from there to the stop
     cg_x_m: float  # structural frame, at the stop
-    fuel_kg: float  # burned from the FAF (or from the start of the approach) to the stop
+    fuel_kg: float  # burned from the FAF to the stop
     time_s: float  # from the FAF to the stop
     faf_along_m: float  # where the landing controller took over
     faf_path_error_m: float  # height above the glide path there
     end_height_m: float  # of the main wheels when the flight ended (10 s into a go-around)
     final_path_error_max_m: float  # worst |height above the glide path| below 150 m
-    approach: object = None  # the flown approach's record, when one was flown
 
 
 def _runway() -> Runway:
@@ -200,8 +199,7 @@ def _start_at_faf(runway: Runway, settings: LandingSettings, faf_height_m: float
 
 
 def land(ac, runway: Runway, settings: LandingSettings, *, wind_ned: tuple[float, float],
-         max_s: float = 400.0, approach: object = None,
-         fuel_at_start_kg: float | None = None) -> Landing:
+         max_s: float = 400.0) -> Landing:
     """Hand the aircraft over to the landing controller (autopilot off) and fly to a stop."""
     if settings.engine_out:
         ac.stop_engine()
@@ -219,7 +217,7 @@ def land(ac, runway: Runway, settings: LandingSettings, *, wind_ned: tuple[float
         ("fcs/rudder-cmd-norm", "rudder_norm"), ("fcs/aileron-cmd-norm", "aileron_norm"),
         ("fcs/elevator-cmd-norm", "elevator_norm"))]
     wn, we = wind_ned
-    fuel0 = ac.fuel_kg if fuel_at_start_kg is None else fuel_at_start_kg
+    fuel0 = ac.fuel_kg
     t0 = ac.time_s
     td = None
     faf = None
@@ -269,8 +267,7 @@ def land(ac, runway: Runway, settings: LandingSettings, *, wind_ned: tuple[float
         max_pitch_on_ground_rad=max_pitch_ground, braking_speed_mps=braking[0],
         braking_m=cmd.along_m - braking[1], cg_x_m=ac.get("inertia/cg-x-in") * 0.0254,
         fuel_kg=fuel0 - ac.fuel_kg, time_s=ac.time_s - t0, faf_along_m=faf[0],
-        faf_path_error_m=faf[1], end_height_m=cmd.height_m, final_path_error_max_m=path_max,
-        approach=approach)
+        faf_path_error_m=faf[1], end_height_m=cmd.height_m, final_path_error_max_m=path_max)
 
 
 def fly_from_faf(*, cross_mps: float = 0.0, engine_out: bool = False,
@@ -384,3 +381,62 @@ def test_crosswind_over_the_limit_goes_around_at_full_power():
     assert landing.phases == ("final", "go_around")
     assert landing.go_around_reason.startswith("crosswind 11.0 m/s over the limit 10.0")
     assert landing.end_height_m > 200.0 + 15.0  # climbing from the 200 m FAF after 10 s
+
+
+# ----- the approach flown by guidance and the autopilot, then the landing ------------------
+
+#: Approach TAS (m/s): Vref (34.6 m/s at 850 kg) plus a margin for the turns.
+APPROACH_TAS_MPS = 36.0
+
+
+@pytest.fixture(scope="module")
+def approach_and_landing():
+    """From 800 m above the field, 5 km left of the runway and beyond its far end, flying
+    against the landing direction: guidance (L1, fly-by turns) and the autopilot fly
+    `plan_approach`'s plan to the FAF; the landing controller takes over there."""
+    from aircraft.flight import start_trimmed
+    from aircraft.loading import loading_for_mass
+    from aircraft.performance import PerformanceTable
+    from aircraft.sim import Aircraft
+    from bench.sim.loop import fly_plan
+    from guidance.approach import plan_approach
+    from guidance.guide import Guidance
+
+    runway = _runway()
+    lat, lon, alt = runway.geodetic_of(3000.0, -5000.0, 800.0)
+    course = runway.heading_rad + math.pi
+    approach = plan_approach(runway, lat, lon, alt, tas_mps=APPROACH_TAS_MPS,
+                             arrival_course_rad=course)
+    ac = Aircraft("male")
+    fuel, payload = loading_for_mass(LANDING_MASS_KG)
+    start_trimmed(ac, lat_rad=math.radians(lat), lon_rad=math.radians(lon), alt_m=alt,
+                  tas_mps=APPROACH_TAS_MPS, heading_rad=course, fuel_kg=fuel, payload_kg=payload)
+    fuel0 = ac.fuel_kg
+    flight = fly_plan(ac, Guidance(approach.plan, envelope=PerformanceTable()),
+                      guidance_hz=4.0, max_time_s=1500.0)
+    s = ac.state()
+    at_faf = (*runway.along_xtrack_m(math.degrees(s.lat_rad), math.degrees(s.lon_rad)),
+              s.alt_m, s.heading_rad, fuel0 - s.fuel_kg)
+    landing = land(ac, runway, LandingSettings(vref_mps=_vref_mps()), wind_ned=(0.0, 0.0))
+    return approach, flight, at_faf, landing
+
+
+@pytest.mark.slow
+def test_approach_from_800_m_orbits_down_flies_the_pattern_and_lands(approach_and_landing):
+    approach, flight, (along, xtrack, alt, heading, _), landing = approach_and_landing
+    runway = _runway()
+    assert approach.kind == "pattern" and approach.orbit_sides > 0
+    assert flight.finished
+    assert [wp for wp, _ in flight.arrivals] == list(range(1, len(approach.plan.waypoints)))
+    # at pattern height (300 m) by the downwind's start: the orbit lost the 500 m
+    ds = [w.name for w in approach.plan.waypoints].index("DS")
+    t_ds = dict(flight.arrivals)[ds]
+    near = min(flight.samples, key=lambda x: abs(x.time_s - t_ds))
+    assert near.alt_m == pytest.approx(300.0, abs=5.0)
+    # the FAF: on the centreline, at pattern height, on the runway heading, and the glide
+    # path's trigonometry puts it 300 / tan(3 deg) = 5,724 m before the aim point
+    assert approach.faf_along_m == pytest.approx(200.0 - 300.0 / math.tan(math.radians(3.0)))
+    assert along == pytest.approx(approach.faf_along_m, abs=15.0)
+    assert abs(xtrack) < 5.0 and alt == pytest.approx(300.0, abs=3.0)
+    assert abs(math.remainder(heading - runway.heading_rad, 2 * math.pi)) < math.radians(3.0)
+    _assert_landed(landing, runway)
