@@ -158,6 +158,7 @@ class Landing:
     faf_along_m: float  # where the landing controller took over
     faf_path_error_m: float  # height above the glide path there
     end_height_m: float  # of the main wheels when the flight ended (10 s into a go-around)
+    final_tas_mean_mps: float  # on the glide path between 80 m and 30 m of height
     final_path_error_max_m: float  # worst |height above the glide path| below 150 m
 
 
@@ -224,6 +225,7 @@ def land(ac, runway: Runway, settings: LandingSettings, *, wind_ned: tuple[float
     max_x = max_pitch_ground = path_max = 0.0
     touched = False
     braking = None
+    final_tas: list[float] = []
     while True:
         s = ac.state()
         x = LandingInput(s.time_s, math.degrees(s.lat_rad), math.degrees(s.lon_rad), s.alt_m,
@@ -239,6 +241,8 @@ def land(ac, runway: Runway, settings: LandingSettings, *, wind_ned: tuple[float
             faf = (cmd.along_m, cmd.path_error_m)
         if cmd.phase == "final" and cmd.height_m < 150.0:
             path_max = max(path_max, abs(cmd.path_error_m))
+            if 30.0 < cmd.height_m < 80.0:
+                final_tas.append(s.tas_mps)
         if td is None and x.mains_on_ground:
             crab = math.atan2(math.sin(s.heading_rad - runway.heading_rad),
                               math.cos(s.heading_rad - runway.heading_rad))
@@ -267,7 +271,8 @@ def land(ac, runway: Runway, settings: LandingSettings, *, wind_ned: tuple[float
         max_pitch_on_ground_rad=max_pitch_ground, braking_speed_mps=braking[0],
         braking_m=cmd.along_m - braking[1], cg_x_m=ac.get("inertia/cg-x-in") * 0.0254,
         fuel_kg=fuel0 - ac.fuel_kg, time_s=ac.time_s - t0, faf_along_m=faf[0],
-        faf_path_error_m=faf[1], end_height_m=cmd.height_m, final_path_error_max_m=path_max)
+        faf_path_error_m=faf[1], end_height_m=cmd.height_m, final_path_error_max_m=path_max,
+        final_tas_mean_mps=sum(final_tas) / len(final_tas) if final_tas else math.nan)
 
 
 def fly_from_faf(*, cross_mps: float = 0.0, engine_out: bool = False,
@@ -365,10 +370,61 @@ def test_crosswind_landing_decrabs_and_stays_on_the_centreline(crosswind):
     assert abs(crosswind.touchdown_roll_rad) < math.radians(7.0)  # a tip touches at ~8.5 deg
 
 
+def _start_feathered_at_faf(runway: Runway, settings: LandingSettings, faf_height_m: float):
+    """Engine out, the propeller feathered and stopped (a fresh instance: a propeller that
+    never turned stays stopped), trimmed in the glide at Vref over the FAF."""
+    from aircraft.loading import loading_for_mass
+    from aircraft.sim import Aircraft
+    from aircraft.trim import trim_glide
+
+    faf_along = settings.aim_point_m - faf_height_m / math.tan(settings.glide_path_rad)
+    lat, lon, alt = runway.geodetic_of(faf_along, 0.0, faf_height_m + settings.gear_below_cg_m)
+    ac = Aircraft("male")
+    fuel, payload = loading_for_mass(LANDING_MASS_KG)
+    point = trim_glide(ac, tas_mps=settings.vref_mps, alt_m=alt, fuel_kg=fuel,
+                       payload_kg=payload, propeller="feathered")
+    ac.set_loading(fuel_kg=fuel, payload_kg=payload)
+    ac.set("propulsion/engine[0]/constant-speed-mode", 0)  # the blade stays at its stop
+    ac.set_trim_mode(True)
+    ac.set_initial_conditions(lat_rad=math.radians(lat), lon_rad=math.radians(lon), alt_m=alt,
+                              tas_mps=settings.vref_mps, heading_rad=runway.heading_rad,
+                              alpha_rad=point.alpha_rad, gamma_rad=point.gamma_rad)
+    ac.set("fcs/elevator-cmd-norm", point.elevator_norm)
+    ac.set("propulsion/engine[0]/blade-angle", point.blade_deg)
+    ac.stop_engine()
+    ac.set("fcs/throttle-cmd-norm[0]", 0.0)
+    ac.run_ic()
+    ac.set_trim_mode(False)
+    return ac
+
+
+@pytest.mark.slow
+def test_dead_stick_landing_feathered_on_a_5_deg_path_at_the_polar_speed():
+    # feathered, the best glide ratio is 15.5 (3.7 deg, glide.csv): a 5 deg path is steeper,
+    # flown where the polar's glide angle is 5 deg; started 4 m/s slower, the speed must
+    # settle there with the throttle at 0
+    from aircraft.glide import GlidePolar
+
+    runway = _runway()
+    settings = LandingSettings(vref_mps=38.0, glide_path_rad=math.radians(5.0),
+                               engine_out=True)
+    ac = _start_feathered_at_faf(runway, settings, 300.0)
+    landing = land(ac, runway, settings, wind_ned=(0.0, 0.0))
+    _assert_landed(landing, runway)
+    assert ac.get("propulsion/engine[0]/propeller-rpm") == 0.0  # still feathered and stopped
+    polar = GlidePolar(propeller="feathered")
+    speeds = [v / 10.0 for v in range(330, 520)]
+    angles = [abs(math.asin(polar.sink_mps(v, LANDING_MASS_KG, 50.0) / v) - math.radians(5.0))
+              for v in speeds]
+    polar_tas = speeds[angles.index(min(angles))]
+    assert landing.final_tas_mean_mps == pytest.approx(polar_tas, abs=1.0)
+    assert landing.final_path_error_max_m < 3.0
+
+
 @pytest.mark.slow
 def test_engine_out_landing_on_a_steep_path_at_throttle_zero():
-    # the windmilling propeller's best glide ratio is ~10 (glide.csv, 5.7 deg): a dead-stick
-    # path must be steeper; 7 deg is flown at ~42 m/s, where the drag balances it
+    # windmilling, the best glide ratio is ~10 (glide.csv, 5.7 deg): a dead-stick path must be
+    # steeper; 7 deg is flown at ~42 m/s, where the drag balances it
     landing = fly_from_faf(engine_out=True, glide_path_deg=7.0, vref_mps=38.0)
     runway = _runway()
     _assert_landed(landing, runway)
