@@ -103,6 +103,12 @@ class LandingSettings:
     touchdown_sink_mps: float = 0.3
     flare_pitch_max_rad: float = math.radians(6.0)
     flare_bank_limit_rad: float = math.radians(4.0)
+    decrab_height_m: float = 3.0  # the decrab starts in the flare below this wheel height
+    #: roll gain while decrabbing: the sideslip's dihedral effect (male.xml: Cl_beta = -0.10
+    #: against Cl_da = 0.18 /rad) takes half the aileron travel at 17 deg of sideslip, which
+    #: the final's gain would leave as 10 deg of bank error (an integral, tried on final, made
+    #: the lateral loop oscillate with the L1 law)
+    decrab_roll_kp: float = 6.0
     decrab_kp: float = 6.0  # rudder per rad of heading error against the runway's
     decrab_ki: float = 2.0
     decrab_kr: float = 4.0  # rudder per rad/s of yaw rate
@@ -237,6 +243,7 @@ class LandingController:
         self._flare_tau_s = 1.0
         self._washout = 0.0  # state of the yaw-rate washout
         self._decrab_integral = 0.0
+        self._decrabbing = False
         self._ground_pitch_cmd = 0.0
         self._brake_start_s: float | None = None
 
@@ -354,6 +361,8 @@ class LandingController:
                               *self.runway.unit_en, self._gains)
         if phase == "flare":
             bank = _clip(bank, -st.flare_bank_limit_rad, st.flare_bank_limit_rad)
+        if phase == "flare" and (self._decrabbing or height < st.decrab_height_m):
+            self._decrabbing = True
             rudder = self._heading_rudder(_wrap(self.runway.heading_rad - x.heading_rad), x)
         else:
             rudder = _clip(st.yaw_damper_kr * (x.r_rad_s - self._washout)
@@ -362,7 +371,7 @@ class LandingController:
             course = math.atan2(x.v_east_mps, x.v_north_mps)
             bank = _clip(1.0 * _wrap(self.runway.heading_rad - course), -st.bank_limit_rad,
                          st.bank_limit_rad)
-        aileron = self._roll_law(bank, x)
+        aileron = self._roll_law(bank, x, st.decrab_roll_kp if self._decrabbing else st.roll_kp)
         # vertical
         if phase == "go_around":
             pitch_target = self._go_around_pitch(x)
@@ -384,11 +393,11 @@ class LandingController:
         elevator = self._pitch_law(self._pitch_cmd, x)
         return throttle, 0.0, 0.0, rudder, aileron, elevator
 
-    def _roll_law(self, bank_cmd: float, x: LandingInput) -> float:
-        """Aileron for `bank_cmd`: proportional on the bank error with roll-rate damping (an
-        integral, tried, made the lateral loop oscillate with the L1 law on final)."""
+    def _roll_law(self, bank_cmd: float, x: LandingInput, kp: float | None = None) -> float:
+        """Aileron for `bank_cmd`: proportional on the bank error with roll-rate damping."""
         st = self.settings
-        return _clip(st.roll_kp * (bank_cmd - x.roll_rad) - st.roll_kp_rate * x.p_rad_s)
+        gain = st.roll_kp if kp is None else kp
+        return _clip(gain * (bank_cmd - x.roll_rad) - st.roll_kp_rate * x.p_rad_s)
 
     def _heading_rudder(self, heading_err: float, x: LandingInput) -> float:
         """Rudder bringing the heading to the runway's (PI with yaw-rate damping); the flare's

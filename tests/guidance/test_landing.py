@@ -317,14 +317,22 @@ def calm() -> Landing:
     return fly_from_faf()
 
 
-#: The largest crosswind tested that passes every check (m/s; 10 m/s = 19 kt): beyond it the
-#: decrab runs out of rudder (male.xml's Cn_beta = -Cn_dr: full rudder holds 20 deg of sideslip).
+#: The crosswind tested (m/s; 10 m/s = 19 kt), from either side: the controller's limit. 11 m/s
+#: passes too (7.3 deg of bank at touchdown), 12 m/s does not (7.7 deg); the rudder's end is
+#: near (male.xml's Cn_beta = -Cn_dr: full rudder holds 20 deg of sideslip, 11.8 m/s at Vref).
 CROSSWIND_TESTED_MPS = 10.0
 
 
-@pytest.fixture(scope="module")
-def crosswind() -> Landing:
-    return fly_from_faf(cross_mps=CROSSWIND_TESTED_MPS)
+def tip_strike_roll_rad() -> float:
+    """Bank at which a wing tip touches the runway with one main wheel on it (male.xml: tips
+    at y = 8.40 m, z = +0.20 m; mains at y = 1.00 m, z = -0.90 m): atan(1.10 / 7.40)."""
+    return math.atan2(0.20 + 0.90, 8.40 - 1.00)
+
+
+@pytest.fixture(scope="module", params=[CROSSWIND_TESTED_MPS, -CROSSWIND_TESTED_MPS],
+                ids=["from-left", "from-right"])
+def crosswind(request) -> Landing:
+    return fly_from_faf(cross_mps=request.param)
 
 
 def _assert_landed(landing: Landing, runway: Runway) -> None:
@@ -332,7 +340,9 @@ def _assert_landed(landing: Landing, runway: Runway) -> None:
     assert landing.phases == ("final", "flare", "touchdown", "rollout", "stopped")
     assert first <= landing.touchdown_along_m <= last
     assert landing.touchdown_sink_mps < 1.0 < gear_limit_sink_mps(LANDING_MASS_KG)
-    assert abs(landing.touchdown_xtrack_m) < 3.5
+    # within 3 m of the centreline at touchdown, 5 m on the rollout: the main wheels (1 m
+    # either side) stay 9 m inside the edges of the 30 m runway
+    assert abs(landing.touchdown_xtrack_m) < 3.0
     assert landing.max_rollout_xtrack_m < 5.0
     assert not landing.structure_contact
     assert landing.max_pitch_on_ground_rad < math.radians(7.0)  # tail at ~7.5 deg
@@ -365,9 +375,10 @@ def test_landing_roll_matches_the_closed_form_braking_distance(calm):
 def test_crosswind_landing_decrabs_and_stays_on_the_centreline(crosswind):
     runway = _runway()
     _assert_landed(crosswind, runway)
-    # crabbed by ~17 deg on final; the rudder takes it out before the wheels touch
+    # crabbed by ~17 deg on final; the rudder takes it out before the wheels touch, the wing
+    # held low into the wind (a degree of margin to the tip's geometry)
     assert abs(crosswind.touchdown_crab_rad) < math.radians(2.0)
-    assert abs(crosswind.touchdown_roll_rad) < math.radians(7.0)  # a tip touches at ~8.5 deg
+    assert abs(crosswind.touchdown_roll_rad) < tip_strike_roll_rad() - math.radians(1.0)
 
 
 def _start_feathered_at_faf(runway: Runway, settings: LandingSettings, faf_height_m: float):
