@@ -18,21 +18,27 @@ Phases (`phase`, logged with their start times in `phases`): "final", "flare", "
   pitch (PI and pitch-rate damping, the take-off's law). Speed by throttle (PI with the path's
   vertical speed fed forward), so the approach is flown on the path at Vref.
 - Engine out (`engine_out`): throttle 0; the same path law by pitch, the speed floats where
-  drag balances the path's gravity component (a path steeper than the power-off glide:
-  5 deg at best-glide speed and above). Whatever the mode, below `min_speed_mps` the pitch
-  gives way to speed (the path is lost before the airspeed).
+  the drag balances the path's gravity component: the path must be steeper than the glide at
+  the lowest usable speed (this model: 3.7 deg feathered, 5.7 deg windmilling), e.g. 5 deg
+  feathered at ~42 m/s, 7 deg windmilling. Whatever the mode, below Vref less
+  `min_speed_margin_mps` the pitch gives way to speed (the path is lost before the airspeed).
 - Lateral: the L1 law (`guidance.lateral`) on the centreline with a short period gives the
   bank; the ground track follows the centreline so the aircraft crabs into the wind; the
   rudder coordinates (washed-out yaw rate and sideslip, as the autopilot's yaw damper).
-- Flare: below `flare_height_m` of wheel height the vertical speed asked decays with the height,
+- Flare: below `flare_height_m` of wheel height, or `flare_time_s` of the sink rate when that
+  is higher (a steep dead-stick path), the vertical speed asked decays with the height,
   vs = -(h / tau) - `touchdown_sink_mps`, tau set at the flare's start so that the law starts
   at the sink rate then flown; the pitch is held below `flare_pitch_max_rad` (the tail
-  touches the runway at ~7.5 deg); the speed loop keeps flying (some power to the touchdown:
-  without flaps, a flare that bleeds speed would need more pitch than the tail allows). The
-  rudder decrabs: the heading is brought to the runway's, the bank (within
-  `flare_bank_limit_rad`, into the wind) holds the centreline in the sideslip.
+  touches the runway at ~7.5 deg) and may change faster; the speed asked drops by
+  `flare_speed_drop_mps` only (some power to the touchdown: without flaps, a flare that bleeds
+  speed would need more pitch than the tail allows). Below `decrab_height_m` the rudder
+  decrabs: the heading is brought to the runway's (PI), the bank (within
+  `flare_bank_limit_rad`) holds the centreline in the sideslip, with a stiffer roll loop
+  (`decrab_roll_kp`) against the sideslip's dihedral effect.
 - Touchdown (a main wheel carries weight): power off, the pitch is lowered at
-  `derotation_rate_rad_s` until the nose wheel is down; rudder and steering on the centreline.
+  `derotation_rate_rad_s` until the nose wheel is down; the rudder keeps the decrab's law
+  and its integral (the rudder the crosswind needs) on the heading that leads back to the
+  centreline, the nose-wheel steering joins it once down.
 - Rollout: brakes ramped to `brake_norm`, nose-wheel steering and rudder on the centreline
   (the take-off's law), wings level; "stopped" below `stopped_speed_mps`, brakes held.
 - Go-around (from final or flare; none with the engine out): full power, speed by pitch at

@@ -130,6 +130,23 @@ def test_go_around_on_crosswind_and_when_not_stabilised():
     assert c.phase == "final" and c.throttle == 0.0 and "over Vref" in dead.go_around_reason
 
 
+def test_flare_height_follows_the_sink_rate_and_a_long_float_goes_around():
+    dead = LandingSettings(vref_mps=38.0, glide_path_rad=math.radians(7.0), engine_out=True)
+    ctl = LandingController(NORTH, dead, 0.1)
+    # 5.2 m/s of sink (7 deg at 42 m/s): the flare starts 3 s above the runway, at 15.6 m
+    c = ctl.update(_stub(0.0, north_m=70.0, height_m=16.0, tas=42.0, vs=-5.2))
+    assert c.phase == "final" and c.throttle == 0.0
+    c = ctl.update(_stub(0.1, north_m=74.0, height_m=15.5, tas=42.0, vs=-5.2))
+    assert c.phase == "flare"
+    # powered, still in the air past the touchdown zone (the first third of 1,500 m): go
+    # around
+    ctl = LandingController(NORTH, LandingSettings(vref_mps=34.0), 0.1)
+    assert ctl.update(_stub(0.0, north_m=150.0, height_m=3.0)).phase == "flare"
+    c = ctl.update(_stub(8.0, north_m=510.0, height_m=1.0, tas=33.0, vs=-0.2))
+    assert c.phase == "go_around" and ctl.go_around_reason.startswith("long landing")
+    assert c.throttle == 1.0
+
+
 # ----- JSBSim landings ----------------------------------------------------------------------
 
 @dataclass(frozen=True)
