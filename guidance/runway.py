@@ -16,7 +16,8 @@ runway, the usual operator rule when 3,000 ft would leave too little to stop in;
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from functools import cached_property
 
 from guidance.frames import LocalFrame
 
@@ -40,7 +41,6 @@ class Runway:
     heading_rad: float
     length_m: float
     width_m: float = DEFAULT_WIDTH_M
-    _frame: LocalFrame = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         values = (self.threshold_lat_deg, self.threshold_lon_deg, self.elevation_m,
@@ -53,13 +53,11 @@ class Runway:
         if self.length_m <= 0.0 or self.width_m <= 0.0:
             raise ValueError(f"runway: length_m {self.length_m} and width_m {self.width_m} "
                              "must be positive")
-        object.__setattr__(self, "_frame", LocalFrame(self.threshold_lat_deg,
-                                                      self.threshold_lon_deg, self.elevation_m))
 
-    @property
+    @cached_property
     def frame(self) -> LocalFrame:
-        """The ENU frame at the threshold (origin at the runway's elevation)."""
-        return self._frame
+        """The ENU frame at the threshold (origin at the runway's elevation), made once."""
+        return LocalFrame(self.threshold_lat_deg, self.threshold_lon_deg, self.elevation_m)
 
     @property
     def unit_en(self) -> tuple[float, float]:
@@ -69,7 +67,7 @@ class Runway:
     def along_xtrack_m(self, lat_deg: float, lon_deg: float) -> tuple[float, float]:
         """(along, xtrack) of a point, metres: along from the threshold in the heading's
         direction, xtrack positive right of the centreline."""
-        e, n, _ = self._frame.to_enu(lat_deg, lon_deg, self.elevation_m)
+        e, n, _ = self.frame.to_enu(lat_deg, lon_deg, self.elevation_m)
         return self.along_xtrack_of_en(float(e), float(n))
 
     def along_xtrack_of_en(self, east_m: float, north_m: float) -> tuple[float, float]:
@@ -86,7 +84,7 @@ class Runway:
                     height_m: float = 0.0) -> tuple[float, float, float]:
         """(lat_deg, lon_deg, alt_m MSL) of a runway position at `height_m` above the runway."""
         e, n = self.en_of(along_m, xtrack_m)
-        lat, lon, _ = self._frame.to_geodetic(e, n, 0.0)
+        lat, lon, _ = self.frame.to_geodetic(e, n, 0.0)
         return lat, lon, self.elevation_m + height_m
 
     def touchdown_zone_m(self) -> tuple[float, float]:

@@ -41,6 +41,15 @@ def test_runway_positions_and_touchdown_zone():
         Runway(0.0, 0.0, 0.0, 0.0, -10.0)
 
 
+def test_approach_and_landing_share_the_glide_path_by_default():
+    from guidance.landing import LandingSettings
+
+    landing = LandingSettings(vref_mps=34.0)
+    approach = ApproachSettings()
+    assert approach.glide_path_rad == landing.glide_path_rad
+    assert approach.aim_point_m == landing.aim_point_m
+
+
 def test_faf_distance_is_pattern_height_over_tan_of_the_glide_path():
     for height, deg in ((300.0, 3.0), (200.0, 5.0), (450.0, 4.0)):
         st = ApproachSettings(pattern_height_m=height, glide_path_rad=math.radians(deg))

@@ -524,3 +524,37 @@ def test_approach_from_800_m_orbits_down_flies_the_pattern_and_lands(approach_an
     assert abs(xtrack) < 5.0 and alt == pytest.approx(300.0, abs=3.0)
     assert abs(math.remainder(heading - runway.heading_rad, 2 * math.pi)) < math.radians(3.0)
     _assert_landed(landing, runway)
+
+
+def _figures() -> None:
+    """The measured figures of the report: `python tests/guidance/test_landing.py`."""
+    cases = {f"crosswind {w:+.0f} m/s": dict(cross_mps=w)
+             for w in (0.0, 5.0, 10.0, -10.0, 11.0, -11.0, 12.0, -12.0)}
+    cases["engine out, windmilling, 7 deg"] = dict(engine_out=True, glide_path_deg=7.0,
+                                                    vref_mps=38.0)
+    runway = _runway()
+    keys = ("touchdown_along_m", "touchdown_sink_mps", "touchdown_xtrack_m",
+            "touchdown_tas_mps", "max_rollout_xtrack_m", "stop_along_m", "braking_m",
+            "fuel_kg", "time_s")
+    for name, kw in cases.items():
+        kw.setdefault("vref_mps", None)
+        landing = fly_from_faf(**kw) if abs(kw.get("cross_mps", 0.0)) <= 10.0 else None
+        if landing is None:  # beyond the controller's limit: flown with the limit raised
+            settings = LandingSettings(vref_mps=_vref_mps(), crosswind_limit_mps=20.0)
+            ac = _start_at_faf(runway, settings, 200.0, kw["cross_mps"])
+            landing = land(ac, runway, settings, wind_ned=_wind_ned(runway, kw["cross_mps"]))
+        print(name, landing.phases[-1], landing.go_around_reason,
+              {k: round(getattr(landing, k), 2) for k in keys},
+              f"roll {math.degrees(landing.touchdown_roll_rad):.1f} deg",
+              f"crab {math.degrees(landing.touchdown_crab_rad):.1f} deg",
+              f"braking closed form {closed_form_braking_m(landing, 0.5):.1f} m")
+    settings = LandingSettings(vref_mps=38.0, glide_path_rad=math.radians(5.0), engine_out=True)
+    feathered = land(_start_feathered_at_faf(runway, settings, 300.0), runway, settings,
+                     wind_ned=(0.0, 0.0))
+    print("engine out, feathered, 5 deg", feathered.phases[-1],
+          {k: round(getattr(feathered, k), 2) for k in (*keys, "final_tas_mean_mps")})
+    print("gear limit sink", round(gear_limit_sink_mps(LANDING_MASS_KG), 2), "m/s")
+
+
+if __name__ == "__main__":
+    _figures()
