@@ -46,9 +46,10 @@ Phases (`phase`, logged with their start times in `phases`): "final", "flare", "
   stabilised below `gate_height_m` (speed, sink rate, glide path or centreline outside the
   tolerances of the Flight Safety Foundation's stabilised-approach criteria, ALAR Briefing
   Note 7.1: speed Vref..Vref + 20 kt, sink rate at most 1,000 ft/min, within about one dot of
-  glide path and localizer), a crosswind over `crosswind_limit_mps`, or not on the ground at
-  the end of the touchdown zone. Deciding between another approach and a diversion is the
-  supervisor's: this controller only climbs straight ahead.
+  glide path and localizer) for `unstable_for_s` in a row, a crosswind over
+  `crosswind_limit_mps`, or not on the ground at the end of the touchdown zone. Deciding
+  between another approach and a diversion is the supervisor's: this controller only climbs
+  straight ahead.
 
 Vref (about 1.3 x the 1-g stall at landing mass) and the go-around speed come from the
 aircraft model (the caller's), as Vr and Vy do for the take-off.
@@ -83,7 +84,7 @@ class LandingSettings:
     # vertical
     path_time_s: float = 5.0  # a height error off the path is corrected over this
     path_vs_correction_max_mps: float = 1.5
-    vs_kp: float = 0.03  # rad of pitch per m/s of vertical-speed error
+    vs_kp: float = 0.05  # rad of pitch per m/s of vertical-speed error
     vs_ki: float = 0.01
     vs_integral_max_rad: float = math.radians(5.0)
     pitch_min_rad: float = math.radians(-10.0)
@@ -144,6 +145,9 @@ class LandingSettings:
     path_tolerance_min_m: float = 3.0
     centreline_tolerance_rad: float = math.radians(1.25)  # about one dot of localizer
     centreline_tolerance_min_m: float = 7.5
+    #: a criterion must fail this long to call the go-around: a gust is not an unstable
+    #: approach
+    unstable_for_s: float = 3.0
 
     def __post_init__(self) -> None:
         if not self.vref_mps > 0.0:
@@ -241,6 +245,7 @@ class LandingController:
         self.phases: list[tuple[float, str]] = []  # (start time, phase)
         self.go_around_reason: str | None = None
         self.touchdown_time_s: float | None = None
+        self._unstable_since_s: float | None = None
         self._pitch_integral = -elevator_trim_norm  # the elevator at hand-over, held
         self._throttle_integral = 0.0 if st.engine_out else throttle_trim
         self._vs_integral = 0.0
@@ -338,6 +343,20 @@ class LandingController:
         if self._phase == "flare" and along > self.runway.touchdown_zone_m()[1]:
             return (f"long landing: still airborne {along:.0f} m past the threshold, beyond the "
                     f"touchdown zone")
+        unstable = self._unstable_reason(x, along, xtrack, height, path_error)
+        if unstable is None:
+            self._unstable_since_s = None
+            return None
+        if self._unstable_since_s is None:
+            self._unstable_since_s = x.time_s
+        if x.time_s - self._unstable_since_s + 1e-9 >= st.unstable_for_s:
+            return unstable
+        return None
+
+    def _unstable_reason(self, x: LandingInput, along: float, xtrack: float, height: float,
+                         path_error: float) -> str | None:
+        """Which stabilised-approach criterion is not met now (below the gate, on final)."""
+        st = self.settings
         if self._phase != "final" or height > st.gate_height_m:
             return None
         if x.tas_mps < st.vref_mps - st.speed_low_mps:

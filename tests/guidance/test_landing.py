@@ -113,18 +113,23 @@ def test_go_around_on_crosswind_and_when_not_stabilised():
                          wind_en=(9.0, 0.0)))
     assert c.phase == "go_around" and c.throttle == 1.0
     assert ctl.go_around_reason.startswith("crosswind 9.0 m/s over the limit 8.0")
-    # below the 150 m gate, 12 m/s over Vref: not stabilised
+    # below the 150 m gate, 12 m/s over Vref for 3 s: not stabilised (a shorter excursion is
+    # a gust)
     fast = LandingController(NORTH, st, 0.1)
-    c = fast.update(_stub(0.0, north_m=-2000.0, height_m=fast.path_height_m(-2000.0),
-                          tas=46.0))
-    assert c.phase == "go_around" and "over Vref" in fast.go_around_reason
+    for k in range(31):
+        north = -2000.0 + 4.6 * k
+        c = fast.update(_stub(0.1 * k, north_m=north, height_m=fast.path_height_m(north),
+                              tas=46.0))
+        assert (c.phase == "go_around") == (k == 30), k
+    assert "over Vref" in fast.go_around_reason
     # above the gate the same state is still being captured
     high = LandingController(NORTH, st, 0.1)
     c = high.update(_stub(0.0, north_m=-3500.0, height_m=high.path_height_m(-3500.0),
                           tas=46.0))
     assert c.phase == "final" and high.go_around_reason is None
     # engine out: no go-around is possible, the reason is still told; throttle stays 0
-    dead = LandingController(NORTH, LandingSettings(vref_mps=34.0, engine_out=True), 0.1)
+    dead = LandingController(NORTH, LandingSettings(vref_mps=34.0, engine_out=True,
+                                                    unstable_for_s=0.0), 0.1)
     c = dead.update(_stub(0.0, north_m=-2000.0, height_m=dead.path_height_m(-2000.0),
                           tas=46.0))
     assert c.phase == "final" and c.throttle == 0.0 and "over Vref" in dead.go_around_reason
@@ -396,6 +401,22 @@ def test_crosswind_landing_decrabs_and_stays_on_the_centreline(crosswind):
     # held low into the wind (a degree of margin to the tip's geometry)
     assert abs(crosswind.touchdown_crab_rad) < math.radians(2.0)
     assert abs(crosswind.touchdown_roll_rad) < tip_strike_roll_rad() - math.radians(1.0)
+
+
+@pytest.mark.slow
+def test_light_turbulence_landing_stays_in_the_zone_and_under_the_gear_limit():
+    # MIL-F-8785C light turbulence (JSBSim milspec 3) with 5 m/s of crosswind: gusts bring
+    # the sink rate at touchdown up (0.4 m/s calm), still well under the gear's design limit
+    runway = _runway()
+    settings = LandingSettings(vref_mps=_vref_mps())
+    ac = _start_at_faf(runway, settings, 200.0, 5.0)
+    ac.set_turbulence(severity=3, wind_20ft_mps=5.0, seed=1)
+    landing = land(ac, runway, settings, wind_ned=_wind_ned(runway, 5.0))
+    first, last = runway.touchdown_zone_m()
+    assert landing.phases[-1] == "stopped" and landing.go_around_reason is None
+    assert first <= landing.touchdown_along_m <= last
+    assert landing.touchdown_sink_mps < 0.6 * gear_limit_sink_mps(LANDING_MASS_KG)
+    assert landing.max_rollout_xtrack_m < 5.0 and not landing.structure_contact
 
 
 def _start_feathered_at_faf(runway: Runway, settings: LandingSettings, faf_height_m: float):
