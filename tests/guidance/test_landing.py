@@ -496,6 +496,10 @@ APPROACH_TAS_MPS = 36.0
 
 @pytest.fixture(scope="module")
 def approach_and_landing():
+    return fly_approach_and_landing()
+
+
+def fly_approach_and_landing():
     """From 800 m above the field, 5 km left of the runway and beyond its far end, flying
     against the landing direction: guidance (L1, fly-by turns) and the autopilot fly
     `plan_approach`'s plan to the FAF; the landing controller takes over there."""
@@ -575,6 +579,12 @@ def _figures() -> None:
     print("engine out, feathered, 5 deg", feathered.phases[-1],
           {k: round(getattr(feathered, k), 2) for k in (*keys, "final_tas_mean_mps")})
     print("gear limit sink", round(gear_limit_sink_mps(LANDING_MASS_KG), 2), "m/s")
+    approach, flight, at_faf, landing = fly_approach_and_landing()
+    print(f"approach: {approach.kind}, {approach.orbit_sides} orbit sides, "
+          f"{flight.end_time_s - flight.start_time_s:.0f} s to the FAF, there along "
+          f"{at_faf[0]:.0f} m (planned {approach.faf_along_m:.0f}), xtrack {at_faf[1]:.2f} m, "
+          f"altitude {at_faf[2]:.1f} m, fuel {at_faf[4]:.2f} kg; landing from the FAF: "
+          f"{ {k: round(getattr(landing, k), 2) for k in keys} }")
 
 
 if __name__ == "__main__":
