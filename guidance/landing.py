@@ -18,21 +18,27 @@ Phases (`phase`, logged with their start times in `phases`): "final", "flare", "
   pitch (PI and pitch-rate damping, the take-off's law). Speed by throttle (PI with the path's
   vertical speed fed forward), so the approach is flown on the path at Vref.
 - Engine out (`engine_out`): throttle 0; the same path law by pitch, the speed floats where
-  drag balances the path's gravity component (a path steeper than the power-off glide:
-  5 deg at best-glide speed and above). Whatever the mode, below `min_speed_mps` the pitch
-  gives way to speed (the path is lost before the airspeed).
+  the drag balances the path's gravity component: the path must be steeper than the glide at
+  the lowest usable speed (this model: 3.7 deg feathered, 5.7 deg windmilling), e.g. 5 deg
+  feathered at ~42 m/s, 7 deg windmilling. Whatever the mode, below Vref less
+  `min_speed_margin_mps` the pitch gives way to speed (the path is lost before the airspeed).
 - Lateral: the L1 law (`guidance.lateral`) on the centreline with a short period gives the
   bank; the ground track follows the centreline so the aircraft crabs into the wind; the
   rudder coordinates (washed-out yaw rate and sideslip, as the autopilot's yaw damper).
-- Flare: below `flare_height_m` of wheel height the vertical speed asked decays with the height,
+- Flare: below `flare_height_m` of wheel height, or `flare_time_s` of the sink rate when that
+  is higher (a steep dead-stick path), the vertical speed asked decays with the height,
   vs = -(h / tau) - `touchdown_sink_mps`, tau set at the flare's start so that the law starts
   at the sink rate then flown; the pitch is held below `flare_pitch_max_rad` (the tail
-  touches the runway at ~7.5 deg); the speed loop keeps flying (some power to the touchdown:
-  without flaps, a flare that bleeds speed would need more pitch than the tail allows). The
-  rudder decrabs: the heading is brought to the runway's, the bank (within
-  `flare_bank_limit_rad`, into the wind) holds the centreline in the sideslip.
+  touches the runway at ~7.5 deg) and may change faster; the speed asked drops by
+  `flare_speed_drop_mps` only (some power to the touchdown: without flaps, a flare that bleeds
+  speed would need more pitch than the tail allows). Below `decrab_height_m` the rudder
+  decrabs: the heading is brought to the runway's (PI), the bank (within
+  `flare_bank_limit_rad`) holds the centreline in the sideslip, with a stiffer roll loop
+  (`decrab_roll_kp`) against the sideslip's dihedral effect.
 - Touchdown (a main wheel carries weight): power off, the pitch is lowered at
-  `derotation_rate_rad_s` until the nose wheel is down; rudder and steering on the centreline.
+  `derotation_rate_rad_s` until the nose wheel is down; the rudder keeps the decrab's law
+  and its integral (the rudder the crosswind needs) on the heading that leads back to the
+  centreline, the nose-wheel steering joins it once down.
 - Rollout: brakes ramped to `brake_norm`, nose-wheel steering and rudder on the centreline
   (the take-off's law), wings level; "stopped" below `stopped_speed_mps`, brakes held.
 - Go-around (from final or flare; none with the engine out): full power, speed by pitch at
@@ -40,9 +46,10 @@ Phases (`phase`, logged with their start times in `phases`): "final", "flare", "
   stabilised below `gate_height_m` (speed, sink rate, glide path or centreline outside the
   tolerances of the Flight Safety Foundation's stabilised-approach criteria, ALAR Briefing
   Note 7.1: speed Vref..Vref + 20 kt, sink rate at most 1,000 ft/min, within about one dot of
-  glide path and localizer), a crosswind over `crosswind_limit_mps`, or not on the ground at
-  the end of the touchdown zone. Deciding between another approach and a diversion is the
-  supervisor's: this controller only climbs straight ahead.
+  glide path and localizer) for `unstable_for_s` in a row, a crosswind over
+  `crosswind_limit_mps`, or not on the ground at the end of the touchdown zone. Deciding
+  between another approach and a diversion is the supervisor's: this controller only climbs
+  straight ahead.
 
 Vref (about 1.3 x the 1-g stall at landing mass) and the go-around speed come from the
 aircraft model (the caller's), as Vr and Vy do for the take-off.
@@ -77,7 +84,7 @@ class LandingSettings:
     # vertical
     path_time_s: float = 5.0  # a height error off the path is corrected over this
     path_vs_correction_max_mps: float = 1.5
-    vs_kp: float = 0.03  # rad of pitch per m/s of vertical-speed error
+    vs_kp: float = 0.05  # rad of pitch per m/s of vertical-speed error
     vs_ki: float = 0.01
     vs_integral_max_rad: float = math.radians(5.0)
     pitch_min_rad: float = math.radians(-10.0)
@@ -138,6 +145,9 @@ class LandingSettings:
     path_tolerance_min_m: float = 3.0
     centreline_tolerance_rad: float = math.radians(1.25)  # about one dot of localizer
     centreline_tolerance_min_m: float = 7.5
+    #: a criterion must fail this long to call the go-around: a gust is not an unstable
+    #: approach
+    unstable_for_s: float = 3.0
 
     def __post_init__(self) -> None:
         if not self.vref_mps > 0.0:
@@ -235,6 +245,7 @@ class LandingController:
         self.phases: list[tuple[float, str]] = []  # (start time, phase)
         self.go_around_reason: str | None = None
         self.touchdown_time_s: float | None = None
+        self._unstable_since_s: float | None = None
         self._pitch_integral = -elevator_trim_norm  # the elevator at hand-over, held
         self._throttle_integral = 0.0 if st.engine_out else throttle_trim
         self._vs_integral = 0.0
@@ -332,6 +343,20 @@ class LandingController:
         if self._phase == "flare" and along > self.runway.touchdown_zone_m()[1]:
             return (f"long landing: still airborne {along:.0f} m past the threshold, beyond the "
                     f"touchdown zone")
+        unstable = self._unstable_reason(x, along, xtrack, height, path_error)
+        if unstable is None:
+            self._unstable_since_s = None
+            return None
+        if self._unstable_since_s is None:
+            self._unstable_since_s = x.time_s
+        if x.time_s - self._unstable_since_s + 1e-9 >= st.unstable_for_s:
+            return unstable
+        return None
+
+    def _unstable_reason(self, x: LandingInput, along: float, xtrack: float, height: float,
+                         path_error: float) -> str | None:
+        """Which stabilised-approach criterion is not met now (below the gate, on final)."""
+        st = self.settings
         if self._phase != "final" or height > st.gate_height_m:
             return None
         if x.tas_mps < st.vref_mps - st.speed_low_mps:

@@ -113,21 +113,43 @@ def test_go_around_on_crosswind_and_when_not_stabilised():
                          wind_en=(9.0, 0.0)))
     assert c.phase == "go_around" and c.throttle == 1.0
     assert ctl.go_around_reason.startswith("crosswind 9.0 m/s over the limit 8.0")
-    # below the 150 m gate, 12 m/s over Vref: not stabilised
+    # below the 150 m gate, 12 m/s over Vref for 3 s: not stabilised (a shorter excursion is
+    # a gust)
     fast = LandingController(NORTH, st, 0.1)
-    c = fast.update(_stub(0.0, north_m=-2000.0, height_m=fast.path_height_m(-2000.0),
-                          tas=46.0))
-    assert c.phase == "go_around" and "over Vref" in fast.go_around_reason
+    for k in range(31):
+        north = -2000.0 + 4.6 * k
+        c = fast.update(_stub(0.1 * k, north_m=north, height_m=fast.path_height_m(north),
+                              tas=46.0))
+        assert (c.phase == "go_around") == (k == 30), k
+    assert "over Vref" in fast.go_around_reason
     # above the gate the same state is still being captured
     high = LandingController(NORTH, st, 0.1)
     c = high.update(_stub(0.0, north_m=-3500.0, height_m=high.path_height_m(-3500.0),
                           tas=46.0))
     assert c.phase == "final" and high.go_around_reason is None
     # engine out: no go-around is possible, the reason is still told; throttle stays 0
-    dead = LandingController(NORTH, LandingSettings(vref_mps=34.0, engine_out=True), 0.1)
+    dead = LandingController(NORTH, LandingSettings(vref_mps=34.0, engine_out=True,
+                                                    unstable_for_s=0.0), 0.1)
     c = dead.update(_stub(0.0, north_m=-2000.0, height_m=dead.path_height_m(-2000.0),
                           tas=46.0))
     assert c.phase == "final" and c.throttle == 0.0 and "over Vref" in dead.go_around_reason
+
+
+def test_flare_height_follows_the_sink_rate_and_a_long_float_goes_around():
+    dead = LandingSettings(vref_mps=38.0, glide_path_rad=math.radians(7.0), engine_out=True)
+    ctl = LandingController(NORTH, dead, 0.1)
+    # 5.2 m/s of sink (7 deg at 42 m/s): the flare starts 3 s above the runway, at 15.6 m
+    c = ctl.update(_stub(0.0, north_m=70.0, height_m=16.0, tas=42.0, vs=-5.2))
+    assert c.phase == "final" and c.throttle == 0.0
+    c = ctl.update(_stub(0.1, north_m=74.0, height_m=15.5, tas=42.0, vs=-5.2))
+    assert c.phase == "flare"
+    # powered, still in the air past the touchdown zone (the first third of 1,500 m): go
+    # around
+    ctl = LandingController(NORTH, LandingSettings(vref_mps=34.0), 0.1)
+    assert ctl.update(_stub(0.0, north_m=150.0, height_m=3.0)).phase == "flare"
+    c = ctl.update(_stub(8.0, north_m=510.0, height_m=1.0, tas=33.0, vs=-0.2))
+    assert c.phase == "go_around" and ctl.go_around_reason.startswith("long landing")
+    assert c.throttle == 1.0
 
 
 # ----- JSBSim landings ----------------------------------------------------------------------
@@ -381,6 +403,22 @@ def test_crosswind_landing_decrabs_and_stays_on_the_centreline(crosswind):
     assert abs(crosswind.touchdown_roll_rad) < tip_strike_roll_rad() - math.radians(1.0)
 
 
+@pytest.mark.slow
+def test_light_turbulence_landing_stays_in_the_zone_and_under_the_gear_limit():
+    # MIL-F-8785C light turbulence (JSBSim milspec 3) with 5 m/s of crosswind: gusts bring
+    # the sink rate at touchdown up (0.4 m/s calm), still well under the gear's design limit
+    runway = _runway()
+    settings = LandingSettings(vref_mps=_vref_mps())
+    ac = _start_at_faf(runway, settings, 200.0, 5.0)
+    ac.set_turbulence(severity=3, wind_20ft_mps=5.0, seed=1)
+    landing = land(ac, runway, settings, wind_ned=_wind_ned(runway, 5.0))
+    first, last = runway.touchdown_zone_m()
+    assert landing.phases[-1] == "stopped" and landing.go_around_reason is None
+    assert first <= landing.touchdown_along_m <= last
+    assert landing.touchdown_sink_mps < 0.6 * gear_limit_sink_mps(LANDING_MASS_KG)
+    assert landing.max_rollout_xtrack_m < 5.0 and not landing.structure_contact
+
+
 def _start_feathered_at_faf(runway: Runway, settings: LandingSettings, faf_height_m: float):
     """Engine out, the propeller feathered and stopped (a fresh instance: a propeller that
     never turned stays stopped), trimmed in the glide at Vref over the FAF."""
@@ -458,6 +496,10 @@ APPROACH_TAS_MPS = 36.0
 
 @pytest.fixture(scope="module")
 def approach_and_landing():
+    return fly_approach_and_landing()
+
+
+def fly_approach_and_landing():
     """From 800 m above the field, 5 km left of the runway and beyond its far end, flying
     against the landing direction: guidance (L1, fly-by turns) and the autopilot fly
     `plan_approach`'s plan to the FAF; the landing controller takes over there."""
@@ -507,3 +549,43 @@ def test_approach_from_800_m_orbits_down_flies_the_pattern_and_lands(approach_an
     assert abs(xtrack) < 5.0 and alt == pytest.approx(300.0, abs=3.0)
     assert abs(math.remainder(heading - runway.heading_rad, 2 * math.pi)) < math.radians(3.0)
     _assert_landed(landing, runway)
+
+
+def _figures() -> None:
+    """The measured figures of the report: `python tests/guidance/test_landing.py`."""
+    cases = {f"crosswind {w:+.0f} m/s": dict(cross_mps=w)
+             for w in (0.0, 5.0, 10.0, -10.0, 11.0, -11.0, 12.0, -12.0)}
+    cases["engine out, windmilling, 7 deg"] = dict(engine_out=True, glide_path_deg=7.0,
+                                                    vref_mps=38.0)
+    runway = _runway()
+    keys = ("touchdown_along_m", "touchdown_sink_mps", "touchdown_xtrack_m",
+            "touchdown_tas_mps", "max_rollout_xtrack_m", "stop_along_m", "braking_m",
+            "fuel_kg", "time_s")
+    for name, kw in cases.items():
+        kw.setdefault("vref_mps", None)
+        landing = fly_from_faf(**kw) if abs(kw.get("cross_mps", 0.0)) <= 10.0 else None
+        if landing is None:  # beyond the controller's limit: flown with the limit raised
+            settings = LandingSettings(vref_mps=_vref_mps(), crosswind_limit_mps=20.0)
+            ac = _start_at_faf(runway, settings, 200.0, kw["cross_mps"])
+            landing = land(ac, runway, settings, wind_ned=_wind_ned(runway, kw["cross_mps"]))
+        print(name, landing.phases[-1], landing.go_around_reason,
+              {k: round(getattr(landing, k), 2) for k in keys},
+              f"roll {math.degrees(landing.touchdown_roll_rad):.1f} deg",
+              f"crab {math.degrees(landing.touchdown_crab_rad):.1f} deg",
+              f"braking closed form {closed_form_braking_m(landing, 0.5):.1f} m")
+    settings = LandingSettings(vref_mps=38.0, glide_path_rad=math.radians(5.0), engine_out=True)
+    feathered = land(_start_feathered_at_faf(runway, settings, 300.0), runway, settings,
+                     wind_ned=(0.0, 0.0))
+    print("engine out, feathered, 5 deg", feathered.phases[-1],
+          {k: round(getattr(feathered, k), 2) for k in (*keys, "final_tas_mean_mps")})
+    print("gear limit sink", round(gear_limit_sink_mps(LANDING_MASS_KG), 2), "m/s")
+    approach, flight, at_faf, landing = fly_approach_and_landing()
+    print(f"approach: {approach.kind}, {approach.orbit_sides} orbit sides, "
+          f"{flight.end_time_s - flight.start_time_s:.0f} s to the FAF, there along "
+          f"{at_faf[0]:.0f} m (planned {approach.faf_along_m:.0f}), xtrack {at_faf[1]:.2f} m, "
+          f"altitude {at_faf[2]:.1f} m, fuel {at_faf[4]:.2f} kg; landing from the FAF: "
+          f"{ {k: round(getattr(landing, k), 2) for k in keys} }")
+
+
+if __name__ == "__main__":
+    _figures()
