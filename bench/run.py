@@ -11,8 +11,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from aircraft.calibrate import EMPTY_MASS_KG
+from aircraft.landing_table import LandingTable
 from aircraft.performance import PerformanceTable
 from aircraft.units import MPS_PER_KT
+from bench.arrival import Arrival, plan_arrival
 from bench.clock import MissionClock
 from bench.departure import Departure, planning_start
 from bench.errors import InputError
@@ -38,6 +40,7 @@ from bench.scenario.mission import (
     wind_east_north_mps,
 )
 from bench.sim.flight import Flight, FlightEnd, take_off
+from bench.sim.landing import ArrivalFlown
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline, event_summaries
 from bench.sim.world import World, WorldSettings
@@ -45,7 +48,7 @@ from guidance.flight_plan import FlightPlan
 from guidance.frames import LocalFrame
 from guidance.guide import GuidanceInput, Setpoints
 from planner.evaluate import Evaluation, evaluate
-from planner.mission import Mission
+from planner.mission import Mission, NodeType
 from planner.performance import PerformanceModel
 from planner.plan import Plan, PlanState
 
@@ -110,6 +113,7 @@ class RunResult:
     mcap: str = ""
     drawn: dict[str, float] = field(default_factory=dict)  # the seed's draw of the ranges
     takeoff: dict | None = None  # `takeoff_figures` of a flight that began on a runway
+    landing: dict | None = None  # `landing_figures` of a flight that landed (or tried)
     planner: str = BUILT_IN  # who made the initial plan (each replan says its own)
 
     def mission_figures(self) -> dict[str, str]:
@@ -138,7 +142,7 @@ class RunResult:
             "events": self.events, "replans": self.replans,
             "unfired_events": self.unfired_events,
             "realtime_factor": self.realtime_factor, "mcap": self.mcap, "drawn": self.drawn,
-            "planner": self.planner, "takeoff": self.takeoff,
+            "planner": self.planner, "takeoff": self.takeoff, "landing": self.landing,
         })
 
 
@@ -284,6 +288,8 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
         result.path = list(onboard.active.plan.labels)
         if takeoff is not None:
             result.takeoff = takeoff_figures(takeoff, departure)
+        if record.landings:
+            result.landing = landing_figures(record.landings)
         _judge(sc, record, recorder, result)
         log.add_metadata(MISSION_METADATA, result.mission_figures())
     result.mcap = str(log.path)  # the name the file got (NAME-2.mcap, ... if NAME.mcap exists)
@@ -345,6 +351,32 @@ def takeoff_figures(to: TakeoffRecord, departure: Departure) -> dict:
             "phases": [{"phase": p, "time_s": t - f.start_sim_s} for p, t in f.phases]}
 
 
+def landing_figures(attempts: tuple[ArrivalFlown, ...]) -> dict:
+    """The `landing` object of `bench run --json`: the last attempt's touchdown (distance from
+    the threshold, sink rate, centreline offset) and stop, its planned and flown time and fuel
+    from the decision point, the approach flown, and every attempt's outcome."""
+    a = attempts[-1]
+    f, arr = a.landing, a.arrival
+    return {
+        "lw": arr.lw_id, "runway": arr.runway_id, "diverted_from": arr.diverted_from,
+        "approach": arr.approach.kind, "orbit_sides": arr.approach.orbit_sides,
+        "touchdown_from_threshold_m": f.touchdown_along_m,
+        "touchdown_zone_m": list(arr.runway.touchdown_zone_m()),
+        "sink_rate_mps": f.touchdown_sink_mps, "centreline_m": f.touchdown_xtrack_m,
+        "rollout_centreline_max_m": f.max_rollout_xtrack_m,
+        "touchdown_kt": f.touchdown_tas_mps / MPS_PER_KT, "vref_kt": arr.landing.vref_mps
+        / MPS_PER_KT, "stop_from_threshold_m": f.stop_along_m,
+        "stop_planned_from_threshold_m": arr.landing_cost.stop_along_m, "stopped": f.stopped,
+        "stopped_on_runway": f.stopped_on_runway, "structure_contact": f.structure_contact,
+        "crosswind_kt": arr.crosswind_mps / MPS_PER_KT,
+        "headwind_kt": arr.headwind_mps / MPS_PER_KT,
+        "time_planned_s": arr.time_s, "time_flown_s": f.end_sim_s - a.start_sim_s,
+        "fuel_planned_kg": arr.fuel_kg, "fuel_flown_kg": a.fuel_start_kg - f.fuel_end_kg,
+        "attempts": [{"runway": x.arrival.runway_id, "go_around": x.landing.go_around_reason,
+                      "stopped": x.landing.stopped,
+                      "phases": [p for p, _ in x.landing.phases]} for x in attempts]}
+
+
 def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: PerformanceModel,
                     frame: LocalFrame, clock: MissionClock, initial: ActivePlan,
                     recorder: Recorder, external: LoadedPlanner | None = None) -> OnboardSystem:
@@ -372,13 +404,24 @@ def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSyst
     logged_state, t0_sim_s = world.ac.logged_state, clock.t0_sim_s
 
     def observe(s: GuidanceInput, sp: Setpoints) -> None:
-        recorder.state(s.time_s - t0_sim_s, s, logged_state(), sp, onboard.active.fp.waypoints)
+        recorder.state(s.time_s - t0_sim_s, s, logged_state(), sp, flight.waypoints)
 
     loop = FlightLoop(world.ac, guidance_hz=settings.guidance_hz, observer=observe,
                       observe_hz=settings.state_hz, progress=progress,
                       progress_period_s=PROGRESS_PERIOD_S)
+    wind = wind_east_north_mps(sc)
+    arrive = None
+    if sc.flight.landing:
+        lw_ids = tuple(n.id for n in onboard.active.mission.nodes if n.type is NodeType.LW)
+        landing_table = LandingTable()
+
+        def arrive(lw_id: str, **at) -> Arrival:
+            return plan_arrival(sc, lw_id, lw_ids, wind_en_mps=wind, table=onboard.table,
+                                landing_table=landing_table, **at)
+
     flight = Flight(world=world, onboard=onboard, timeline=timeline,
-                    recorder=recorder, loop=loop, clock=clock, envelope=onboard.table)
+                    recorder=recorder, loop=loop, clock=clock, envelope=onboard.table,
+                    plan_arrival=arrive, wind_en_mps=wind, state_hz=settings.state_hz)
     end = flight.fly(max_time_s=max_time_s)
     record = FlightRecord(
         clock=clock, samples=tuple(loop.samples), arrivals=tuple(loop.arrivals),
@@ -387,7 +430,7 @@ def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSyst
         exposure_trace=tuple(world.exposure_trace), failures=tuple(world.failures),
         alarm_times_s=tuple(onboard.alarm_times_s),
         replans=tuple(recorder.replans), fallback_unsafe=onboard.fallback_unsafe,
-        takeoff=takeoff)
+        takeoff=takeoff, landings=tuple(flight.arrivals))
     return record, loop.realtime_factor
 
 

@@ -13,7 +13,7 @@ from bench.exit_codes import ExitCode
 NAME = "calibrate"
 HELP = ("trim the JSBSim model over the TAS/altitude/mass/climb-rate grid and write the table; "
         "--turbulence: fly it in turbulence and write what turbulence costs; --takeoff: fly "
-        "take-offs and write what they cost")
+        "take-offs and write what they cost; --landing: fly landings and write what they cost")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -27,6 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--takeoff", action="store_true",
                         help="only the take-off costs (takeoff.csv, 100 take-offs flown from "
                              "rest to 500 m above the runway)")
+    parser.add_argument("--landing", action="store_true",
+                        help="only the landing costs (landing.csv, 144 landings flown from the "
+                             "FAF to a stop)")
     parser.add_argument("--out", type=Path, default=None,
                         help="output folder (default: beside the model, aircraft/MODEL/)")
 
@@ -45,10 +48,15 @@ def run(args: argparse.Namespace) -> int:
     def progress(msg: str) -> None:
         print(f"  {msg}", file=sys.stderr)
 
-    if args.turbulence and args.takeoff:
-        print("bench calibrate: error: --turbulence and --takeoff: one at a time",
+    if args.turbulence + args.takeoff + args.landing > 1:
+        print("bench calibrate: error: --turbulence, --takeoff, --landing: one at a time",
               file=sys.stderr)
         return ExitCode.BAD_INPUT
+    if args.landing:
+        from bench.calibration.landing import calibrate_landing
+        path = calibrate_landing(args.out, model=args.model, jobs=args.jobs, progress=progress)
+        print(f"wrote {path}")
+        return ExitCode.OK
     if args.takeoff:
         from bench.calibration.takeoff import calibrate_takeoff
         path = calibrate_takeoff(args.out, model=args.model, jobs=args.jobs, progress=progress)

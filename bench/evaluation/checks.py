@@ -25,6 +25,20 @@ class CheckResult:
 
 
 @dataclass(frozen=True)
+class LandingMeasures:
+    """What the landing checks judge (m, m/s): where the wheels touched against the runway's
+    touchdown zone, the sink rate against the gear's limit, the centreline, the stop."""
+
+    touchdown_along_m: float
+    touchdown_zone_m: tuple[float, float]
+    sink_rate_mps: float
+    sink_limit_mps: float
+    centreline_m: float  # at touchdown, |xtrack|
+    centreline_limit_m: float
+    stopped_on_runway: bool
+
+
+@dataclass(frozen=True)
 class FlightMeasures:
     """What the checks judge (kg, s, Σλ·s, %); `detection_delays_s` is (failure id, delay)."""
 
@@ -41,6 +55,7 @@ class FlightMeasures:
     fallback_unsafe: bool
     supervised: bool  # the scenario has events: replan count and safety are judged
     detection_delays_s: tuple[tuple[str, float], ...]
+    landing: LandingMeasures | None = None  # a landing was flown to the end
 
     @property
     def fuel_error_pct(self) -> float:
@@ -77,6 +92,19 @@ def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
                                float(m.replans), float(expect.replans_max), "replans"))
         out.append(CheckResult("safe_plan_held", not m.fallback_unsafe,
                                float(not m.fallback_unsafe), 1.0, "bool"))
+    ld = m.landing
+    if ld is not None:
+        first, last = ld.touchdown_zone_m
+        inside = first <= ld.touchdown_along_m <= last  # nan (no touchdown): outside
+        out += [
+            CheckResult("touchdown_zone", inside, ld.touchdown_along_m, last, "m"),
+            CheckResult("touchdown_sink_rate", ld.sink_rate_mps <= ld.sink_limit_mps,
+                        ld.sink_rate_mps, ld.sink_limit_mps, "m/s"),
+            CheckResult("touchdown_centreline", ld.centreline_m <= ld.centreline_limit_m,
+                        ld.centreline_m, ld.centreline_limit_m, "m"),
+            CheckResult("stopped_on_runway", ld.stopped_on_runway,
+                        float(ld.stopped_on_runway), 1.0, "bool"),
+        ]
     for fid, delay in m.detection_delays_s:
         out.append(CheckResult(f"detection_delay[{fid}]",
                                delay <= expect.detection_delay_max_s, delay,

@@ -12,6 +12,7 @@ import numpy as np
 from bench.clock import MissionClock
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.records import ReplanRecord
+from bench.sim.landing import ArrivalFlown
 from bench.sim.takeoff import TakeoffFlown
 from bench.sim.world import FailureOnset
 from guidance.tracking import TrackSample
@@ -47,6 +48,8 @@ class FlightRecord:
     replans: tuple[ReplanRecord, ...]
     fallback_unsafe: bool  # some replan found no admissible plan, or none guidance could fly
     takeoff: TakeoffRecord | None = None  # None: the flight began airborne over the TOW
+    #: the approaches and landings after the last plan's LW (empty: the flight ended there)
+    landings: tuple[ArrivalFlown, ...] = ()
 
     def exposure_at(self, t_s: float) -> float:
         """Flown exposure by mission time t_s (from the trace; the total beyond its end)."""

@@ -100,6 +100,11 @@ class OnboardSystem:
             self.active = self.plans[0] = replace(self.active, start_sim_s=sim_s)
         self._leg_started(self.active, 0, self.active.start_sim_s)
 
+    def landing_step(self, t_s: float, name: str) -> None:
+        """A step of the arrival begins at mission time `t_s` (the supervisor's GO2LW
+        sub-phases: divert, approach, final, flare, touchdown, rollout, stopped, go_around)."""
+        self.supervisor.enter_sub_phase(t_s, name)
+
     def takeoff_step(self, t_s: float, name: str) -> None:
         """A step of the take-off begins at mission time `t_s` (the supervisor's TO
         sub-phases: runup, roll, rotate, climb)."""

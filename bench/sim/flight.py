@@ -5,15 +5,19 @@ replans to the on-board system, and switches guidance when a replan takes over."
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from enum import StrEnum
+from typing import Any
 
-from aircraft.units import MPS_PER_KT
+from aircraft.flight import engage_autopilot_from_manual
+from aircraft.units import M_PER_FT, MPS_PER_KT
 from bench.clock import MissionClock
 from bench.mcaplog import LogLevel
 from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder
 from bench.scenario.events import ThreatEvent, WindEvent
 from bench.scenario.mission import threat_zone
+from bench.sim.landing import ArrivalFlown, LandingFlown, fly_landing
 from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.takeoff import TakeoffFlown, fly_takeoff
 from bench.sim.timeline import Timeline
@@ -63,15 +67,31 @@ def take_off(world: World, onboard: OnboardSystem, recorder: Recorder, clock: Mi
     return flown
 
 
+#: at most this many approaches (the first, and one after a go-around) before the run ends
+MAX_APPROACHES = 2
+
+#: plans an arrival: (LW id, lat deg, lon deg, alt m, ground track rad, mass kg, LW ids not
+#: to divert to) -> bench.arrival.Arrival
+PlanArrival = Callable[..., Any]
+
+
 class Flight:
-    """Runs the loop over the world and the on-board system; the loop owns the clock."""
+    """Runs the loop over the world and the on-board system; the loop owns the clock. With
+    `plan_arrival`, the flight goes on after the last plan's landing waypoint: the approach
+    (guidance and the autopilot) and the landing (direct control) to a stop."""
 
     def __init__(self, *, world: World, onboard: OnboardSystem, timeline: Timeline,
                  recorder: Recorder, loop: FlightLoop, clock: MissionClock,
-                 envelope: PerformanceModel):
+                 envelope: PerformanceModel, plan_arrival: PlanArrival | None = None,
+                 wind_en_mps: tuple[float, float] = (0.0, 0.0), state_hz: float = 10.0):
         self.world, self.onboard, self.timeline = world, onboard, timeline
         self.recorder, self.loop, self.clock = recorder, loop, clock
         self.envelope = envelope
+        self.plan_arrival = plan_arrival
+        self.wind_en_mps = wind_en_mps  # the wind known on board (the forecast)
+        self.state_hz = state_hz
+        self.arrivals: list[ArrivalFlown] = []
+        self.waypoints = onboard.active.fp.waypoints  # of the flight plan guidance flies now
         self._seen_arrivals = 0
         self._last_aware_s = -math.inf
         self._last_tick_s = math.nan
@@ -87,11 +107,93 @@ class Flight:
                 return FlightEnd.ENDED
             if outcome is not LoopOutcome.STOPPED:
                 if outcome is LoopOutcome.FINISHED:
+                    if self.plan_arrival is not None:
+                        return self._arrive(until)
                     self.onboard.landed(self.loop.time_s)
                 return FlightEnd(outcome.value)
             guidance = self.onboard.take_over(self.loop.time_s, self.loop.read())
+            self.waypoints = self.onboard.active.fp.waypoints
             self.loop.plan_index = self.onboard.active.index
             self._seen_arrivals = len(self.loop.arrivals)
+
+    def _arrive(self, until_sim_s: float) -> FlightEnd:
+        """From the last plan's landing waypoint: plan the arrival (a diversion when the
+        crosswind there is over the limit), fly the approach to the FAF and land; after a
+        go-around, plan again from where it ended, up to `MAX_APPROACHES` approaches. Events,
+        awareness and replans are not served once the mission's LW is reached."""
+        act = self.onboard.active
+        lw_id = act.plan.node_ids[-1]
+        for _ in range(MAX_APPROACHES):
+            s = self.loop.read()
+            t = self.clock.mission_s(s.time_s)
+            arrival = self.plan_arrival(
+                lw_id, lat_deg=s.lat_deg, lon_deg=s.lon_deg, alt_m=s.alt_m,
+                course_rad=math.atan2(s.v_east_mps, s.v_north_mps), mass_kg=s.mass_kg)
+            if arrival.diverted_from is not None:
+                self.recorder.note(t, "diversion", f"crosswind on {arrival.diverted_from}'s "
+                                   f"runway over the limit: diverting to {arrival.lw_id}",
+                                   LogLevel.WARNING, to=arrival.lw_id)
+                self.onboard.landing_step(t, "divert")
+            lw_id = arrival.lw_id
+            self.recorder.note(t, "approach", f"approach to {arrival.runway_id} "
+                               f"({arrival.approach.kind}, {arrival.approach.orbit_sides} orbit "
+                               f"sides): {arrival.time_s:.0f} s and {arrival.fuel_kg:.2f} kg "
+                               f"planned to the stop", LogLevel.INFO)
+            self.onboard.landing_step(t, "approach")
+            self.world.ac.set("position/terrain-elevation-asl-ft",
+                              arrival.runway.elevation_m / M_PER_FT)
+            fuel0 = self.world.state().fuel_kg
+            self.waypoints = arrival.approach.plan.waypoints
+            seen = len(self.loop.arrivals)
+            outcome = self.loop.fly(Guidance(arrival.approach.plan, envelope=self.envelope),
+                                    until_time_s=until_sim_s)
+            del self.loop.arrivals[seen:]  # the approach's waypoints are no plan's
+            if outcome is not LoopOutcome.FINISHED:
+                return FlightEnd(outcome.value)
+            faf_s = self.loop.time_s
+            flown = self._land(arrival)
+            self.arrivals.append(ArrivalFlown(arrival, s.time_s, fuel0, s.mass_kg, faf_s,
+                                              flown))
+            if flown.stopped:
+                self.onboard.landed(flown.end_sim_s)
+                return FlightEnd.FINISHED
+            if flown.go_around_reason is None:  # out of time on the runway
+                return FlightEnd.TIMEOUT
+        self.recorder.note(self.clock.mission_s(self.loop.time_s), "landing_failed",
+                           f"no landing after {MAX_APPROACHES} approaches", LogLevel.ERROR)
+        return FlightEnd.ENDED
+
+    def _land(self, arrival) -> LandingFlown:
+        """The landing from the FAF (the loop's autopilot handed over), logged like the
+        take-off: the state at `state_hz`, each phase as a GO2LW sub-phase; a go-around is
+        flown for `GO_AROUND_S`, then the autopilot takes it over again."""
+        ac = self.world.ac
+        logged = ac.logged_state
+        clock, recorder = self.clock, self.recorder
+
+        def observe(s: GuidanceInput, _cmd) -> None:
+            recorder.aircraft_state(clock.mission_s(s.time_s), s, logged())
+
+        def step(name: str, sim_s: float) -> None:
+            t = clock.mission_s(sim_s)
+            recorder.note(t, "landing_phase", f"landing: {name}", LogLevel.INFO, phase=name)
+            self.onboard.landing_step(t, name)
+
+        flown = fly_landing(ac, arrival.runway, arrival.landing, wind_en_mps=self.wind_en_mps,
+                            observer=observe,
+                            observe_every_steps=max(1, round(1.0 / (self.state_hz * ac.dt_s))),
+                            on_phase=step)
+        t = clock.mission_s(flown.end_sim_s)
+        if flown.stopped:
+            recorder.note(t, "landed", f"stopped on {arrival.runway_id}: touchdown "
+                          f"{flown.touchdown_along_m:.0f} m past the threshold at "
+                          f"{flown.touchdown_sink_mps:.2f} m/s sink, "
+                          f"{flown.touchdown_xtrack_m:+.1f} m off the centreline", LogLevel.INFO)
+        elif flown.go_around_reason is not None:
+            recorder.note(t, "go_around", f"go-around: {flown.go_around_reason}",
+                          LogLevel.WARNING)
+            engage_autopilot_from_manual(ac)
+        return flown
 
     def _tick(self, s: GuidanceInput, sp: Setpoints) -> bool:
         """One guidance tick; True stops the loop (flight over, or a replan takes over)."""

@@ -137,11 +137,11 @@ def test_run_scenario_flies_the_drawn_values(tmp_path, monkeypatch):
 
     got = {}
 
-    def build(sc, perf):
+    def build(sc, perf, table):
         got["sc"] = sc
         raise Seen
 
-    monkeypatch.setattr(run, "build_mission", build)
+    monkeypatch.setattr(run, "planning_start", build)
     sc = dataclasses.replace(_load(tmp_path), seed=9)
     with pytest.raises(Seen):
         run.run_scenario(sc, out_dir=tmp_path)

@@ -138,8 +138,8 @@ OnChange = Callable[[float, dict[str, int], str | None, str, str | None], None]
 #: controller's (guidance.takeoff), then the departure leg from the climb-out point to the TOW
 #: (bench.departure), and the landing's
 SUB_PHASES = {"TO": ("runup", "roll", "rotate", "climb", "departure"),
-              "GO2LW": ("approach", "final", "flare", "touchdown", "rollout", "stopped",
-                        "go_around")}
+              "GO2LW": ("divert", "approach", "final", "flare", "touchdown", "rollout",
+                        "stopped", "go_around")}
 
 
 class Supervisor:
