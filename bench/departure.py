@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 from aircraft.performance import PerformanceTable
 from aircraft.takeoff_table import TakeoffCost, TakeoffTable, takeoff_speeds
+from aircraft.units import MPS_PER_KT
 from bench.errors import ScenarioError
 from bench.scenario import Scenario
 from bench.scenario.mission import build_mission, initial_state, origin_frame, wind_east_north_mps
@@ -106,8 +107,17 @@ def planning_start(sc: Scenario, perf: PerformanceModel, table: PerformanceTable
     heading = math.radians(rw.heading_deg)
     wind = wind_east_north_mps(sc)
     vr, vy = takeoff_speeds(table, rw.elevation_m, state.mass_kg)
-    cost = TakeoffTable().cost(mass_kg=state.mass_kg, elevation_m=rw.elevation_m,
-                               headwind_mps=headwind_mps(wind, heading),
+    takeoff_table = TakeoffTable()
+    head = headwind_mps(wind, heading)
+    lo_w, hi_w = takeoff_table.limits()["headwind_mps"]
+    if not lo_w <= head <= hi_w:
+        raise ScenarioError(sc.path, f"runways[{rw.id}]",
+                            f"a {abs(head) / MPS_PER_KT:.1f} kt {'tail' if head < 0 else 'head'}"
+                            f"wind on take-off (heading {rw.heading_deg:.0f}°); the take-off is "
+                            f"calibrated from {-lo_w / MPS_PER_KT:.1f} kt of tailwind to "
+                            f"{hi_w / MPS_PER_KT:.1f} kt of headwind: give a runway into the wind")
+    cost = takeoff_table.cost(mass_kg=state.mass_kg, elevation_m=rw.elevation_m,
+                               headwind_mps=head,
                                climb_out_agl_m=sc.flight.climb_out_agl_m)
     out_alt = rw.elevation_m + sc.flight.climb_out_agl_m
     mass = state.mass_kg - cost.fuel_kg
