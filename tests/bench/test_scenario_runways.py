@@ -181,19 +181,19 @@ def test_without_the_new_tables_a_scenario_has_no_runway(tmp_path):
     assert all(sc.runway_of(w.id) is None for w in sc.waypoints)
 
 
-def test_whole_flight_study_is_nominal_plus_runways():
+def test_whole_flight_is_nominal_plus_runways():
     ref = load_scenario(ROOT / "nominal.toml")
-    sc = load_scenario(ROOT / "studies" / "whole_flight.toml")
+    sc = load_scenario(ROOT / "whole_flight.toml")
     new = ("flight", "runways", "waypoint_runways")
     skip = ("path", "name", "description", "text", "sources", *new)
 
     def rest(s):
         return {f.name: getattr(s, f.name) for f in dataclasses.fields(s) if f.name not in skip}
-    assert rest(sc) == rest(ref)  # everything the planner and the flight read today is equal
+    assert rest(sc) == rest(ref)  # the mission is nominal's: only its two ends are added
     assert sc.flight.takeoff and sc.flight.landing
     tow = sc.runway_of("TOW")
     assert (tow.id, tow.elevation_m, tow.heading_deg, tow.length_m, tow.derived) == (
-        "RWY15", 164.0, 150.0, 1800.0, False)
+        "RWY15", 164.0, 90.0, 1800.0, False)
     for lw in ("LW1", "LW2"):
         r = sc.runway_of(lw)
         assert r.derived and r.elevation_m == 150.0 and r.length_m == 1500.0
