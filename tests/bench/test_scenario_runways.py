@@ -380,7 +380,7 @@ def test_a_derived_landing_runway_is_aligned_with_the_last_leg(tmp_path):
         grid = math.degrees(math.atan2(e_km - 25.0, n_km - 90.0)) % 360.0
         assert 0.1 < _angle_diff_deg(r.heading_deg, grid) < 0.3
     # on the nominal mission, from the EXUs (east) to LW1 (north-west of them): heading west
-    nominal = load_scenario(ROOT / "studies" / "whole_flight.toml")
+    nominal = load_scenario(ROOT / "whole_flight.toml")
     assert 250.0 < nominal.runway_of("LW1").heading_deg < 300.0
 
 
