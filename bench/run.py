@@ -372,6 +372,12 @@ def landing_figures(attempts: tuple[ArrivalFlown, ...]) -> dict:
         "headwind_kt": arr.headwind_mps / MPS_PER_KT,
         "time_planned_s": arr.time_s, "time_flown_s": f.end_sim_s - a.start_sim_s,
         "fuel_planned_kg": arr.fuel_kg, "fuel_flown_kg": a.fuel_start_kg - f.fuel_end_kg,
+        "approach_time_planned_s": arr.approach_time_s,
+        "approach_time_flown_s": a.faf_sim_s - a.start_sim_s,
+        "approach_fuel_planned_kg": arr.approach_fuel_kg,
+        "approach_fuel_flown_kg": a.fuel_start_kg - f.fuel_start_kg,
+        "landing_time_planned_s": arr.landing_cost.time_s, "landing_time_flown_s": f.time_s,
+        "landing_fuel_planned_kg": arr.landing_cost.fuel_kg, "landing_fuel_flown_kg": f.fuel_kg,
         "attempts": [{"runway": x.arrival.runway_id, "go_around": x.landing.go_around_reason,
                       "stopped": x.landing.stopped,
                       "phases": [p for p, _ in x.landing.phases]} for x in attempts]}

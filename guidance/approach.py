@@ -174,5 +174,7 @@ def plan_approach(runway: Runway, arrival_lat_deg: float, arrival_lon_deg: float
             raise ValueError(f"arrival {arrival_alt_m - pattern_alt:.0f} m above pattern "
                              f"height: more than {MAX_ORBIT_SIDES} orbit sides to lose it")
         orbit.insert(0, corners[(-len(orbit) - 1) % 4])
+        if math.dist(orbit[0], arrival) < 2.0 * radius:  # no leg from a corner to itself:
+            orbit.insert(0, corners[(-len(orbit) - 1) % 4])  # enter the orbit a side earlier
     kind = "pattern"
     return Approach(kind, len(orbit), plan, radius, st.faf_along_m, tuple(points))

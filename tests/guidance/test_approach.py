@@ -172,3 +172,15 @@ def test_geometry_errors_name_the_field():
         ApproachSettings(traffic="up")
     with pytest.raises(ValueError, match="glide_path_rad"):
         ApproachSettings(glide_path_rad=math.radians(12.0))
+
+
+def test_an_arrival_at_an_orbit_corner_enters_the_orbit_a_side_earlier():
+    # an LW at its runway's threshold is a corner of the descending orbit (the square between
+    # the downwind line and the centreline over the far end): no leg may start and end there
+    runway = Runway(0.5, 0.2, 0.0, math.radians(70.0), 1500.0)
+    for height in range(600, 1500, 37):  # every count of orbit sides
+        lat, lon, alt = runway.geodetic_of(0.0, 0.0, float(height))
+        approach = plan_approach(runway, lat, lon, alt, tas_mps=36.0,
+                                 settings=ApproachSettings(downwind_offset_m=1500.0))
+        pts = approach.points_along_xtrack_m
+        assert min(math.dist(a, b) for a, b in zip(pts, pts[1:])) > 2 * approach.turn_radius_m
