@@ -183,4 +183,5 @@ def test_an_arrival_at_an_orbit_corner_enters_the_orbit_a_side_earlier():
         approach = plan_approach(runway, lat, lon, alt, tas_mps=36.0,
                                  settings=ApproachSettings(downwind_offset_m=1500.0))
         pts = approach.points_along_xtrack_m
-        assert min(math.dist(a, b) for a, b in zip(pts, pts[1:])) > 2 * approach.turn_radius_m
+        gaps = [math.dist(a, b) for a, b in itertools.pairwise(pts)]
+        assert min(gaps) > 2 * approach.turn_radius_m
