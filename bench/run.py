@@ -67,6 +67,9 @@ class RunSettings:
     guidance_hz: float = 5.0  # guidance (lateral, vertical, speed) update rate
     time_limit_factor: float = 1.5  # the flight may last this many times the planned duration
     time_limit_margin_s: float = 600.0  # ... plus this, before it is stopped as a timeout
+    #: ... plus this when the flight lands (`[flight] landing`): the arrival is planned at the
+    #: LW (a descending orbit from a high LW and a diversion can take most of an hour)
+    landing_allowance_s: float = 3600.0
 
 
 def json_safe(value):
@@ -276,8 +279,11 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
         timeline = Timeline(sc.events, frame)
         hook = None if progress is None else (lambda t: progress(t, ev.duration_s))
         record, realtime_factor = _fly(sc, settings, world, onboard, recorder, clock, timeline,
-                                       max_time_s=settings.time_limit_factor * ev.duration_s
-                                       + settings.time_limit_margin_s, progress=hook,
+                                       max_time_s=ev.arrival_s[0]
+                                       + settings.time_limit_factor * ev.duration_s
+                                       + settings.time_limit_margin_s
+                                       + (settings.landing_allowance_s if sc.flight.landing
+                                          else 0.0), progress=hook,
                                        takeoff=takeoff)
         result.fuel_gust_kg = world.gust_fuel_kg
         _alarm_delays(recorder.events, record)
