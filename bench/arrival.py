@@ -22,6 +22,7 @@ from aircraft.landing_table import (
     landing_speed_mps,
 )
 from aircraft.performance import PerformanceTable
+from aircraft.units import MPS_PER_KT
 from bench.scenario import Scenario
 from guidance.approach import Approach, ApproachSettings, plan_approach
 from guidance.landing import LandingSettings, crosswind_mps, headwind_mps
@@ -174,3 +175,51 @@ def plan_arrival(sc: Scenario, lw_id: str, lw_ids: tuple[str, ...], **kw) -> Arr
     if not options:
         return here
     return plan_landing(sc, min(options)[1], diverted_from=lw_id, **kw)
+
+
+def check_arrivals(sc: Scenario, table: PerformanceTable, landing_table: LandingTable,
+                   masses_kg: tuple[float, ...]) -> None:
+    """Before the flight: every LW's runway can be landed on in the known wind at each of
+    `masses_kg` (the heaviest and the lightest the flight can have): its elevation and
+    headwind inside the landing's calibration, an approach its geometry can fly from the LW,
+    and a stop on the runway. ScenarioError naming the runway (or the wind) otherwise."""
+    from bench.departure import runway_key
+    from bench.errors import ScenarioError
+    from bench.scenario.mission import wind_east_north_mps
+
+    wind = wind_east_north_mps(sc)
+    limits = landing_table.limits()
+    for w in sc.waypoints:
+        if w.type != "LW":
+            continue
+        rw = sc.runway_of(w.id)
+        key = runway_key(rw, w.id)
+        lo, hi = limits["elevation_m"]
+        if not lo <= rw.elevation_m <= hi:
+            raise ScenarioError(sc.path, key, f"elevation {rw.elevation_m:g} m: the landing is "
+                                f"calibrated from {lo:g} to {hi:g} m")
+        _, head = wind_on_runway_mps(guidance_runway(sc, w.id)[1], wind)
+        lo, hi = limits["headwind_mps"]
+        if not lo <= head <= hi:
+            kind = "tail" if head < 0 else "head"
+            raise ScenarioError(sc.path, "environment.wind_kt",
+                                f"{abs(head) / MPS_PER_KT:.1f} kt of {kind}wind on {w.id}'s "
+                                f"runway: the landing is calibrated from "
+                                f"{-lo / MPS_PER_KT:.1f} kt of tailwind to "
+                                f"{hi / MPS_PER_KT:.1f} kt of headwind")
+        lo, hi = limits["mass_kg"]
+        for mass in masses_kg:
+            if not lo <= mass <= hi:
+                raise ScenarioError(sc.path, "aircraft", f"a landing mass of {mass:.0f} kg: "
+                                    f"the landing is calibrated from {lo:g} to {hi:g} kg")
+            try:
+                a = plan_landing(sc, w.id, lat_deg=w.lat_deg, lon_deg=w.lon_deg, alt_m=w.alt_m,
+                                 course_rad=None, mass_kg=mass, wind_en_mps=wind, table=table,
+                                 landing_table=landing_table)
+            except ValueError as exc:
+                raise ScenarioError(sc.path, key, f"no approach from {w.id} in the known "
+                                    f"wind: {exc}") from None
+            if a.landing_cost.stop_along_m > rw.length_m:
+                raise ScenarioError(sc.path, key, f"{rw.length_m:.0f} m long: the landing "
+                                    f"stops {a.landing_cost.stop_along_m:.0f} m past the "
+                                    f"threshold at {mass:.0f} kg")

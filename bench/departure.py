@@ -18,6 +18,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+from aircraft.landing_table import LandingTable
 from aircraft.performance import PerformanceTable
 from aircraft.takeoff_table import TakeoffCost, TakeoffTable, takeoff_speeds
 from aircraft.units import MPS_PER_KT
@@ -64,6 +65,13 @@ DEPARTURE_BAND_FRACTION = 0.5
 MIN_DEPARTURE_M = 3000.0
 
 
+def runway_key(rw, waypoint_id: str) -> str:
+    """Where a runway's problem lies in the file: `runways[ID]`, or, for a runway the loader
+    derived, the waypoint it was derived at (its elevation is `[flight] field_elevation_m`)."""
+    return (f"waypoints[{waypoint_id}] (its derived runway)" if rw.derived
+            else f"runways[{rw.id}]")
+
+
 def departure_distance_m(perf: PerformanceModel, *, tas_mps: float, alt_from_m: float,
                          alt_to_m: float, mass_kg: float, tailwind_mps: float) -> float:
     """Ground distance (m) the departure leg's climb (or descent) from `alt_from_m` to
@@ -97,28 +105,53 @@ def planning_start(sc: Scenario, perf: PerformanceModel, table: PerformanceTable
                    ) -> tuple[Mission, PlanState, Departure | None]:
     """The mission, the state its plan starts from and the take-off before it (None: the
     flight starts airborne over the TOW, `[flight] takeoff` off): what `bench run` and `bench
-    plan` plan and fly alike. ScenarioError when a given runway's departure leg is too short
+    plan` plan and fly alike. ScenarioError when a runway cannot be used in the known wind
+    (take-off or landing outside their calibration, a crosswind over the limit on take-off, a
+    runway shorter than the roll, no approach) or a given runway's departure leg is too short
     to climb to the TOW's altitude."""
     mission, state = build_mission(sc, perf), initial_state(sc)
+    if sc.flight.landing:  # every LW can be landed on, heavy or light
+        from bench.arrival import check_arrivals
+
+        check_arrivals(sc, table, LandingTable(), (
+            state.mass_kg, state.mass_kg - state.fuel_kg + sc.reserve_kg))
     if not sc.flight.takeoff:
         return mission, state, None
     rw = sc.runway_of(state.node_id)
     tow = mission.node(state.node_id).pos_m
     heading = math.radians(rw.heading_deg)
     wind = wind_east_north_mps(sc)
+    key = runway_key(rw, state.node_id)
     vr, vy = takeoff_speeds(table, rw.elevation_m, state.mass_kg)
     takeoff_table = TakeoffTable()
     head = headwind_mps(wind, heading)
-    lo_w, hi_w = takeoff_table.limits()["headwind_mps"]
+    limits = takeoff_table.limits()
+    lo_w, hi_w = limits["headwind_mps"]
     if not lo_w <= head <= hi_w:
-        raise ScenarioError(sc.path, f"runways[{rw.id}]",
+        raise ScenarioError(sc.path, key,
                             f"a {abs(head) / MPS_PER_KT:.1f} kt {'tail' if head < 0 else 'head'}"
                             f"wind on take-off (heading {rw.heading_deg:.0f}°); the take-off is "
                             f"calibrated from {-lo_w / MPS_PER_KT:.1f} kt of tailwind to "
                             f"{hi_w / MPS_PER_KT:.1f} kt of headwind: give a runway into the wind")
+    lo_e, hi_e = limits["elevation_m"]
+    if not lo_e <= rw.elevation_m <= hi_e:
+        raise ScenarioError(sc.path, key, f"elevation {rw.elevation_m:g} m: the take-off is "
+                            f"calibrated from {lo_e:g} to {hi_e:g} m")
+    lo_m, hi_m = limits["mass_kg"]
+    if not lo_m <= state.mass_kg <= hi_m:
+        raise ScenarioError(sc.path, "aircraft", f"take-off mass {state.mass_kg:.0f} kg: the "
+                            f"take-off is calibrated from {lo_m:g} to {hi_m:g} kg")
+    cross = abs(wind[0] * math.cos(heading) - wind[1] * math.sin(heading))
+    if cross > sc.flight.crosswind_limit_mps:
+        raise ScenarioError(sc.path, key, f"{cross / MPS_PER_KT:.1f} kt of crosswind on "
+                            f"take-off, over the {sc.flight.crosswind_limit_mps / MPS_PER_KT:.1f}"
+                            f" kt limit ([flight] crosswind_limit_kt)")
     cost = takeoff_table.cost(mass_kg=state.mass_kg, elevation_m=rw.elevation_m,
                                headwind_mps=head,
                                climb_out_agl_m=sc.flight.climb_out_agl_m)
+    if cost.ground_roll_m > rw.length_m:
+        raise ScenarioError(sc.path, key, f"{rw.length_m:.0f} m long: the take-off's ground "
+                            f"roll is {cost.ground_roll_m:.0f} m")
     out_alt = rw.elevation_m + sc.flight.climb_out_agl_m
     mass = state.mass_kg - cost.fuel_kg
     ux, uy = math.sin(heading), math.cos(heading)
@@ -134,11 +167,13 @@ def planning_start(sc: Scenario, perf: PerformanceModel, table: PerformanceTable
         threshold = (rw.east_m, rw.north_m)
     out = (threshold[0] + cost.along_m * ux, threshold[1] + cost.along_m * uy, out_alt)
     if not rw.derived:
+        course = math.atan2(tow[0] - out[0], tow[1] - out[1])  # of the departure leg
+        along = wind[0] * math.sin(course) + wind[1] * math.cos(course)
         need = departure_distance_m(perf, tas_mps=lo, alt_from_m=out_alt,
-                                    alt_to_m=tow[2], mass_kg=mass, tailwind_mps=tail)
+                                    alt_to_m=tow[2], mass_kg=mass, tailwind_mps=along)
         have = math.hypot(tow[0] - out[0], tow[1] - out[1])
         if have < need:
-            raise ScenarioError(sc.path, f"runways[{rw.id}]",
+            raise ScenarioError(sc.path, key,
                                 f"the TOW is {have / 1000:.1f} km from the runway's climb-out "
                                 f"point; climbing from there ({out_alt:.0f} m) to the TOW's "
                                 f"{tow[2]:.0f} m needs at least {need / 1000:.1f} km")

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from aircraft.calibrate import EMPTY_MASS_KG
+from aircraft.errors import PerformanceTableError
 from aircraft.landing_table import LandingTable
 from aircraft.performance import PerformanceTable
 from aircraft.units import MPS_PER_KT
@@ -39,7 +40,7 @@ from bench.scenario.mission import (
     planning_performance,
     wind_east_north_mps,
 )
-from bench.sim.flight import Flight, FlightEnd, take_off
+from bench.sim.flight import ArrivalImpossible, Flight, FlightEnd, take_off
 from bench.sim.landing import ArrivalFlown
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline, event_summaries
@@ -67,9 +68,6 @@ class RunSettings:
     guidance_hz: float = 5.0  # guidance (lateral, vertical, speed) update rate
     time_limit_factor: float = 1.5  # the flight may last this many times the planned duration
     time_limit_margin_s: float = 600.0  # ... plus this, before it is stopped as a timeout
-    #: ... plus this when the flight lands (`[flight] landing`): the arrival is planned at the
-    #: LW (a descending orbit from a high LW and a diversion can take most of an hour)
-    landing_allowance_s: float = 3600.0
 
 
 def json_safe(value):
@@ -281,9 +279,7 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
         record, realtime_factor = _fly(sc, settings, world, onboard, recorder, clock, timeline,
                                        max_time_s=ev.arrival_s[0]
                                        + settings.time_limit_factor * ev.duration_s
-                                       + settings.time_limit_margin_s
-                                       + (settings.landing_allowance_s if sc.flight.landing
-                                          else 0.0), progress=hook,
+                                       + settings.time_limit_margin_s, progress=hook,
                                        takeoff=takeoff)
         result.fuel_gust_kg = world.gust_fuel_kg
         _alarm_delays(recorder.events, record)
@@ -319,22 +315,34 @@ def _start_world(sc: Scenario, seed: int, mission: Mission, plan: Plan, tas_mps:
         heading_rad=math.atan2(nxt[0] - tow[0], nxt[1] - tow[1]), fuel_kg=sc.fuel_kg,
         payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc), turbulence=sc.turbulence,
         seed=seed, table=table,
-        settings=WorldSettings(turbulence_wind_20ft_mps=sc.turbulence_wind_20ft_mps))
+        settings=WorldSettings(turbulence_wind_20ft_mps=sc.turbulence_wind_20ft_mps,
+                               floor_m=world_floor_m(sc)))
+
+
+def world_floor_m(sc: Scenario) -> float:
+    """The world's floor in flight (m MSL; the approach lowers it to the runway's): the
+    default (no terrain model below it), or, for a whole flight, half the climb-out height
+    above the highest runway in use, the ground the scenario knows (every waypoint is at least
+    the climb-out height above it)."""
+    fl = sc.flight
+    if not (fl.takeoff or fl.landing):
+        return WorldSettings.floor_m
+    used = [w.id for w in sc.waypoints
+            if (w.type == "TOW" and fl.takeoff) or (w.type == "LW" and fl.landing)]
+    return max(sc.runway_of(i).elevation_m for i in used) + 0.5 * fl.climb_out_agl_m
 
 
 def _runway_world(sc: Scenario, seed: int, mission: Mission, departure: Departure,
                   frame: LocalFrame, table: PerformanceTable) -> World:
-    """The aircraft at rest at the start of the departure's runway, before brake release; the
-    world's floor below the climb-out (the runway is the ground there)."""
+    """The aircraft at rest at the start of the departure's runway, before brake release."""
     rw = departure.runway
-    floor = min(WorldSettings.floor_m, rw.elevation_m + 0.5 * departure.climb_out_agl_m)
     return World.on_runway(
         frame=frame, zones=mission.zones, lat_deg=rw.threshold_lat_deg,
         lon_deg=rw.threshold_lon_deg, elevation_m=rw.elevation_m, heading_rad=rw.heading_rad,
         fuel_kg=sc.fuel_kg, payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc),
         turbulence=sc.turbulence, seed=seed, table=table,
         settings=WorldSettings(turbulence_wind_20ft_mps=sc.turbulence_wind_20ft_mps,
-                               floor_m=floor))
+                               floor_m=world_floor_m(sc)))
 
 
 def takeoff_figures(to: TakeoffRecord, departure: Departure) -> dict:
@@ -428,8 +436,11 @@ def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSyst
         landing_table = LandingTable()
 
         def arrive(lw_id: str, **at) -> Arrival:
-            return plan_arrival(sc, lw_id, lw_ids, wind_en_mps=wind, table=onboard.table,
-                                landing_table=landing_table, **at)
+            try:
+                return plan_arrival(sc, lw_id, lw_ids, table=onboard.table,
+                                    landing_table=landing_table, **at)
+            except (PerformanceTableError, ValueError) as exc:  # a wind event made it so
+                raise ArrivalImpossible(str(exc)) from None
 
     flight = Flight(world=world, onboard=onboard, timeline=timeline,
                     recorder=recorder, loop=loop, clock=clock, envelope=onboard.table,

@@ -102,6 +102,10 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
         fuel_start = to.flown.fuel_start_kg
         legs = ((clock.mission_s(to.flown.end_sim_s), takeoff_row(to)), *legs)
     fuel_end = float(np.interp(end_t, times, fuel_t))
+    fuel_min = min(fuel_t)
+    if last is not None and landing is not None:  # the reserve is judged at the LW, as the
+        # planner plans it; the arrival's fuel is the landing's (`bench run --json` landing)
+        fuel_min = min(f for t, f in zip(times, fuel_t, strict=True) if t <= landing + 1e-6)
     if last is not None:  # the arrival after the LW: each attempt's own prediction (a
         # go-around's approach, flown, counts as planned: no plan can know it)
         lw_id = rec.plans[-1].plan.node_ids[-1]
@@ -128,7 +132,7 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
     out = outcome(rec.plans, rec.arrivals, clock, rec.exposure_at,
                   first.p_alive * math.exp(-expo_planned), window_tol_s=window_tol_s)
     measures = FlightMeasures(
-        landed=landed, fuel_min_kg=min(min(fuel_t), fuel_end), worst_window_s=worst_window,
+        landed=landed, fuel_min_kg=fuel_min, worst_window_s=worst_window,
         exposure_planned=expo_planned, exposure_flown=rec.exposure,
         fuel_planned_kg=fuel_planned,
         fuel_flown_kg=fuel_start - fuel_end,

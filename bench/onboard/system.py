@@ -100,6 +100,13 @@ class OnboardSystem:
             self.active = self.plans[0] = replace(self.active, start_sim_s=sim_s)
         self._leg_started(self.active, 0, self.active.start_sim_s)
 
+    def mass_estimate_kg(self) -> float:
+        """The mass the on-board system believes (kg): the empty mass its plans count plus the
+        awareness' fuel estimate (the first plan's mass before any estimate)."""
+        if self.estimate is None:
+            return self.plans[0].state.mass_kg
+        return self._empty_mass_kg + self.estimate.fuel_est_kg
+
     def landing_step(self, t_s: float, name: str) -> None:
         """A step of the arrival begins at mission time `t_s` (the supervisor's GO2LW
         sub-phases: divert, approach, final, flare, touchdown, rollout, stopped, go_around)."""

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from enum import StrEnum
 from typing import Any
 
@@ -16,7 +17,7 @@ from bench.mcaplog import LogLevel
 from bench.onboard.system import OnboardSystem
 from bench.recorder import Recorder
 from bench.scenario.events import ThreatEvent, WindEvent
-from bench.scenario.mission import threat_zone
+from bench.scenario.mission import threat_zone, wind_from_to_en_mps
 from bench.sim.landing import ArrivalFlown, LandingFlown, fly_landing
 from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.takeoff import TakeoffFlown, fly_takeoff
@@ -69,9 +70,20 @@ def take_off(world: World, onboard: OnboardSystem, recorder: Recorder, clock: Mi
 
 #: at most this many approaches (the first, and one after a go-around) before the run ends
 MAX_APPROACHES = 2
+#: an arrival may last this many times its planned duration, plus the margin (s)
+ARRIVAL_TIME_FACTOR = 1.5
+ARRIVAL_TIME_MARGIN_S = 600.0
+#: the world's floor in the approach: this far below the runway (m), i.e. in the ground
+FLOOR_BELOW_RUNWAY_M = 5.0
 
-#: plans an arrival: (LW id, lat deg, lon deg, alt m, ground track rad, mass kg, LW ids not
-#: to divert to) -> bench.arrival.Arrival
+
+class ArrivalImpossible(ValueError):
+    """No arrival can be planned (a wind or a runway outside what the landing is calibrated
+    for, or an approach geometry the wind makes unflyable): the run says why and ends."""
+
+#: plans an arrival: (LW id; keywords lat_deg, lon_deg, alt_m, course_rad, mass_kg (the
+#: on-board estimate), wind_en_mps (the known wind)) -> bench.arrival.Arrival; raises
+#: ArrivalImpossible when none can be planned
 PlanArrival = Callable[..., Any]
 
 
@@ -126,9 +138,19 @@ class Flight:
         for _ in range(MAX_APPROACHES):
             s = self.loop.read()
             t = self.clock.mission_s(s.time_s)
-            arrival = self.plan_arrival(
-                lw_id, lat_deg=s.lat_deg, lon_deg=s.lon_deg, alt_m=s.alt_m,
-                course_rad=math.atan2(s.v_east_mps, s.v_north_mps), mass_kg=s.mass_kg)
+            try:
+                arrival = self.plan_arrival(
+                    lw_id, lat_deg=s.lat_deg, lon_deg=s.lon_deg, alt_m=s.alt_m,
+                    course_rad=math.atan2(s.v_east_mps, s.v_north_mps),
+                    mass_kg=self.onboard.mass_estimate_kg(), wind_en_mps=self.wind_en_mps)
+            except ArrivalImpossible as exc:
+                self.recorder.note(t, "landing_failed", f"no arrival at {lw_id}: {exc}",
+                                   LogLevel.ERROR)
+                self.world.ended = f"no arrival at {lw_id}: {exc}"
+                return FlightEnd.ENDED
+            # the arrival's own time limit: it is planned now (a high LW's orbit, a diversion)
+            until_sim_s = max(until_sim_s, s.time_s + ARRIVAL_TIME_FACTOR * arrival.time_s
+                              + ARRIVAL_TIME_MARGIN_S)
             if arrival.diverted_from is not None:
                 self.recorder.note(t, "diversion", f"crosswind on {arrival.diverted_from}'s "
                                    f"runway over the limit: diverting to {arrival.lw_id}",
@@ -145,10 +167,18 @@ class Flight:
             fuel0 = self.world.state().fuel_kg
             self.waypoints = arrival.approach.plan.waypoints
             seen = len(self.loop.arrivals)
+            # below the runway is below the ground: the world's floor for the approach
+            self.world.settings = replace(self.world.settings,
+                                          floor_m=arrival.runway.elevation_m - FLOOR_BELOW_RUNWAY_M)
             outcome = self.loop.fly(Guidance(arrival.approach.plan, envelope=self.envelope),
-                                    until_time_s=until_sim_s)
+                                    until_time_s=until_sim_s, monitor=self._approach_tick)
             del self.loop.arrivals[seen:]  # the approach's waypoints are no plan's
+            if self.world.ended:
+                return FlightEnd.ENDED
             if outcome is not LoopOutcome.FINISHED:
+                self.recorder.note(self.clock.mission_s(self.loop.time_s), "landing_failed",
+                                   f"the approach to {arrival.runway_id} timed out",
+                                   LogLevel.ERROR)
                 return FlightEnd(outcome.value)
             faf_s = self.loop.time_s
             flown = self._land(arrival)
@@ -162,6 +192,22 @@ class Flight:
         self.recorder.note(self.clock.mission_s(self.loop.time_s), "landing_failed",
                            f"no landing after {MAX_APPROACHES} approaches", LogLevel.ERROR)
         return FlightEnd.ENDED
+
+    def _approach_tick(self, s: GuidanceInput, sp: Setpoints) -> bool:
+        """A guidance tick of the approach: the world's truth (floor, exposure, gusts) goes on;
+        nothing on board is served (the mission is over). True: the flight ended."""
+        t = self.clock.mission_s(s.time_s)
+        dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
+        self._last_tick_s = s.time_s
+        e, n, _ = self.world.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
+        if not self.world.advance(t, dt, e, n, s.alt_m):
+            self.recorder.note(t, "flight_ended", f"flight ended: {self.world.ended}",
+                               LogLevel.ERROR)
+            return True
+        if t - self._last_aware_s >= self.onboard.settings.aware_period_s - 1e-9:
+            self._last_aware_s = t
+            self.world.sample_exposure(t)
+        return False
 
     def _land(self, arrival) -> LandingFlown:
         """The landing from the FAF (the loop's autopilot handed over), logged like the
@@ -224,6 +270,7 @@ class Flight:
                 self.world.set_wind(event.wind_from_deg, event.wind_mps)
                 if not event.forecast:
                     continue  # the truth changes; nobody on board is told
+                self.wind_en_mps = wind_from_to_en_mps(event.wind_from_deg, event.wind_mps)
             elif isinstance(event, ThreatEvent):
                 self.world.add_zone(threat_zone(event, self.world.frame))
             self.onboard.operator_event(t, event, e, n)
