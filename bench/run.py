@@ -272,7 +272,8 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
                              vr_mps=departure.vr_mps, vy_mps=departure.vy_mps,
                              climb_out_agl_m=departure.climb_out_agl_m,
                              state_hz=settings.state_hz)
-            takeoff = TakeoffRecord(departure.runway_id, plan.node_ids[0],
+            takeoff = TakeoffRecord(departure.runway_id, departure.runway.length_m,
+                                    plan.node_ids[0],
                                     departure.cost.time_s, departure.cost.fuel_kg, flown)
         timeline = Timeline(sc.events, frame)
         hook = None if progress is None else (lambda t: progress(t, ev.duration_s))
@@ -358,6 +359,8 @@ def takeoff_figures(to: TakeoffRecord, departure: Departure) -> dict:
             "vr_kt": departure.vr_mps / MPS_PER_KT, "vy_kt": departure.vy_mps / MPS_PER_KT,
             "time_planned_s": c.time_s, "time_flown_s": f.time_s,
             "fuel_planned_kg": c.fuel_kg, "fuel_flown_kg": f.fuel_kg,
+            "liftoff_from_threshold_m": f.liftoff_along_m,
+            "runway_length_m": to.runway_length_m,
             "climb_out_along_error_m": f.end_along_m - c.along_m,
             "climb_out_xtrack_m": f.end_xtrack_m,
             "centreline_max_m": f.max_xtrack_on_ground_m,

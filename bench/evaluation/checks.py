@@ -56,6 +56,8 @@ class FlightMeasures:
     supervised: bool  # the scenario has events: replan count and safety are judged
     detection_delays_s: tuple[tuple[str, float], ...]
     landing: LandingMeasures | None = None  # a landing was flown to the end
+    #: a take-off was flown: (where it lifted off, the runway's length), m from the threshold
+    takeoff_liftoff_m: tuple[float, float] | None = None
 
     @property
     def fuel_error_pct(self) -> float:
@@ -92,6 +94,9 @@ def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
                                float(m.replans), float(expect.replans_max), "replans"))
         out.append(CheckResult("safe_plan_held", not m.fallback_unsafe,
                                float(not m.fallback_unsafe), 1.0, "bool"))
+    if m.takeoff_liftoff_m is not None:
+        along, length = m.takeoff_liftoff_m
+        out.append(CheckResult("liftoff_on_runway", along <= length, along, length, "m"))
     ld = m.landing
     if ld is not None:
         first, last = ld.touchdown_zone_m

@@ -141,5 +141,7 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
         fallback_unsafe=rec.fallback_unsafe, supervised=supervised,
         detection_delays_s=tuple((f.event.id, d) for f, d, _ in
                                  detection_delays_s(rec.failures, rec.alarm_times_s)),
-        landing=None if last is None or not last.landing.stopped else landing_measures(last))
+        landing=None if last is None or not last.landing.stopped else landing_measures(last),
+        takeoff_liftoff_m=None if to is None else (to.flown.liftoff_along_m,
+                                                   to.runway_length_m))
     return FlownMission(legs, measures, out)

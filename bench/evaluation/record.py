@@ -24,7 +24,8 @@ class TakeoffRecord:
     from the run-up to the climb-out point) and what was flown."""
 
     runway_id: str
-    tow_id: str  # the plan's take-off waypoint: the climb-out point
+    runway_length_m: float
+    tow_id: str  # the plan's start: the climb-out point (the departure's start node)
     planned_time_s: float
     planned_fuel_kg: float
     flown: TakeoffFlown

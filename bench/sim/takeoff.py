@@ -50,6 +50,7 @@ class TakeoffFlown:
     fuel_start_kg: float
     fuel_end_kg: float
     ground_roll_m: float
+    liftoff_along_m: float  # from the runway threshold, where the last wheel left it
     liftoff_tas_mps: float
     liftoff_ground_speed_mps: float
     end_along_m: float  # from the runway threshold along its heading
@@ -146,7 +147,8 @@ def fly_takeoff(ac: Aircraft, runway: Runway, settings: TakeoffSettings, *,
     return TakeoffFlown(
         start_sim_s=start_s, release_sim_s=ctl.release_time_s, liftoff_sim_s=liftoff[0],
         end_sim_s=s.time_s, fuel_start_kg=fuel_start, fuel_end_kg=s.fuel_kg,
-        ground_roll_m=liftoff[1] - release_along, liftoff_tas_mps=liftoff[2],
+        ground_roll_m=liftoff[1] - release_along, liftoff_along_m=liftoff[1],
+        liftoff_tas_mps=liftoff[2],
         liftoff_ground_speed_mps=liftoff[3], end_along_m=cmd.along_m, end_xtrack_m=cmd.xtrack_m,
         end_alt_m=s.alt_m, max_xtrack_on_ground_m=max_xtrack, structure_contact=touched,
         phases=tuple(phases), crossings=tuple(crossings))
