@@ -9,6 +9,7 @@ detour priced alone and summed) is kept for the '-paper' rules.
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 from dataclasses import dataclass, field
@@ -498,24 +499,13 @@ class RouteBound:
         return out
 
     def _costs_line(self, lg, node, last_arc, available, pending, txs):
-        items, back, lw_arcs = self._core(lg, available, pending, tuple(txs))
-        dist = lg.dist
-        outs = np.nonzero(lg.src == node)[0]
+        items, back, lw_arcs, cols = self._core(lg, available, pending, tuple(txs))
+        outs, c0 = self._first_arcs(lg, node, last_arc)
         m = len(items)
         cost = np.full(1 << m, math.inf)
         if not len(outs):
             return cost, _bits(m)
-        c0 = lg.cost[outs]
-        if last_arc >= 0 and node in lg.pairs:
-            ins, heads, shorten = lg.pairs[node]
-            row = int(np.nonzero(ins == lg.src[last_arc])[0][0])
-            col = np.searchsorted(heads, lg.dst[outs])  # heads are sorted (np.nonzero)
-            s = shorten[row, col]
-            # both legs lose the cut: the new one (q) and the prefix's last (its μ)
-            c0 = np.where(lg.dst[outs] == lg.src[last_arc], math.inf,
-                          c0 - s * (lg.q[outs] + lg.mu[last_arc]))
-        cols = np.concatenate([lw_arcs, *(it[0] for it in items)])
-        start = np.min(c0[:, None] + dist[np.ix_(outs, cols)], axis=0)
+        start = np.min(c0[:, None] + lg.dist[np.ix_(outs, cols)], axis=0)
         cost[0] = float(np.min(start[:len(lw_arcs)], initial=math.inf))
         firsts, at = [], len(lw_arcs)
         for it in items:
@@ -528,6 +518,26 @@ class RouteBound:
                     best = min(best, float(np.min(firsts[i] + back[mask ^ 1 << i][i])))
             cost[mask] = best
         return cost, _bits(m)
+
+    def _first_arcs(self, lg, node: int, last_arc: int) -> tuple[np.ndarray, np.ndarray]:
+        """(arcs out of the node, the cost of each as the route's first: its C less the turn's
+        cut from last_arc, inf back along it); cached per (graph, node, last arc)."""
+        key = ("first", id(lg), node, last_arc)
+        hit = self.cache.get(key)
+        if hit is not None:
+            return hit
+        outs = np.nonzero(lg.src == node)[0]
+        c0 = lg.cost[outs]
+        if len(outs) and last_arc >= 0 and node in lg.pairs:
+            ins, heads, shorten = lg.pairs[node]
+            row = int(np.nonzero(ins == lg.src[last_arc])[0][0])
+            col = np.searchsorted(heads, lg.dst[outs])  # heads are sorted (np.nonzero)
+            s = shorten[row, col]
+            # both legs lose the cut: the new one (q) and the prefix's last (its μ)
+            c0 = np.where(lg.dst[outs] == lg.src[last_arc], math.inf,
+                          c0 - s * (lg.q[outs] + lg.mu[last_arc]))
+        out = self.cache[key] = (outs, c0)
+        return out
 
     def _core(self, lg, available, pending, txs):
         """Items (states = arcs, cost to land after each) and the backward table: back[R][i]
@@ -564,7 +574,9 @@ class RouteBound:
                         nxt = back[mask ^ 1 << j][j]
                         best = np.minimum(best, np.min(between[i][j] + nxt[None, :], axis=1))
                 back[mask][i] = best
-        out = self.cache[key] = (items, back, np.nonzero(lg.to_lw == 0.0)[0])
+        lw_arcs = np.nonzero(lg.to_lw == 0.0)[0]
+        cols = np.concatenate([lw_arcs, *(it[0] for it in items)])  # the first steps' targets
+        out = self.cache[key] = (items, back, lw_arcs, cols)
         return out
 
     def _costs_nodes(self, node, available, pending, txs):
@@ -604,9 +616,12 @@ class RouteBound:
         return float(np.min(cost - bits @ values)) + loss  # inf − finite stays inf
 
 
+@functools.cache
 def _bits(m: int) -> np.ndarray:
-    """(2^m, m) membership of each item in each subset mask."""
-    return ((np.arange(1 << m)[:, None] >> np.arange(m)[None, :]) & 1).astype(float)
+    """(2^m, m) membership of each item in each subset mask (one read-only array per m)."""
+    out = ((np.arange(1 << m)[:, None] >> np.arange(m)[None, :]) & 1).astype(float)
+    out.flags.writeable = False
+    return out
 
 
 def _subset_dp(items, start_rows, land: float, between) -> tuple[np.ndarray, np.ndarray]:

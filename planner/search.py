@@ -222,10 +222,12 @@ def _available(ctx: _Ctx, observed, used: frozenset[int], here: int) -> tuple[in
 def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozenset[int], *,
        fixed: fixed_speed.FixedSpeed | None = None, visited: frozenset[int] = frozenset(),
        p_bounds: tuple[float, float, float] | None = None, observed=None, pend_ids=None,
-       want_bound: bool = True, t_min: float = 0.0) -> tuple[float, float]:
+       want_bound: bool = True, want_h: bool = True, t_min: float = 0.0
+       ) -> tuple[float, float]:
     """(h of the variant, route bound b) at the end of legs; b is nan with the paper's rules.
     p_bounds (survival now, at most, at least) and observed/pending override the solution's
-    (a child before its speeds are optimised)."""
+    (a child before its speeds are optimised). With the default rules and `want_h` false, h is
+    not computed (nan): the callers that prune or steer on b alone skip its route problem."""
     m = ctx.mission
     node = legs[-1].node if legs else m.index[ctx.state.node_id]
     if observed is not None:
@@ -253,9 +255,12 @@ def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozen
     if legs and ctx.tables.line is not None:
         prev = legs[-2].node if len(legs) > 1 else m.index[ctx.state.node_id]
         last_arc = int(ctx.tables.line.arc_id[prev, node])
-    h = estimate(strat.heuristic, m, ctx.tables, node=node, available=avail,
-                 pending_profit=pending, p_alive=p_cur, p_alive_max=p_max, p_alive_min=p_min,
-                 visited=visited, route=ctx.route, paper=strat.paper_rules, last_arc=last_arc)
+    h = math.nan
+    if want_h or strat.paper_rules or not want_bound:
+        h = estimate(strat.heuristic, m, ctx.tables, node=node, available=avail,
+                     pending_profit=pending, p_alive=p_cur, p_alive_max=p_max,
+                     p_alive_min=p_min, visited=visited, route=ctx.route,
+                     paper=strat.paper_rules, last_arc=last_arc)
     if strat.paper_rules or not want_bound:
         return h, math.nan
     t = ctx.tables
@@ -494,7 +499,7 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
             else:  # F steers by the relaxed route problem: a first plan near the optimum
                 p = ctx.state.p_alive * math.exp(-fx.exposure) if fx is not None else 1.0
                 child.h = _h(ctx, legs, None, used, fixed=fx, visited=child.visited,
-                             p_bounds=(p, p, p))[1]
+                             p_bounds=(p, p, p), want_h=False)[1]
             cands.append(child)
         cands.sort(key=lambda c: c.g + c.h)
         for child in cands:
@@ -575,7 +580,8 @@ def search(
                         continue
                 else:
                     h_pre, b_pre = _h(ctx, legs, None, used, visited=visited, p_bounds=pre[1],
-                                      observed=pre[2], pend_ids=pre[3], t_min=pre[4])
+                                      observed=pre[2], pend_ids=pre[3], t_min=pre[4],
+                                      want_h=False)  # the paper's rules compute h anyway
                     est = _prune_value(ctx, h_pre, b_pre)
                     if strat.prunes(pre[0], est, ctx.bound):
                         _count(ctx, 'pruned_before_fw', est)
@@ -668,7 +674,7 @@ def node_bounds(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution, used: froz
     it is g_lb + b > BOUND (for the tests of admissibility)."""
     g_lb, p_max, p_min, t_min = _anchor(ctx, legs, sol)
     _, b = _h(ctx, legs, sol, used, visited=visited,
-              p_bounds=(sol.terms.p_alive_end, p_max, p_min), t_min=t_min)
+              p_bounds=(sol.terms.p_alive_end, p_max, p_min), t_min=t_min, want_h=False)
     return g_lb, b
 
 
@@ -689,7 +695,7 @@ def child_bounds(ctx: _Ctx, parent_legs: tuple[Leg, ...], parent_sol: SpeedSolut
         return None
     legs = (*parent_legs, leg)
     _, b = _h(ctx, legs, None, used, visited=parent_visited | {leg.node}, p_bounds=pre[1],
-              observed=pre[2], pend_ids=pre[3], t_min=pre[4])
+              observed=pre[2], pend_ids=pre[3], t_min=pre[4], want_h=False)
     return pre[0], b
 
 
