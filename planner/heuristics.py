@@ -415,8 +415,7 @@ def build_tables(
     slow = max(1.0, float(min(np.min(vmin_a), np.min(vmin_h))) - wind)
     marginal = worst  # the danger part is the arc's own (the search adds it)
     line, line_danger, p_floor, arc_cost = None, None, 1.0, lb_ground * cost_per_m
-    n_arcs = int(arcs.exists.sum())
-    if n_arcs <= LINE_GRAPH_MAX_ARCS and LINE_GRAPH_S_PER_ARC3 * n_arcs**3 <= time_s:
+    if _wants_line_graph(mission, time_s):
         big_c, big_q = arc_cost_bounds(mission, state, perf, cut_start, cut_end)
         arc_cost = np.where(big_q > 0, np.maximum(big_c - big_q * (cut_start + cut_end), 0.0),
                             big_c)
@@ -437,6 +436,42 @@ def build_tables(
                            transmitters=tuple(int(j) for j in np.nonzero(tx)[0]),
                            arc_cost=arc_cost, line=line, line_danger=line_danger,
                            danger_p_floor=p_floor)
+
+
+def _wants_line_graph(mission: Mission, time_s: float) -> bool:
+    """Whether `build_tables` builds the line graph: at most `LINE_GRAPH_MAX_ARCS` arcs, and
+    its estimated time (s) within `time_s`."""
+    n_arcs = int(mission.arcs.exists.sum())
+    return n_arcs <= LINE_GRAPH_MAX_ARCS and LINE_GRAPH_S_PER_ARC3 * n_arcs**3 <= time_s
+
+
+#: Heuristic tables kept per mission (the latest searches' states); older ones are dropped.
+SEARCH_TABLES_KEPT = 4
+
+
+def search_tables(mission: Mission, state: PlanState, perf: PerformanceModel, *, bypass: bool,
+                  time_s: float = math.inf) -> tuple[HeuristicTables, RouteBound]:
+    """`build_tables` and its `RouteBound` (with the route problems it has solved), cached on
+    the mission across searches.
+
+    The key is everything `build_tables` reads besides the mission: the model (by identity:
+    the models are immutable, and the entry holds it, so its id cannot be reused while the
+    entry lives), the state's mass, fuel and survival (its time, node and ledger are not read:
+    windows and observations enter the search elsewhere), `bypass`, and whether the line
+    graph is built (`time_s`). The mission is immutable (a changed mission is a new object
+    with an empty cache); the route problems depend on the tables and the mission only. The
+    `SEARCH_TABLES_KEPT` most recent keys are kept."""
+    key = (id(perf), float(state.mass_kg), float(state.fuel_kg), float(state.p_alive),
+           bool(bypass), _wants_line_graph(mission, time_s))
+    kept = mission._search_tables
+    hit = kept.pop(key, None)
+    if hit is None or hit[0] is not perf:
+        tables = build_tables(mission, state, perf, bypass=bypass, time_s=time_s)
+        hit = (perf, tables, RouteBound(mission, tables))
+    kept[key] = hit  # the most recent last
+    while len(kept) > SEARCH_TABLES_KEPT:
+        kept.pop(next(iter(kept)))
+    return hit[1], hit[2]
 
 
 @dataclass

@@ -60,8 +60,8 @@ from planner.heuristics import (
     DANGER_X_MAX,
     HeuristicTables,
     RouteBound,
-    build_tables,
     estimate,
+    search_tables,
 )
 from planner.lmo import chain_polytope, feasible_near
 from planner.mission import Mission, NodeType, PrecomputationTimeout
@@ -645,10 +645,10 @@ def _context(mission: Mission, state: PlanState, perf: PerformanceModel, strat: 
              settings: SearchSettings = DEFAULT_SEARCH_SETTINGS, deadline: float = math.inf
              ) -> tuple[_Ctx, _Node]:
     """The search's context (tables, route bound, caches) and its root node."""
-    tables = build_tables(mission, state, perf, bypass=strat.bypass,
-                          time_s=LINE_GRAPH_SHARE * (deadline - t0))
+    tables, route = search_tables(mission, state, perf, bypass=strat.bypass,
+                                  time_s=LINE_GRAPH_SHARE * (deadline - t0))
     ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0, settings=settings,
-               route=RouteBound(mission, tables), deadline=deadline,
+               route=route, deadline=deadline,
                lam_sum=sum(z.kill_rate_per_s for z in mission.zones),
                windows_rel=mission.windows_s - state.time_s,
                lw_nodes=np.array([i for i, nd in enumerate(mission.nodes)
