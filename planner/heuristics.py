@@ -445,33 +445,43 @@ def _wants_line_graph(mission: Mission, time_s: float) -> bool:
     return n_arcs <= LINE_GRAPH_MAX_ARCS and LINE_GRAPH_S_PER_ARC3 * n_arcs**3 <= time_s
 
 
-#: Heuristic tables kept per mission (the latest searches' states); older ones are dropped.
+#: Entries of each kind kept per mission (the latest searches' keys); older ones are dropped.
 SEARCH_TABLES_KEPT = 4
+
+
+def kept_for_mission(mission: Mission, kind: str, key: tuple, owner: object, build):
+    """The value cached on the mission under (kind, key), built by `build()` when missing or
+    when its entry's `owner` (the model it was computed with) is not `owner` itself; the
+    `SEARCH_TABLES_KEPT` most recent keys of each kind are kept. The entry holds `owner`, so
+    an id(owner) inside `key` cannot be reused by another object while the entry lives."""
+    kept = mission._search_tables.setdefault(kind, {})
+    hit = kept.pop(key, None)
+    if hit is None or hit[0] is not owner:
+        hit = (owner, build())
+    kept[key] = hit  # the most recent last
+    while len(kept) > SEARCH_TABLES_KEPT:
+        kept.pop(next(iter(kept)))
+    return hit[1]
 
 
 def search_tables(mission: Mission, state: PlanState, perf: PerformanceModel, *, bypass: bool,
                   time_s: float = math.inf) -> tuple[HeuristicTables, RouteBound]:
     """`build_tables` and its `RouteBound` (with the route problems it has solved), cached on
-    the mission across searches.
+    the mission across searches (`kept_for_mission`).
 
     The key is everything `build_tables` reads besides the mission: the model (by identity:
-    the models are immutable, and the entry holds it, so its id cannot be reused while the
-    entry lives), the state's mass, fuel and survival (its time, node and ledger are not read:
-    windows and observations enter the search elsewhere), `bypass`, and whether the line
-    graph is built (`time_s`). The mission is immutable (a changed mission is a new object
-    with an empty cache); the route problems depend on the tables and the mission only. The
-    `SEARCH_TABLES_KEPT` most recent keys are kept."""
+    the models are immutable), the state's mass, fuel and survival (its time, node and ledger
+    are not read: windows and observations enter the search elsewhere), `bypass`, and whether
+    the line graph is built (`time_s`). The mission is immutable (a changed mission is a new
+    object with an empty cache); the route problems depend on the tables and the mission
+    only."""
     key = (id(perf), float(state.mass_kg), float(state.fuel_kg), float(state.p_alive),
            bool(bypass), _wants_line_graph(mission, time_s))
-    kept = mission._search_tables
-    hit = kept.pop(key, None)
-    if hit is None or hit[0] is not perf:
+
+    def build() -> tuple[HeuristicTables, RouteBound]:
         tables = build_tables(mission, state, perf, bypass=bypass, time_s=time_s)
-        hit = (perf, tables, RouteBound(mission, tables))
-    kept[key] = hit  # the most recent last
-    while len(kept) > SEARCH_TABLES_KEPT:
-        kept.pop(next(iter(kept)))
-    return hit[1], hit[2]
+        return tables, RouteBound(mission, tables)
+    return kept_for_mission(mission, "tables", key, perf, build)
 
 
 @dataclass

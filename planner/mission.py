@@ -199,8 +199,8 @@ class Mission:
     succ_nodes: tuple = field(init=False, repr=False, compare=False)
     windows_s: np.ndarray = field(init=False, repr=False, compare=False)
     _arcs: ArcTable | None = field(init=False, repr=False, compare=False, default=None)
-    #: the searches' heuristic tables of this mission, per key (`planner.heuristics.
-    #: search_tables`): a dict that lives and dies with the mission
+    #: what searches of this mission keep for the next ones, per kind and key
+    #: (`planner.heuristics.kept_for_mission`): it lives and dies with the mission
     _search_tables: dict = field(init=False, repr=False, compare=False, default_factory=dict)
 
     def __post_init__(self) -> None:

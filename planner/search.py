@@ -61,6 +61,7 @@ from planner.heuristics import (
     HeuristicTables,
     RouteBound,
     estimate,
+    kept_for_mission,
     search_tables,
 )
 from planner.lmo import chain_polytope, feasible_near
@@ -640,6 +641,23 @@ def search(
                         stats(), "", strat.name)
 
 
+#: Kinds of entries of a search's per-arc cache that depend on the paths optimised before (an
+#: arc's own best TAS, kept the first time the arc ends a path: `planner.speed`): another
+#: search, which optimises other paths first, must not inherit them.
+PATH_DEPENDENT_ENTRIES = ("leg_tas",)
+
+
+def _per_arc_cache(mission: Mission, state: PlanState, perf: PerformanceModel) -> dict:
+    """A search's per-arc cache (arc scalars, speed bands, turn cuts, zones near: functions of
+    the mission, the state and the model), seeded with the entries of the last search of the
+    same mission from the same state (every field equal) with the same model, less the
+    path-dependent ones (`PATH_DEPENDENT_ENTRIES`)."""
+    holder = kept_for_mission(mission, "per_arc", (id(perf), state), perf, lambda: [{}])
+    cache = {k: v for k, v in holder[0].items() if k[0] not in PATH_DEPENDENT_ENTRIES}
+    holder[0] = cache  # filled by this search, for the next one
+    return cache
+
+
 def _context(mission: Mission, state: PlanState, perf: PerformanceModel, strat: Strategy, *,
              fw_opts: dict, t0: float, bound0: float = 0.0,
              settings: SearchSettings = DEFAULT_SEARCH_SETTINGS, deadline: float = math.inf
@@ -648,7 +666,7 @@ def _context(mission: Mission, state: PlanState, perf: PerformanceModel, strat: 
     tables, route = search_tables(mission, state, perf, bypass=strat.bypass,
                                   time_s=LINE_GRAPH_SHARE * (deadline - t0))
     ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0, settings=settings,
-               route=route, deadline=deadline,
+               cache=_per_arc_cache(mission, state, perf), route=route, deadline=deadline,
                lam_sum=sum(z.kill_rate_per_s for z in mission.zones),
                windows_rel=mission.windows_s - state.time_s,
                lw_nodes=np.array([i for i, nd in enumerate(mission.nodes)

@@ -107,3 +107,35 @@ def test_a_search_after_another_state_equals_a_cold_one(algorithm):
         assert warm.plan.g == cold.plan.g
         assert (warm.stats.nodes_developed, warm.stats.fw_calls) == (
             cold.stats.nodes_developed, cold.stats.fw_calls)
+
+
+@pytest.mark.parametrize("first, then", [("FH2E1R4", "FH3E2R4"), ("BH1E1R1", "FH2E1R4"),
+                                         ("FH3E2R4", "FBH3E2R2")])
+def test_a_search_after_another_variant_from_the_same_state_equals_a_cold_one(first, then):
+    """The per-arc cache carried from a search of the same state keeps no path-dependent
+    entry: the first variant optimises other paths first."""
+    m = _mission()
+    search(m, STATE, PERF, first)
+    warm = search(m, STATE, PERF, then)
+    cold = search(_mission(), STATE, PERF, then)
+    assert warm.plan is not None
+    assert (warm.plan.node_ids, warm.plan.durations_s, warm.plan.g) == (
+        cold.plan.node_ids, cold.plan.durations_s, cold.plan.g)
+    assert (warm.stats.nodes_developed, warm.stats.fw_calls, warm.stats.fw_iterations) == (
+        cold.stats.nodes_developed, cold.stats.fw_calls, cold.stats.fw_iterations)
+
+
+def test_the_per_arc_cache_is_not_carried_to_another_state_time():
+    """The arcs' windows are kept relative to the state's time: a search from a later time
+    builds its own (a key without the time would hand it the earlier windows)."""
+    def mission():
+        return dataclasses.replace(two_area_mission(window2_s=(0.0, 3000.0)),
+                                   turn_bank_rad=math.radians(25.0), turn_tas_mps=60.0)
+    m = mission()
+    early = search(m, STATE, PERF, "FH2E1R4")
+    later_state = dataclasses.replace(STATE, time_s=1500.0)
+    warm = search(m, later_state, PERF, "FH2E1R4")
+    cold = search(mission(), later_state, PERF, "FH2E1R4")
+    assert early.plan.g != cold.plan.g  # the window binds differently: this test can fail
+    assert (warm.plan.node_ids, warm.plan.durations_s, warm.plan.g) == (
+        cold.plan.node_ids, cold.plan.durations_s, cold.plan.g)
