@@ -160,8 +160,8 @@ DANGER_X_MAX = 0.05
 
 
 def arc_cost_bounds(mission: Mission, state: PlanState, perf: PerformanceModel,
-                    cut_start: np.ndarray, cut_end: np.ndarray, *, grid: int = 64
-                    ) -> tuple[np.ndarray, np.ndarray]:
+                    cut_start: np.ndarray, cut_end: np.ndarray, *, grid: int = 64,
+                    vectorised: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """(C, q), each (N, N): C a lower bound of c_fuel·fuel + c_time·time of arc i→j flown in
     any path (money; inf: no arc), q its cost per metre when the arc is level (money/m; 0 on
     sloping arcs, whose C already has both largest turn cuts taken off).
@@ -174,7 +174,9 @@ def arc_cost_bounds(mission: Mission, state: PlanState, perf: PerformanceModel,
     at most covers top ground speed × |dz| / (least descent rate) metres, at the descent flow's
     cost per metre q_d at the mid altitude. Assumptions (physical; the tests check them on the
     tables): flow grows with mass and with climb rate, and the grid minimum is within
-    `ARC_COST_SAFETY` of the band's minimum."""
+    `ARC_COST_SAFETY` of the band's minimum. `vectorised` (the default) finds every arc's
+    level q at its end altitude in one array operation per altitude, the same floating
+    operations as the arc-by-arc path (False), so the same bits."""
     arcs = mission.arcs
     n = mission.n_nodes
     c = mission.costs
@@ -218,13 +220,31 @@ def arc_cost_bounds(mission: Mission, state: PlanState, perf: PerformanceModel,
         ok = gs > 0
         return ARC_COST_SAFETY * float(np.min(cost_s[ok] / gs[ok])) if ok.any() else 0.0
 
+    def q_many(a: np.ndarray, al: np.ndarray, cr: np.ndarray) -> np.ndarray:
+        """`q_of` (level) of several arcs at once, per altitude: the same operations per arc."""
+        out = np.zeros(len(a))
+        for x in np.unique(a).tolist():
+            rows = np.nonzero(a == x)[0]
+            v, cost_s = per_metre(x, False)
+            if not len(v):
+                continue
+            c = cr[rows, None]
+            gs = al[rows, None] + np.sqrt(np.maximum(v * v - c * c, 0.0))
+            ok = gs > 0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                least = np.min(np.where(ok, cost_s / gs, math.inf), axis=1)
+            out[rows] = np.where(ok.any(axis=1), ARC_COST_SAFETY * least, 0.0)
+        return out
+
     big_c, big_q = np.full((n, n), math.inf), np.zeros((n, n))
     fast = max(perf.tas_limits_mps(float(x), m)[1] for x in set(alt) for m in masses) + math.hypot(
         we, wn)
+    q_ends = q_many(a1, along, cross) if vectorised else None
     for r in range(len(ii)):
         i, j = int(ii[r]), int(jj[r])
         length = float(arcs.ground_m[i, j])
-        q_end = q_of(float(a1[r]), float(along[r]), float(cross[r]))
+        q_end = (float(q_ends[r]) if q_ends is not None
+                 else q_of(float(a1[r]), float(along[r]), float(cross[r])))
         if a0[r] == a1[r]:
             big_c[i, j], big_q[i, j] = q_end * length, q_end
             continue
