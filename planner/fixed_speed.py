@@ -55,11 +55,47 @@ def extend(
     prev: FixedSpeed, i: int, j: int, bypass: bool,
 ) -> FixedSpeed | None:
     """prev plus leg i→j (bypass variant or not); None when band, window or fuel forbid it."""
+    return extend_many(mission, state, perf, cache, econ_tas_mps, prev, i, ((j, bypass),))[0]
+
+
+def extend_many(
+    mission: Mission, state: PlanState, perf: PerformanceModel, cache: dict, econ_tas_mps: float,
+    prev: FixedSpeed, i: int, legs: tuple[tuple[int, bool], ...],
+) -> list[FixedSpeed | None]:
+    """`extend` of prev by each leg i→j of `legs` ((j, bypass) pairs), their fuel in one model
+    call: the legs' phases are rows of one array, each computed by the same operations as
+    alone (the models' array paths are row by row), so each result is `extend`'s."""
+    ready = [_leg_inputs(mission, state, perf, cache, econ_tas_mps, prev, i, j, bypass)
+             for j, bypass in legs]
+    rows = [r for r in ready if r is not None]
+    if not rows:
+        return [None] * len(ready)
+    n = len(rows)
+    cols = list(zip(*(r[1] for r in rows), strict=True))  # per field, the rows' values
+    dur, tas, dv, climb, alt_c, a1, vs, vtas, dvv = (np.array(c, dtype=float) for c in cols)
+    split = np.isfinite(vtas)
+    m_ref = np.full(n, prev.mass_kg)  # an estimate: the leg's fuel at its start mass
+    vert = ({} if not split.any() else
+            {"vertical_tas_mps": np.where(split, vtas, tas),
+             "dvertical_dt": np.where(split, dvv, dv)})
+    f, _ = leg_fuel_kg(perf, dur, tas, dv, climb_s=climb,
+                       alt2_m=np.concatenate([alt_c, a1]), mass2_kg=np.concatenate([m_ref, m_ref]),
+                       vs2_mps=np.concatenate([vs, np.zeros(n)]), **vert)
+    fuel = iter(f.tolist())
+    return [None if r is None else _finish(mission, state, prev, r[0], next(fuel))
+            for r in ready]
+
+
+def _leg_inputs(mission: Mission, state: PlanState, perf: PerformanceModel, cache: dict,
+                econ_tas_mps: float, prev: FixedSpeed, i: int, j: int, bypass: bool):
+    """(the arc's entry, duration s, TAS and d TAS/d duration, climb s, its altitude m, end
+    altitude m, climb rate m/s, vertical TAS and its derivative: NaN when not split) of leg
+    i→j after prev, its fuel not yet computed; None when band or window forbid it."""
     key = (i, j, bypass)
     e = cache.get(key)
     if e is None:
         e = cache[key] = _arc_entry(mission, state, i, j, bypass)
-    ground, along, cross, expo_rate, win_lo, win_hi, ob_id, transmits, from_sub, to_sub = e
+    ground, along, cross, _, win_lo, win_hi = e[:6]
     a0, a1 = mission.nodes[i].pos_m[2], mission.nodes[j].pos_m[2]
     bkey = ("band", i, j, bypass)
     band = cache.get(bkey)
@@ -91,19 +127,21 @@ def extend(
         if not rate > 0:
             return None
         climb, vs = min(abs(dz) / rate, t), (rate if dz > 0 else -rate)
-    m_ref = prev.mass_kg  # an estimate: the leg's fuel at its start mass
-    vert = None
+    vtas, dvv = math.nan, math.nan
     if band.split:
-        tas, dv, vtas, dvv = leg_speeds(np.array([ground]), dur, np.array([along]),
-                                        np.array([cross]), np.array([climb]),
-                                        np.array([band.vertical_tas_mps]))
-        vert = (vtas, dvv)
-    f, _ = leg_fuel_kg(perf, dur, tas, dv, climb_s=np.array([climb]),
-                       alt2_m=np.array([alt_c, a1]), mass2_kg=np.array([m_ref, m_ref]),
-                       vs2_mps=np.array([vs, 0.0]),
-                       **({} if vert is None else {"vertical_tas_mps": vert[0],
-                                                   "dvertical_dt": vert[1]}))
-    fuel = float(f[0])
+        tas, dv, vt, dvt = leg_speeds(np.array([ground]), dur, np.array([along]),
+                                      np.array([cross]), np.array([climb]),
+                                      np.array([band.vertical_tas_mps]))
+        vtas, dvv = float(vt[0]), float(dvt[0])
+    return (e, t, arrive), (t, float(tas[0]), float(dv[0]), climb, alt_c, a1, vs, vtas, dvv)
+
+
+def _finish(mission: Mission, state: PlanState, prev: FixedSpeed, entry: tuple,
+            fuel: float) -> FixedSpeed | None:
+    """The prefix prev plus the leg of `entry` ((arc entry, duration s, arrival s)) burning
+    `fuel` kg; None when the fuel budget forbids it."""
+    e, t, arrive = entry
+    _, _, _, expo_rate, _, _, ob_id, transmits, from_sub, to_sub = e
     if prev.fuel_kg + fuel > state.fuel_kg - mission.reserve_fuel_kg:
         return None
     if not prev.durations_s and state.observing is not None:  # the rest of a split observation

@@ -471,13 +471,14 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
         developed += 1
         cands = []
         u = node.legs[-1].node if node.legs else m.index[ctx.state.node_id]
-        for leg, used in _children(ctx, node):
+        kids = list(_children(ctx, node))
+        fxs = [None] * len(kids)
+        if node.fixed is not None and kids:  # every child's fixed-speed leg in one fuel call
+            fxs = fixed_speed.extend_many(m, ctx.state, ctx.perf, ctx.cache,
+                                          ctx.tables.econ_tas_mps, node.fixed, u,
+                                          tuple((leg.node, leg.bypass) for leg, _ in kids))
+        for (leg, used), fx in zip(kids, fxs, strict=True):
             legs = (*node.legs, leg)
-            fx = None
-            if node.fixed is not None:
-                fx = fixed_speed.extend(m, ctx.state, ctx.perf, ctx.cache,
-                                        ctx.tables.econ_tas_mps, node.fixed, u, leg.node,
-                                        leg.bypass)
             if fx is not None:
                 est = fx.g, np.array(fx.durations_s)
             else:
