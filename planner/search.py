@@ -42,6 +42,12 @@ climb's fuel per metre climbed falls with the rate. Method F, a heuristic, is st
 
 A node whose bound is exact up to tolerances cannot cut the optimum: the default rules end with
 the optimum proven (up to the Frank-Wolfe tolerance), for every H and R.
+
+Work kept across searches of one mission (on the mission object, `planner.heuristics.
+kept_for_mission`): the heuristic tables with the route problems solved on them, keyed on the
+model and the state's mass, fuel and survival (`search_tables`), and the per-arc cache keyed on
+the model and the whole state, less its path-dependent entries (`_per_arc_cache`). A second
+search finds the same plan, with the same counts, faster.
 """
 
 from __future__ import annotations
@@ -175,7 +181,7 @@ class _Ctx:
     stats: dict = field(default_factory=dict)
     lw_failures: dict = field(default_factory=dict)
     other_failures: dict = field(default_factory=dict)
-    cache: dict = field(default_factory=dict)  # per-arc data and speed bands of this search
+    cache: dict = field(default_factory=dict)  # per-arc data and speed bands (`_per_arc_cache`)
     sub_ids: dict = field(default_factory=dict)
     profit: dict = field(default_factory=dict)
     settings: SearchSettings = DEFAULT_SEARCH_SETTINGS

@@ -129,3 +129,17 @@ def test_degraded_frozen_curves_are_its_scalar_path(table):
     _, _, cv = frozen_flows(perf, alt, mass, vs).with_curvature(tas)
     _, _, cv_base = table.frozen_flows(alt, mass, vs).with_curvature(tas)
     np.testing.assert_allclose(cv, 1.2 * cv_base, rtol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["table", "moderate", "analytic"])
+def test_each_point_of_a_batch_has_the_bits_of_the_point_alone(table, name):
+    """Fused flow and slope are computed point by point: a batch of points gives each point's
+    own bits (what the planner's batched leg fuel, `planner.fixed_speed.extend_many`, relies
+    on)."""
+    perf = _models(table)[name]
+    tas, alt, mass, vs = _points(np.random.default_rng(16), 40)
+    ff, sl = perf.fuel_flow_and_slope(tas, alt, mass, vs)
+    for k in range(len(tas)):
+        one_ff, one_sl = perf.fuel_flow_and_slope(tas[k:k + 1], alt[k:k + 1], mass[k:k + 1],
+                                                  vs[k:k + 1])
+        assert one_ff[0] == ff[k] and one_sl[0] == sl[k]
