@@ -416,6 +416,33 @@ class PerformanceTable:
         return ((1 - wa) * ((1 - wm) * v[0][0] + wm * v[0][1])
                 + wa * ((1 - wm) * v[1][0] + wm * v[1][1]))
 
+    def max_climb_rates_arrays(self, tas_mps: ArrayLike, alt_m: ArrayLike,
+                               mass_kg: ArrayLike) -> np.ndarray:
+        """`max_climb_rate_mps` (m/s) at arrays of TAS (m/s), altitude (m) and mass (kg)
+        broadcasting together: the same piece, brackets and operations in the same order per
+        point, so the same bits as the scalar path."""
+        tas, alt, mass = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (
+            tas_mps, alt_m, mass_kg)))
+        k = np.searchsorted(self._knots.inner, tas, side="right")
+        dx = tas - self._knots.knots[k]
+        ia, wa = _brackets(self._axes_arrays[0], alt)
+        im, wm = _brackets(self._axes_arrays[1], mass)
+        dx2 = dx * dx
+        dx3 = dx2 * dx
+        p = self._vs_max_pieces  # (piece, alt, mass, c3..c0)
+
+        def corner(da: int, dm: int) -> np.ndarray:
+            c = p[k, ia + da, im + dm]
+            return ((c[..., 3] + c[..., 2] * dx) + c[..., 1] * dx2) + c[..., 0] * dx3
+        return ((1 - wa) * ((1 - wm) * corner(0, 0) + wm * corner(0, 1))
+                + wa * ((1 - wm) * corner(1, 0) + wm * corner(1, 1)))
+
+    def climb_rates_arrays(self, tas_mps: ArrayLike, alt_m: ArrayLike,
+                           mass_kg: ArrayLike) -> np.ndarray:
+        """`climb_rate_mps` (m/s) at arrays broadcasting together, the scalar path's bits."""
+        available = CLIMB_POWER_MARGIN * self.max_climb_rates_arrays(tas_mps, alt_m, mass_kg)
+        return np.maximum(0.0, np.minimum(NOMINAL_CLIMB_RATE_MPS, available))
+
     def climb_rate_mps(self, tas_mps: float, alt_m: float, mass_kg: float) -> float:
         """Climb rate of the vertical profile: nominal 2.5 m/s, at most 70 % of full power's."""
         available = CLIMB_POWER_MARGIN * self.max_climb_rate_mps(tas_mps, alt_m, mass_kg)

@@ -19,6 +19,7 @@ import numpy as np
 from planner.mission import Mission, NodeType
 from planner.performance import (
     PerformanceModel,
+    climb_rates_many,
     flow_rows,
     profile_rate_mps,
     tas_limits_many,
@@ -284,11 +285,17 @@ def _one_tas_leg_cost(perf: PerformanceModel, costs, a0: float, a1: float, lengt
     if not np.all(gs > 0):
         return None
     mid, dz = 0.5 * (a0 + a1), abs(a1 - a0)
-    rates = [profile_rate_mps(perf, float(x), a0, a1, m)[0]
-             for x in np.linspace(vmin, vmax, 5) for m in masses]
-    if min(rates) <= 0:
+    xs = np.linspace(vmin, vmax, 5)
+    if a1 > a0:  # `profile_rate_mps` of a climb: the smaller rate of its two ends
+        both = climb_rates_many(perf, xs[:, None, None], np.array([a0, a1])[None, None, :],
+                                np.array(masses)[None, :, None])
+        lowest, highest = float(both.min(axis=2).min()), float(both.min(axis=2).max())
+    else:
+        rates = [profile_rate_mps(perf, float(x), a0, a1, m)[0] for x in xs for m in masses]
+        lowest, highest = min(rates), max(rates)
+    if lowest <= 0:
         return None
-    rate = 1.03 * max(rates) if a1 > a0 else 0.97 * min(rates)
+    rate = 1.03 * highest if a1 > a0 else 0.97 * lowest
     vs = rate if a1 > a0 else -rate
     t = length / gs
     tc = np.minimum(dz / rate, t)

@@ -178,6 +178,21 @@ def profile_rates_mps(perf: PerformanceModel, tas_mps: np.ndarray, alt_from_m: n
         strict=True)])
 
 
+def climb_rates_many(perf: PerformanceModel, tas_mps: ArrayLike, alt_m: ArrayLike,
+                     mass_kg: ArrayLike) -> np.ndarray:
+    """`climb_rate_mps` (m/s) at arrays of TAS (m/s), altitude (m) and mass (kg) broadcasting
+    together: the model's own `climb_rates_arrays` when it has one (the same bits), else one
+    call per point."""
+    tas, alt, mass = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (
+        tas_mps, alt_m, mass_kg)))
+    own = getattr(perf, "climb_rates_arrays", None)
+    if own is not None:
+        return np.asarray(own(tas, alt, mass), dtype=float)
+    return np.array([float(perf.climb_rate_mps(t, a, m)) for t, a, m in zip(
+        tas.ravel().tolist(), alt.ravel().tolist(), mass.ravel().tolist(), strict=True)],
+        dtype=float).reshape(tas.shape)
+
+
 def tas_limits_many(perf: PerformanceModel, alt_m: ArrayLike, mass_kg: ArrayLike
                     ) -> tuple[np.ndarray, np.ndarray]:
     """`tas_limits_mps` (m/s) at arrays of altitude (m) and mass (kg) broadcasting together:

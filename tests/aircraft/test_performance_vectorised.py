@@ -143,3 +143,23 @@ def test_each_point_of_a_batch_has_the_bits_of_the_point_alone(table, name):
         one_ff, one_sl = perf.fuel_flow_and_slope(tas[k:k + 1], alt[k:k + 1], mass[k:k + 1],
                                                   vs[k:k + 1])
         assert one_ff[0] == ff[k] and one_sl[0] == sl[k]
+
+
+def test_array_climb_rates_have_the_scalar_paths_bits(table):
+    """`max_climb_rates_arrays` and `climb_rates_arrays` at points in and beyond the grid,
+    at the TAS knots themselves and at the altitude and mass grid points: the scalar bits."""
+    tas, alt, mass, _ = _points(np.random.default_rng(25), 400)
+    knots = table._knots.knots
+    tas = np.concatenate([tas, knots, knots])
+    alt = np.concatenate([alt, np.resize(table._axes_arrays[0], 2 * len(knots))])
+    mass = np.concatenate([mass, np.resize(table._axes_arrays[1], 2 * len(knots))])
+    got_max = table.max_climb_rates_arrays(tas, alt, mass)
+    got = table.climb_rates_arrays(tas, alt, mass)
+    ref_max = [table.max_climb_rate_mps(float(t), float(a), float(m))
+               for t, a, m in zip(tas, alt, mass, strict=True)]
+    ref = [table.climb_rate_mps(float(t), float(a), float(m))
+           for t, a, m in zip(tas, alt, mass, strict=True)]
+    np.testing.assert_array_equal(got_max, ref_max)
+    np.testing.assert_array_equal(got, ref)
+    assert 0 < np.count_nonzero(got == 2.5) < len(got)  # both the cap and the margin bind
+    assert table.climb_rates_arrays(np.full((2, 3), 45.0), 3000.0, 900.0).shape == (2, 3)
