@@ -14,7 +14,9 @@ speed optimiser against cvxpy, the search on nominal and on the paper-size missi
 - `fw_10leg_us`, `cvxpy_10leg_us`: one 10-leg speed optimisation with the JSBSim table, ours
   and cvxpy's (`bench.benchmarks.speed_optimiser`, which says what problem is timed).
 - `nominal_fh3e2r4_first_ms`, `nominal_fh3e2r4_end_ms`, `paper_size_fh3e2r4_end_s` (and the
-  mission of our own with FH2E1R4): `bench.benchmarks.search_speed`.
+  mission of our own with FH2E1R4): `bench.benchmarks.search_speed`, each search on a fresh
+  mission (cold); nominal's `_median` figures, and its `_warm` ones: a second search of one
+  mission from the same state, which reuses the tables kept on the mission.
 - with `--batch`: `batch_jobs2_over_jobs1`, the speed-up of `bench batch --jobs 2` over
   `--jobs 1` on the same set of scenarios.
 
