@@ -611,6 +611,32 @@ class RouteBound:
         out = self.cache[key] = (outs, c0)
         return out
 
+    def _transmitting_arcs(self, lg, txs: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """(arcs ending at a transmitter of txs, in order; per arc the least cost from having
+        flown it to transmit there and land, inf without one); cached per (graph, txs)."""
+        key = ("tx", id(lg), txs)
+        hit = self.cache.get(key)
+        if hit is None:
+            at_tx = np.zeros(self.mission.n_nodes, dtype=bool)
+            at_tx[list(txs)] = True
+            tx_arcs = np.nonzero(at_tx[lg.dst])[0]
+            tx_tail = (np.min(lg.dist[:, tx_arcs] + lg.to_lw[tx_arcs][None, :], axis=1)
+                       if len(tx_arcs) else np.full(len(lg.src), math.inf))
+            hit = self.cache[key] = (tx_arcs, tx_tail)
+        return hit
+
+    def _line_items(self, lg, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Objective k's observation arcs on the line graph, whether each ends in station
+        range, and the cost to land after each; cached per (graph, objective)."""
+        key = ("item", id(lg), k)
+        hit = self.cache.get(key)
+        if hit is None:
+            pairs = self._objective_arcs(k)
+            arcs = lg.arc_id[pairs[:, 0], pairs[:, 1]] if len(pairs) else np.array([], int)
+            ranged = np.array([self.mission.transmits(int(b)) for b in lg.dst[arcs]], bool)
+            hit = self.cache[key] = (arcs, ranged, lg.to_lw[arcs])
+        return hit
+
     def _core(self, lg, available, pending, txs):
         """Items (states = arcs, cost to land after each) and the backward table: back[R][i]
         the least cost from having flown item i (at each of its arcs) to fly the items of R in
@@ -620,15 +646,11 @@ class RouteBound:
         if hit is not None:
             return hit
         dist = lg.dist
-        tx_arcs = np.nonzero(np.isin(lg.dst, txs))[0]
-        tx_tail = (np.min(dist[:, tx_arcs] + lg.to_lw[tx_arcs][None, :], axis=1)
-                   if len(tx_arcs) else np.full(len(lg.src), math.inf))
+        tx_arcs, tx_tail = self._transmitting_arcs(lg, txs)
         items = []  # (arcs, tail after each)
         for k in available:
-            pairs = self._objective_arcs(k)
-            arcs = lg.arc_id[pairs[:, 0], pairs[:, 1]] if len(pairs) else np.array([], int)
-            ranged = np.array([self.mission.transmits(int(b)) for b in lg.dst[arcs]], bool)
-            items.append((arcs, np.where(ranged, lg.to_lw[arcs], tx_tail[arcs])))
+            arcs, ranged, landing = self._line_items(lg, k)
+            items.append((arcs, np.where(ranged, landing, tx_tail[arcs])))
         if pending:
             items.append((tx_arcs, lg.to_lw[tx_arcs]))
         m = len(items)
