@@ -9,6 +9,7 @@ detour priced alone and summed) is kept for the '-paper' rules.
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 from dataclasses import dataclass, field
@@ -18,6 +19,7 @@ import numpy as np
 from planner.mission import Mission, NodeType
 from planner.performance import (
     PerformanceModel,
+    climb_rates_many,
     flow_rows,
     profile_rate_mps,
     tas_limits_many,
@@ -159,8 +161,8 @@ DANGER_X_MAX = 0.05
 
 
 def arc_cost_bounds(mission: Mission, state: PlanState, perf: PerformanceModel,
-                    cut_start: np.ndarray, cut_end: np.ndarray, *, grid: int = 64
-                    ) -> tuple[np.ndarray, np.ndarray]:
+                    cut_start: np.ndarray, cut_end: np.ndarray, *, grid: int = 64,
+                    vectorised: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """(C, q), each (N, N): C a lower bound of c_fuel·fuel + c_time·time of arc i→j flown in
     any path (money; inf: no arc), q its cost per metre when the arc is level (money/m; 0 on
     sloping arcs, whose C already has both largest turn cuts taken off).
@@ -173,7 +175,9 @@ def arc_cost_bounds(mission: Mission, state: PlanState, perf: PerformanceModel,
     at most covers top ground speed × |dz| / (least descent rate) metres, at the descent flow's
     cost per metre q_d at the mid altitude. Assumptions (physical; the tests check them on the
     tables): flow grows with mass and with climb rate, and the grid minimum is within
-    `ARC_COST_SAFETY` of the band's minimum."""
+    `ARC_COST_SAFETY` of the band's minimum. `vectorised` (the default) finds every arc's
+    level q at its end altitude in one array operation per altitude, the same floating
+    operations as the arc-by-arc path (False), so the same bits."""
     arcs = mission.arcs
     n = mission.n_nodes
     c = mission.costs
@@ -217,13 +221,31 @@ def arc_cost_bounds(mission: Mission, state: PlanState, perf: PerformanceModel,
         ok = gs > 0
         return ARC_COST_SAFETY * float(np.min(cost_s[ok] / gs[ok])) if ok.any() else 0.0
 
+    def q_many(a: np.ndarray, al: np.ndarray, cr: np.ndarray) -> np.ndarray:
+        """`q_of` (level) of several arcs at once, per altitude: the same operations per arc."""
+        out = np.zeros(len(a))
+        for x in np.unique(a).tolist():
+            rows = np.nonzero(a == x)[0]
+            v, cost_s = per_metre(x, False)
+            if not len(v):
+                continue
+            c = cr[rows, None]
+            gs = al[rows, None] + np.sqrt(np.maximum(v * v - c * c, 0.0))
+            ok = gs > 0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                least = np.min(np.where(ok, cost_s / gs, math.inf), axis=1)
+            out[rows] = np.where(ok.any(axis=1), ARC_COST_SAFETY * least, 0.0)
+        return out
+
     big_c, big_q = np.full((n, n), math.inf), np.zeros((n, n))
     fast = max(perf.tas_limits_mps(float(x), m)[1] for x in set(alt) for m in masses) + math.hypot(
         we, wn)
+    q_ends = q_many(a1, along, cross) if vectorised else None
     for r in range(len(ii)):
         i, j = int(ii[r]), int(jj[r])
         length = float(arcs.ground_m[i, j])
-        q_end = q_of(float(a1[r]), float(along[r]), float(cross[r]))
+        q_end = (float(q_ends[r]) if q_ends is not None
+                 else q_of(float(a1[r]), float(along[r]), float(cross[r])))
         if a0[r] == a1[r]:
             big_c[i, j], big_q[i, j] = q_end * length, q_end
             continue
@@ -263,11 +285,17 @@ def _one_tas_leg_cost(perf: PerformanceModel, costs, a0: float, a1: float, lengt
     if not np.all(gs > 0):
         return None
     mid, dz = 0.5 * (a0 + a1), abs(a1 - a0)
-    rates = [profile_rate_mps(perf, float(x), a0, a1, m)[0]
-             for x in np.linspace(vmin, vmax, 5) for m in masses]
-    if min(rates) <= 0:
+    xs = np.linspace(vmin, vmax, 5)
+    if a1 > a0:  # `profile_rate_mps` of a climb: the smaller rate of its two ends
+        both = climb_rates_many(perf, xs[:, None, None], np.array([a0, a1])[None, None, :],
+                                np.array(masses)[None, :, None])
+        lowest, highest = float(both.min(axis=2).min()), float(both.min(axis=2).max())
+    else:
+        rates = [profile_rate_mps(perf, float(x), a0, a1, m)[0] for x in xs for m in masses]
+        lowest, highest = min(rates), max(rates)
+    if lowest <= 0:
         return None
-    rate = 1.03 * max(rates) if a1 > a0 else 0.97 * min(rates)
+    rate = 1.03 * highest if a1 > a0 else 0.97 * lowest
     vs = rate if a1 > a0 else -rate
     t = length / gs
     tc = np.minimum(dz / rate, t)
@@ -414,8 +442,7 @@ def build_tables(
     slow = max(1.0, float(min(np.min(vmin_a), np.min(vmin_h))) - wind)
     marginal = worst  # the danger part is the arc's own (the search adds it)
     line, line_danger, p_floor, arc_cost = None, None, 1.0, lb_ground * cost_per_m
-    n_arcs = int(arcs.exists.sum())
-    if n_arcs <= LINE_GRAPH_MAX_ARCS and LINE_GRAPH_S_PER_ARC3 * n_arcs**3 <= time_s:
+    if _wants_line_graph(mission, time_s):
         big_c, big_q = arc_cost_bounds(mission, state, perf, cut_start, cut_end)
         arc_cost = np.where(big_q > 0, np.maximum(big_c - big_q * (cut_start + cut_end), 0.0),
                             big_c)
@@ -436,6 +463,52 @@ def build_tables(
                            transmitters=tuple(int(j) for j in np.nonzero(tx)[0]),
                            arc_cost=arc_cost, line=line, line_danger=line_danger,
                            danger_p_floor=p_floor)
+
+
+def _wants_line_graph(mission: Mission, time_s: float) -> bool:
+    """Whether `build_tables` builds the line graph: at most `LINE_GRAPH_MAX_ARCS` arcs, and
+    its estimated time (s) within `time_s`."""
+    n_arcs = int(mission.arcs.exists.sum())
+    return n_arcs <= LINE_GRAPH_MAX_ARCS and LINE_GRAPH_S_PER_ARC3 * n_arcs**3 <= time_s
+
+
+#: Entries of each kind kept per mission (the latest searches' keys); older ones are dropped.
+SEARCH_TABLES_KEPT = 4
+
+
+def kept_for_mission(mission: Mission, kind: str, key: tuple, owner: object, build):
+    """The value cached on the mission under (kind, key), built by `build()` when missing or
+    when its entry's `owner` (the model it was computed with) is not `owner` itself; the
+    `SEARCH_TABLES_KEPT` most recent keys of each kind are kept. The entry holds `owner`, so
+    an id(owner) inside `key` cannot be reused by another object while the entry lives."""
+    kept = mission._search_tables.setdefault(kind, {})
+    hit = kept.pop(key, None)
+    if hit is None or hit[0] is not owner:
+        hit = (owner, build())
+    kept[key] = hit  # the most recent last
+    while len(kept) > SEARCH_TABLES_KEPT:
+        kept.pop(next(iter(kept)))
+    return hit[1]
+
+
+def search_tables(mission: Mission, state: PlanState, perf: PerformanceModel, *, bypass: bool,
+                  time_s: float = math.inf) -> tuple[HeuristicTables, RouteBound]:
+    """`build_tables` and its `RouteBound` (with the route problems it has solved), cached on
+    the mission across searches (`kept_for_mission`).
+
+    The key is everything `build_tables` reads besides the mission: the model (by identity:
+    the models are immutable), the state's mass, fuel and survival (its time, node and ledger
+    are not read: windows and observations enter the search elsewhere), `bypass`, and whether
+    the line graph is built (`time_s`). The mission is immutable (a changed mission is a new
+    object with an empty cache); the route problems depend on the tables and the mission
+    only."""
+    key = (id(perf), float(state.mass_kg), float(state.fuel_kg), float(state.p_alive),
+           bool(bypass), _wants_line_graph(mission, time_s))
+
+    def build() -> tuple[HeuristicTables, RouteBound]:
+        tables = build_tables(mission, state, perf, bypass=bypass, time_s=time_s)
+        return tables, RouteBound(mission, tables)
+    return kept_for_mission(mission, "tables", key, perf, build)
 
 
 @dataclass
@@ -498,24 +571,13 @@ class RouteBound:
         return out
 
     def _costs_line(self, lg, node, last_arc, available, pending, txs):
-        items, back, lw_arcs = self._core(lg, available, pending, tuple(txs))
-        dist = lg.dist
-        outs = np.nonzero(lg.src == node)[0]
+        items, back, lw_arcs, cols = self._core(lg, available, pending, tuple(txs))
+        outs, c0 = self._first_arcs(lg, node, last_arc)
         m = len(items)
         cost = np.full(1 << m, math.inf)
         if not len(outs):
             return cost, _bits(m)
-        c0 = lg.cost[outs]
-        if last_arc >= 0 and node in lg.pairs:
-            ins, heads, shorten = lg.pairs[node]
-            row = int(np.nonzero(ins == lg.src[last_arc])[0][0])
-            col = np.searchsorted(heads, lg.dst[outs])  # heads are sorted (np.nonzero)
-            s = shorten[row, col]
-            # both legs lose the cut: the new one (q) and the prefix's last (its μ)
-            c0 = np.where(lg.dst[outs] == lg.src[last_arc], math.inf,
-                          c0 - s * (lg.q[outs] + lg.mu[last_arc]))
-        cols = np.concatenate([lw_arcs, *(it[0] for it in items)])
-        start = np.min(c0[:, None] + dist[np.ix_(outs, cols)], axis=0)
+        start = np.min(c0[:, None] + lg.dist[np.ix_(outs, cols)], axis=0)
         cost[0] = float(np.min(start[:len(lw_arcs)], initial=math.inf))
         firsts, at = [], len(lw_arcs)
         for it in items:
@@ -529,6 +591,52 @@ class RouteBound:
             cost[mask] = best
         return cost, _bits(m)
 
+    def _first_arcs(self, lg, node: int, last_arc: int) -> tuple[np.ndarray, np.ndarray]:
+        """(arcs out of the node, the cost of each as the route's first: its C less the turn's
+        cut from last_arc, inf back along it); cached per (graph, node, last arc)."""
+        key = ("first", id(lg), node, last_arc)
+        hit = self.cache.get(key)
+        if hit is not None:
+            return hit
+        outs = np.nonzero(lg.src == node)[0]
+        c0 = lg.cost[outs]
+        if len(outs) and last_arc >= 0 and node in lg.pairs:
+            ins, heads, shorten = lg.pairs[node]
+            row = int(np.nonzero(ins == lg.src[last_arc])[0][0])
+            col = np.searchsorted(heads, lg.dst[outs])  # heads are sorted (np.nonzero)
+            s = shorten[row, col]
+            # both legs lose the cut: the new one (q) and the prefix's last (its μ)
+            c0 = np.where(lg.dst[outs] == lg.src[last_arc], math.inf,
+                          c0 - s * (lg.q[outs] + lg.mu[last_arc]))
+        out = self.cache[key] = (outs, c0)
+        return out
+
+    def _transmitting_arcs(self, lg, txs: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """(arcs ending at a transmitter of txs, in order; per arc the least cost from having
+        flown it to transmit there and land, inf without one); cached per (graph, txs)."""
+        key = ("tx", id(lg), txs)
+        hit = self.cache.get(key)
+        if hit is None:
+            at_tx = np.zeros(self.mission.n_nodes, dtype=bool)
+            at_tx[list(txs)] = True
+            tx_arcs = np.nonzero(at_tx[lg.dst])[0]
+            tx_tail = (np.min(lg.dist[:, tx_arcs] + lg.to_lw[tx_arcs][None, :], axis=1)
+                       if len(tx_arcs) else np.full(len(lg.src), math.inf))
+            hit = self.cache[key] = (tx_arcs, tx_tail)
+        return hit
+
+    def _line_items(self, lg, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Objective k's observation arcs on the line graph, whether each ends in station
+        range, and the cost to land after each; cached per (graph, objective)."""
+        key = ("item", id(lg), k)
+        hit = self.cache.get(key)
+        if hit is None:
+            pairs = self._objective_arcs(k)
+            arcs = lg.arc_id[pairs[:, 0], pairs[:, 1]] if len(pairs) else np.array([], int)
+            ranged = np.array([self.mission.transmits(int(b)) for b in lg.dst[arcs]], bool)
+            hit = self.cache[key] = (arcs, ranged, lg.to_lw[arcs])
+        return hit
+
     def _core(self, lg, available, pending, txs):
         """Items (states = arcs, cost to land after each) and the backward table: back[R][i]
         the least cost from having flown item i (at each of its arcs) to fly the items of R in
@@ -538,15 +646,11 @@ class RouteBound:
         if hit is not None:
             return hit
         dist = lg.dist
-        tx_arcs = np.nonzero(np.isin(lg.dst, txs))[0]
-        tx_tail = (np.min(dist[:, tx_arcs] + lg.to_lw[tx_arcs][None, :], axis=1)
-                   if len(tx_arcs) else np.full(len(lg.src), math.inf))
+        tx_arcs, tx_tail = self._transmitting_arcs(lg, txs)
         items = []  # (arcs, tail after each)
         for k in available:
-            pairs = self._objective_arcs(k)
-            arcs = lg.arc_id[pairs[:, 0], pairs[:, 1]] if len(pairs) else np.array([], int)
-            ranged = np.array([self.mission.transmits(int(b)) for b in lg.dst[arcs]], bool)
-            items.append((arcs, np.where(ranged, lg.to_lw[arcs], tx_tail[arcs])))
+            arcs, ranged, landing = self._line_items(lg, k)
+            items.append((arcs, np.where(ranged, landing, tx_tail[arcs])))
         if pending:
             items.append((tx_arcs, lg.to_lw[tx_arcs]))
         m = len(items)
@@ -564,7 +668,9 @@ class RouteBound:
                         nxt = back[mask ^ 1 << j][j]
                         best = np.minimum(best, np.min(between[i][j] + nxt[None, :], axis=1))
                 back[mask][i] = best
-        out = self.cache[key] = (items, back, np.nonzero(lg.to_lw == 0.0)[0])
+        lw_arcs = np.nonzero(lg.to_lw == 0.0)[0]
+        cols = np.concatenate([lw_arcs, *(it[0] for it in items)])  # the first steps' targets
+        out = self.cache[key] = (items, back, lw_arcs, cols)
         return out
 
     def _costs_nodes(self, node, available, pending, txs):
@@ -604,9 +710,12 @@ class RouteBound:
         return float(np.min(cost - bits @ values)) + loss  # inf − finite stays inf
 
 
+@functools.cache
 def _bits(m: int) -> np.ndarray:
-    """(2^m, m) membership of each item in each subset mask."""
-    return ((np.arange(1 << m)[:, None] >> np.arange(m)[None, :]) & 1).astype(float)
+    """(2^m, m) membership of each item in each subset mask (one read-only array per m)."""
+    out = ((np.arange(1 << m)[:, None] >> np.arange(m)[None, :]) & 1).astype(float)
+    out.flags.writeable = False
+    return out
 
 
 def _subset_dp(items, start_rows, land: float, between) -> tuple[np.ndarray, np.ndarray]:
