@@ -9,6 +9,7 @@ import json
 import math
 
 import pytest
+from shared_flights import ROOT, bench
 
 from aircraft.landing_table import LandingTable, landing_speed_mps
 from aircraft.performance import PerformanceTable
@@ -22,7 +23,6 @@ from bench.evaluation.checks import (
 )
 from bench.evaluation.flown import gear_limit_sink_mps
 from bench.scenario import load_scenario
-from tests.bench.shared_flights import ROOT, bench
 
 WHOLE = ROOT / "scenarios" / "whole_flight.toml"
 CROSSWIND = ROOT / "scenarios" / "whole_flight_crosswind.toml"

@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 
 import pytest
+from shared_flights import ROOT, bench
 
 from aircraft.performance import PerformanceTable
 from aircraft.takeoff_table import TakeoffTable
@@ -16,7 +17,6 @@ from bench.departure import DEPARTURE_BAND_FRACTION, DEPARTURE_NODE, MIN_DEPARTU
 from bench.errors import ScenarioError
 from bench.scenario import load_scenario
 from bench.scenario.mission import planning_performance
-from tests.bench.shared_flights import ROOT, bench
 
 SMOKE_TAKEOFF = ROOT / "tests" / "bench" / "data" / "whole" / "smoke_takeoff.toml"
 KT = 1852.0 / 3600.0
