@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from aircraft.calibrate import EMPTY_MASS_KG
+from aircraft.glide import GlidePolar
 from aircraft.landing_table import LandingTable
 from aircraft.performance import PerformanceTable
 from aircraft.units import MPS_PER_KT
@@ -20,11 +21,17 @@ from bench.departure import Departure, planning_start
 from bench.errors import InputError
 from bench.evaluation.checks import CheckResult, flight_checks, plan_checks
 from bench.evaluation.flown import judge_flight
-from bench.evaluation.record import FlightRecord, TakeoffRecord, detection_delays_s
+from bench.evaluation.record import (
+    FlightRecord,
+    GlideRecord,
+    TakeoffRecord,
+    detection_delays_s,
+)
 from bench.mcaplog import LogWriteError, RunLogWriter, log_path, package_versions
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.awareness import Awareness
 from bench.onboard.flight_plans import flight_plan_of
+from bench.onboard.glide import FieldSource, landing_fields
 from bench.onboard.planners import BUILT_IN, LoadedPlanner, initial_plan, load_planner
 from bench.onboard.settings import ReplanSettings
 from bench.onboard.supervisor import Supervisor
@@ -39,7 +46,7 @@ from bench.scenario.mission import (
     planning_performance,
     wind_east_north_mps,
 )
-from bench.sim.flight import Flight, FlightEnd, take_off
+from bench.sim.flight import Flight, FlightEnd, GlideFlown, take_off
 from bench.sim.landing import ArrivalFlown
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline, event_summaries
@@ -114,6 +121,7 @@ class RunResult:
     drawn: dict[str, float] = field(default_factory=dict)  # the seed's draw of the ranges
     takeoff: dict | None = None  # `takeoff_figures` of a flight that began on a runway
     landing: dict | None = None  # `landing_figures` of a flight that landed (or tried)
+    glide: dict | None = None  # `glide_figures` of a flight that ended gliding (engine stop)
     planner: str = BUILT_IN  # who made the initial plan (each replan says its own)
 
     def mission_figures(self) -> dict[str, str]:
@@ -143,6 +151,7 @@ class RunResult:
             "unfired_events": self.unfired_events,
             "realtime_factor": self.realtime_factor, "mcap": self.mcap, "drawn": self.drawn,
             "planner": self.planner, "takeoff": self.takeoff, "landing": self.landing,
+            "glide": self.glide,
         })
 
 
@@ -290,6 +299,8 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
             result.takeoff = takeoff_figures(takeoff, departure)
         if record.landings:
             result.landing = landing_figures(record.landings)
+        if record.glide is not None:
+            result.glide = glide_figures(record.glide, record.clock, sc.flight.landing)
         _judge(sc, record, recorder, result)
         log.add_metadata(MISSION_METADATA, result.mission_figures())
     result.mcap = str(log.path)  # the name the file got (NAME-2.mcap, ... if NAME.mcap exists)
@@ -377,6 +388,65 @@ def landing_figures(attempts: tuple[ArrivalFlown, ...]) -> dict:
                       "phases": [p for p, _ in x.landing.phases]} for x in attempts]}
 
 
+def glide_figures(g: GlideRecord, clock: MissionClock, landing: bool) -> dict:
+    """The `glide` object of `bench run --json`: the field glided to, whether the on-board
+    system predicted it within reach, the predicted and flown heights over it (m above its
+    elevation; flown null when the glide never got abeam it), the predicted margin above the
+    approach height, the straight glide's distance, the on-board verdict, how the glide ended
+    and what followed (no dead-stick landing is flown: the flight ends over the field)."""
+    def height(alt_m: float | None) -> float | None:
+        return None if alt_m is None else alt_m - g.field_elevation_m
+
+    if g.finished:
+        ended = (f"glided to {g.field_id}: over its field at "
+                 f"{g.end_alt_m - g.field_elevation_m:.0f} m above it")
+    else:
+        ended = (f"the glide ended {g.end_distance_m / 1000.0:.1f} km from {g.field_id} at "
+                 f"{g.end_alt_m:.0f} m MSL")
+    return {"field": g.field_id, "reachable": g.reachable,
+            "predicted_arrival_height_m": height(g.predicted_arrival_alt_m),
+            "flown_arrival_height_m": height(g.arrival_alt_m),
+            "approach_height_m": g.approach_alt_m - g.field_elevation_m,
+            "margin_m": g.margin_m, "distance_m": g.distance_m, "message": g.message,
+            "decided_s": g.decided_s, "time_flown_s": g.end_sim_s - g.start_sim_s,
+            "start_s": clock.mission_s(g.start_sim_s),
+            "end_alt_m": g.end_alt_m, "end_distance_m": g.end_distance_m,
+            "end_phase": g.end_phase, "finished": g.finished, "ended": ended,
+            "landing": ("not flown: the dead-stick landing after the glide is not built; the "
+                        "flight ends over the field") if landing else None}
+
+
+def _glide_record(flight: Flight, onboard: OnboardSystem) -> GlideRecord | None:
+    """The glide as the evaluation sees it: the on-board decision and the flight's glide."""
+    f: GlideFlown | None = flight.glide
+    d = onboard.glide
+    if f is None or d is None:
+        return None
+    o, fld = d.option, d.field
+    return GlideRecord(
+        field_id=o.field_id, reachable=d.reachable, message=d.message, decided_s=d.time_s,
+        field_elevation_m=fld.elevation_m, approach_alt_m=o.plan.approach_alt_m,
+        predicted_arrival_alt_m=o.arrival_alt_m, margin_m=o.margin_m, distance_m=o.distance_m,
+        reach_m=o.reach_m, start_sim_s=f.start_sim_s, end_sim_s=f.end_sim_s,
+        arrival_alt_m=f.arrival_alt_m, end_alt_m=f.end_alt_m, end_distance_m=f.end_distance_m,
+        end_phase=f.end_phase, finished=f.finished)
+
+
+def glide_fields_of(sc: Scenario, mission: Mission):
+    """The engine-out glide's field of every LW of the mission (`bench.onboard.glide`): its
+    runway's threshold when the scenario has one for it, else the LW at `[flight]
+    field_elevation_m`; the approach height above it is `[flight] pattern_agl_m`."""
+    lws = [(n.id, float(n.pos_m[0]), float(n.pos_m[1])) for n in mission.nodes
+           if n.type is NodeType.LW]
+    sources = {}
+    for lw_id, _, _ in lws:
+        rw = sc.runway_of(lw_id)
+        if rw is not None:
+            sources[lw_id] = FieldSource(lw_id, (rw.east_m, rw.north_m), rw.elevation_m)
+    return landing_fields(lws, sources, field_elevation_m=sc.flight.field_elevation_m,
+                          approach_height_m=sc.flight.pattern_agl_m)
+
+
 def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: PerformanceModel,
                     frame: LocalFrame, clock: MissionClock, initial: ActivePlan,
                     recorder: Recorder, external: LoadedPlanner | None = None) -> OnboardSystem:
@@ -393,7 +463,9 @@ def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: Perf
         recorder=recorder, settings=ReplanSettings(
             algorithm=sc.algorithm, budget_nodes=sc.budget_nodes,
             close_budget_nodes=sc.close_budget_nodes, replan_latency_s=sc.replan_latency_s,
-            close_latency_s=sc.close_latency_s, planner=external))
+            close_latency_s=sc.close_latency_s, planner=external),
+        glide_fields=glide_fields_of(sc, initial.mission),
+        glide_model=GlidePolar(propeller="feathered"), wind_en_mps=wind_east_north_mps(sc))
 
 
 def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSystem,
@@ -430,7 +502,8 @@ def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSyst
         exposure_trace=tuple(world.exposure_trace), failures=tuple(world.failures),
         alarm_times_s=tuple(onboard.alarm_times_s),
         replans=tuple(recorder.replans), fallback_unsafe=onboard.fallback_unsafe,
-        takeoff=takeoff, landings=tuple(flight.arrivals))
+        takeoff=takeoff, landings=tuple(flight.arrivals),
+        glide=_glide_record(flight, onboard))
     return record, loop.realtime_factor
 
 

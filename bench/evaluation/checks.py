@@ -38,6 +38,23 @@ class LandingMeasures:
     stopped_on_runway: bool
 
 
+#: how far the flown glide's height may lie from the predicted one (m): the glide's measured
+#: spread is -2..+13 m over seven JSBSim glides of 20-30 km in 15 kt of wind
+#: (tests/guidance/test_glide_flown.py); 100 m is about 4 % of the 2,700 m such a glide uses and
+#: half an orbit's height loss, what an engine-out approach's circuit height can absorb
+GLIDE_HEIGHT_TOL_M = 100.0
+
+
+@dataclass(frozen=True)
+class GlideMeasures:
+    """What the engine-out checks judge (m MSL): the prediction (reachable or not, the height
+    over the field or where the glide ended) against what was flown."""
+
+    predicted_reachable: bool
+    reached: bool  # flown: abeam the field at or above the approach height
+    height_error_m: float  # flown - predicted, abeam the field or where the glide ended
+
+
 @dataclass(frozen=True)
 class FlightMeasures:
     """What the checks judge (kg, s, Σλ·s, %); `detection_delays_s` is (failure id, delay)."""
@@ -56,6 +73,7 @@ class FlightMeasures:
     supervised: bool  # the scenario has events: replan count and safety are judged
     detection_delays_s: tuple[tuple[str, float], ...]
     landing: LandingMeasures | None = None  # a landing was flown to the end
+    glide: GlideMeasures | None = None  # the flight ended with an engine-out glide
 
     @property
     def fuel_error_pct(self) -> float:
@@ -69,9 +87,46 @@ class FlightMeasures:
                 / self.duration_planned_s * 100.0)
 
 
+def glide_checks(m: FlightMeasures, *, checks: Checks, expect: Expectations
+                 ) -> list[CheckResult]:
+    """An engine-out flight is judged on what the stop leaves to judge: the arrivals and the
+    exposure before it, the stop's detection delay, the glide reaching the field when it was
+    predicted to (and not when it was not), the flown height against the predicted one, and
+    the scenario's expectation of reach when it states one. The powered mission's fuel, time,
+    reserve, landing and replan count are not judged: the glide replaced them."""
+    g = m.glide
+    assert g is not None
+    expo_limit = m.exposure_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol
+    out = [
+        CheckResult("time_windows", m.worst_window_s <= checks.window_tol_s, m.worst_window_s,
+                    checks.window_tol_s, "s"),
+        CheckResult("danger_exposure", m.exposure_flown <= expo_limit, m.exposure_flown,
+                    expo_limit, "lambda*s"),
+    ]
+    for fid, delay in m.detection_delays_s:
+        out.append(CheckResult(f"detection_delay[{fid}]",
+                               delay <= expect.detection_delay_max_s, delay,
+                               expect.detection_delay_max_s, "s"))
+    out += [
+        CheckResult("glide_reached", g.reached == g.predicted_reachable, float(g.reached),
+                    float(g.predicted_reachable), "bool"),
+        CheckResult("glide_prediction", abs(g.height_error_m) <= GLIDE_HEIGHT_TOL_M,
+                    g.height_error_m, GLIDE_HEIGHT_TOL_M, "m"),
+    ]
+    if expect.glide_reachable is not None:
+        out.append(CheckResult("glide_reachable_expected",
+                               g.predicted_reachable == expect.glide_reachable,
+                               float(g.predicted_reachable), float(expect.glide_reachable),
+                               "bool"))
+    return out
+
+
 def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
                   expect: Expectations) -> list[CheckResult]:
-    """The checks of a flown mission, in the order they are reported."""
+    """The checks of a flown mission, in the order they are reported (an engine-out glide's:
+    `glide_checks`)."""
+    if m.glide is not None:
+        return glide_checks(m, checks=checks, expect=expect)
     expo_limit = m.exposure_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol
     out = [
         CheckResult("landing_reached", m.landed, float(m.landed), 1.0, "bool"),

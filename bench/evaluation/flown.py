@@ -10,10 +10,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from aircraft.units import G0_MPS2, M_PER_FT, PA_PER_PSF
-from bench.evaluation.checks import FlightMeasures, LandingMeasures
+from bench.evaluation.checks import FlightMeasures, GlideMeasures, LandingMeasures
 from bench.evaluation.legs import leg_rows, mission_planned, segments
 from bench.evaluation.outcome import Outcome, outcome
-from bench.evaluation.record import FlightRecord, TakeoffRecord, detection_delays_s
+from bench.evaluation.record import (
+    FlightRecord,
+    GlideRecord,
+    TakeoffRecord,
+    detection_delays_s,
+)
 from bench.sim.landing import ArrivalFlown
 
 #: male.xml's wing reference area (m^2)
@@ -80,6 +85,19 @@ def gear_limit_sink_mps(mass_kg: float, wing_area_m2: float = WING_AREA_M2) -> f
     return min(max(4.4 * w_over_s_psf ** 0.25, 7.0), 10.0) * M_PER_FT
 
 
+def glide_measures(g: GlideRecord) -> GlideMeasures:
+    """The glide judged: reached when abeam the field at or above the approach height; the
+    height error abeam the field (flown - predicted arrival), else where the glide ended on its
+    straight (the flown altitude against the predicted one that far along)."""
+    reached = g.arrival_alt_m is not None and g.arrival_alt_m >= g.approach_alt_m
+    if g.arrival_alt_m is not None:
+        error = g.arrival_alt_m - g.predicted_arrival_alt_m
+    else:
+        error = g.end_alt_m - g.predicted_alt_at_m(g.distance_m - g.end_distance_m)
+    return GlideMeasures(predicted_reachable=g.reachable, reached=reached,
+                         height_error_m=error)
+
+
 def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) -> FlownMission:
     """Compare the flight with its plans; `window_tol_s` is how far outside a window an
     arrival still counts for profit (the scenario's time-window tolerance)."""
@@ -90,6 +108,8 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
     landing = rec.landing_sim_s()
     landed = rec.finished and landing is not None
     end_t = landing if landing is not None else rec.end_sim_s
+    if rec.glide is not None:  # the powered plans are compared up to the glide's take-over
+        end_t = rec.glide.start_sim_s
     last = rec.landings[-1] if rec.landings else None
     segs = segments(rec.plans, clock, end_t, landed)
     legs = tuple((seg.end_s, row) for seg in segs
@@ -137,5 +157,6 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
         fallback_unsafe=rec.fallback_unsafe, supervised=supervised,
         detection_delays_s=tuple((f.event.id, d) for f, d, _ in
                                  detection_delays_s(rec.failures, rec.alarm_times_s)),
-        landing=None if last is None or not last.landing.stopped else landing_measures(last))
+        landing=None if last is None or not last.landing.stopped else landing_measures(last),
+        glide=None if rec.glide is None else glide_measures(rec.glide))
     return FlownMission(legs, measures, out)

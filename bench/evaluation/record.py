@@ -31,6 +31,41 @@ class TakeoffRecord:
 
 
 @dataclass(frozen=True)
+class GlideRecord:
+    """An engine-out glide: what the on-board system predicted when it decided (mission s;
+    m MSL; m along the straight glide after the turn) and what was flown (simulation s; the
+    altitude abeam the field on the track, None when it never got there; how it ended)."""
+
+    field_id: str
+    reachable: bool  # predicted: over the field at or above the approach height
+    message: str  # the on-board verdict, as logged
+    decided_s: float
+    field_elevation_m: float
+    approach_alt_m: float
+    predicted_arrival_alt_m: float
+    margin_m: float
+    distance_m: float  # of the straight glide, from the turn's end to the field
+    reach_m: float  # along it, where the approach height is reached (= distance_m if reachable)
+    start_sim_s: float
+    end_sim_s: float
+    arrival_alt_m: float | None
+    end_alt_m: float
+    end_distance_m: float  # from the field when the glide ended
+    end_phase: str
+    finished: bool  # over the field at the approach height
+
+    def predicted_alt_at_m(self, along_m: float) -> float:
+        """The altitude predicted at `along_m` on the straight glide (m MSL): linear between
+        the approach height's point and the field's arrival (the glide's distance per metre of
+        height changes ~1 % per 300 m of altitude)."""
+        if self.distance_m - self.reach_m < 1.0:
+            return self.predicted_arrival_alt_m
+        slope = (self.approach_alt_m - self.predicted_arrival_alt_m) / (self.distance_m
+                                                                        - self.reach_m)
+        return self.approach_alt_m - slope * (along_m - self.reach_m)
+
+
+@dataclass(frozen=True)
 class FlightRecord:
     """One flight. `arrivals` are (plan index, flight-plan waypoint, simulation s); the
     exposure trace is (mission s, Σλdt) at 1 Hz; alarm times are mission s."""
@@ -50,6 +85,7 @@ class FlightRecord:
     takeoff: TakeoffRecord | None = None  # None: the flight began airborne over the TOW
     #: the approaches and landings after the last plan's LW (empty: the flight ended there)
     landings: tuple[ArrivalFlown, ...] = ()
+    glide: GlideRecord | None = None  # the engine-out glide the flight ended with
 
     def exposure_at(self, t_s: float) -> float:
         """Flown exposure by mission time t_s (from the trace; the total beyond its end)."""

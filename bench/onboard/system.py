@@ -19,6 +19,7 @@ from bench.onboard.active_plan import ActivePlan
 from bench.onboard.awareness import Alarm, AlarmKind, Awareness, Estimate, Truth
 from bench.onboard.awareness.estimate_band import EstimateBand, Figures, figures_of
 from bench.onboard.flight_plans import flight_plan_of
+from bench.onboard.glide import GlideDecision, decide_glide
 from bench.onboard.operator import mission_after
 from bench.onboard.planners import BUILT_IN
 from bench.onboard.records import ReplanMode, ReplanReason, ReplanRequest
@@ -33,6 +34,7 @@ from guidance.frames import LocalFrame
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from planner.changes import DegradedPerformance
 from planner.geometry import distance_to_zone_edge_m, exposure_rate_per_s
+from planner.glide import GlideModel, GlideStart, LandingField
 from planner.mission import Mission, NodeType
 from planner.performance import PerformanceModel
 from planner.replan import Measured
@@ -68,7 +70,10 @@ class OnboardSystem:
     def __init__(self, *, initial: ActivePlan, table: PerformanceModel, frame: LocalFrame,
                  clock: MissionClock, awareness: Awareness, supervisor: Supervisor,
                  recorder: Recorder, settings: ReplanSettings,
-                 planning: PerformanceModel | None = None):
+                 planning: PerformanceModel | None = None,
+                 glide_fields: tuple[LandingField, ...] = (),
+                 glide_model: GlideModel | None = None,
+                 wind_en_mps: tuple[float, float] = (0.0, 0.0)):
         self.table, self.frame, self.clock = table, frame, clock
         self.planning = planning if planning is not None else table  # what replans are given
         self.awareness, self.supervisor, self.recorder = awareness, supervisor, recorder
@@ -90,6 +95,13 @@ class OnboardSystem:
         self._net_follows = True  # the net's phase follows the active plan (not going home)
         self.exposure = 0.0  # Σ λ·dt believed flown: known zones along the navigated track
         self._assumed: tuple[ActivePlan, Figures] | None = None  # the active plan's figures
+        # the engine-out glide: the fields of the mission's LWs, the feathered polar and the
+        # known wind (the scenario's forecast, as the replans use); without fields or model an
+        # engine stop falls back to a powered plan home, as before the glide existed
+        self.glide_fields, self.glide_model = glide_fields, glide_model
+        self.wind_en_mps = wind_en_mps
+        self.glide: GlideDecision | None = None  # decided: the flight glides from now
+        self._glide_wanted = False  # an engine stop is known, the glide not yet planned
 
     # ----- what the on-board system hears -----------------------------------------------------
     def start(self, sim_s: float | None = None) -> None:
@@ -147,7 +159,10 @@ class OnboardSystem:
             self.recorder.note(t_s, "alarm", f"alarm {alarm.kind}: {alarm.message}",
                                LogLevel.WARNING, alarm=alarm.kind.value)
             self._band.restart(t_s)
-            if alarm.kind is AlarmKind.ENGINE_STOP:  # no powered plan exists: the net's fallback
+            if alarm.kind is AlarmKind.ENGINE_STOP and self._can_glide:
+                stopped = True  # no powered plan exists: a glide, planned at the next tick
+                self._glide_wanted = True
+            elif alarm.kind is AlarmKind.ENGINE_STOP:  # no glide model: the net's fallback
                 stopped = True
                 self._degraded = {**self._figures(est).as_dict(),
                                   "max_tas_factor": 0.0}  # the planner has no glide model
@@ -220,11 +235,51 @@ class OnboardSystem:
                 reason = ReplanReason.THREAT_CLOSE
         self._queue.push(ReplanRequest(t_s, reason, event.id))
 
+    # ----- the engine-out glide ---------------------------------------------------------------
+    @property
+    def _can_glide(self) -> bool:
+        return bool(self.glide_fields) and self.glide_model is not None
+
+    def _decide_glide(self, t_s: float, s: GuidanceInput) -> None:
+        """The glide after an engine stop, from the state estimate now: the mission ENU
+        position and ground velocity navigated, the altitude, the mass from the fuel estimate;
+        the supervisor falls back (GO2LW, FALLBACK) and enters its "glide" sub-phase."""
+        first = self.plans[0].state
+        fuel = self.estimate.fuel_est_kg if self.estimate is not None else first.fuel_kg
+        e, n, _ = self.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
+        start = GlideStart.from_ground_velocity(
+            float(e), float(n), s.alt_m, first.mass_kg - (first.fuel_kg - fuel),
+            s.v_east_mps, s.v_north_mps, self.wind_en_mps)
+        self.glide = decide_glide(t_s, start, self.wind_en_mps, self.glide_fields,
+                                  self.glide_model)
+        self._glide_wanted = False
+        self._queue = RequestQueue()  # no powered plan will fly any more
+        if self._pending is not None:
+            self._pending.replan.record.superseded = True
+            self.recorder.replan(self._pending.replan.record)
+            self._pending = None
+        self._net_follows = False
+        self.supervisor.replanning_request(t_s, ReplanReason.ABORT.value)
+        g = self.glide
+        self.recorder.note(t_s, "glide_reach", g.message,
+                           LogLevel.INFO if g.reachable else LogLevel.ERROR,
+                           field=g.option.field_id, reachable=g.reachable,
+                           margin_m=round(g.option.margin_m, 1))
+        self.supervisor.enter_sub_phase(t_s, "glide")
+
+    @property
+    def glide_due(self) -> bool:
+        """The glide is decided: the flight feathers and flies it from now."""
+        return self.glide is not None
+
     # ----- replanning -------------------------------------------------------------------------
     def serve(self, t_s: float, s: GuidanceInput, sp: Setpoints) -> None:
         """Start the most urgent waiting request if the aircraft flies straight on until the
         replan would take over (else it waits until the next turn is flown): the start point
-        and course are predicted by straight flight."""
+        and course are predicted by straight flight. After an engine stop: plan the glide."""
+        if self._glide_wanted:
+            self._decide_glide(t_s, s)
+            return
         request = self._queue.peek()
         if request is None:
             return
@@ -235,8 +290,9 @@ class OnboardSystem:
         self._request(t_s, self._queue.take(), s, sp)
 
     def take_over_due(self, sim_s: float) -> bool:
-        """A computed replan has reached its take-over time."""
-        return self._pending is not None and sim_s >= self._pending.ready_sim_s
+        """A computed replan has reached its take-over time, or the glide is decided."""
+        return self.glide is not None or (self._pending is not None
+                                          and sim_s >= self._pending.ready_sim_s)
 
     def _perf(self) -> PerformanceModel:
         return (DegradedPerformance(self.planning, **self._degraded) if self._degraded

@@ -309,7 +309,8 @@ def _checks(p: str, top: Table) -> dict[str, Any]:
         detection_delay_max_s=chk.get("detection_delay_max_s", float,
                                       default=exp_d.detection_delay_max_s,
                                       check=lambda v: 0 < v <= MAX_DETECTION_DELAY_S,
-                                      why=f"outside (0, {MAX_DETECTION_DELAY_S:g}] s"))
+                                      why=f"outside (0, {MAX_DETECTION_DELAY_S:g}] s"),
+        glide_reachable=chk.get("glide_reachable", bool, default=None))
     if expect.replans_max < expect.replans_min:
         raise ScenarioError(p, "checks.replans_max", f"{expect.replans_max} is below "
                             f"replans_min {expect.replans_min}")

@@ -127,12 +127,16 @@ class Checks:
 
 @dataclass(frozen=True)
 class Expectations:
-    """What must happen in flight (supervision scenarios): replan count bounds and the longest
-    allowed delay from a failure's onset to its alarm."""
+    """What must happen in flight (supervision scenarios): replan count bounds, the longest
+    allowed delay from a failure's onset to its alarm, and whether an engine-out glide is
+    expected to reach a landing waypoint."""
 
     replans_min: int = 0
     replans_max: int = 1000
     detection_delay_max_s: float = 600.0
+    #: after an engine stop, whether the glide must find a landing waypoint within reach
+    #: (`[checks] glide_reachable`; None: no expectation, the prediction is judged only)
+    glide_reachable: bool | None = None
 
 
 @dataclass(frozen=True)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
 
@@ -22,6 +23,7 @@ from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.takeoff import TakeoffFlown, fly_takeoff
 from bench.sim.timeline import Timeline
 from bench.sim.world import World
+from guidance.glide import GlideCommand, GlideController, GlidePhase
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from guidance.takeoff import Runway, TakeoffSettings
 from planner.performance import PerformanceModel
@@ -33,6 +35,58 @@ class FlightEnd(StrEnum):
     FINISHED = "finished"  # the last plan's last waypoint was reached
     TIMEOUT = "timeout"  # the time limit came first
     ENDED = "ended"  # the world stopped it (below the floor)
+    GLIDED = "glided"  # after an engine stop, the glide ended over its field
+
+
+#: the autopilot's altitude hold asks 0.1 m/s of vertical speed per metre of altitude error
+#: (aircraft/male/Systems/autopilot.xml, "ap/vs-from-altitude-mps")
+ALTITUDE_HOLD_GAIN_PER_S = 0.1
+
+
+class GlideGuidance:
+    """The glide controller as the flight loop's guidance: its vertical-speed set-point is
+    expressed through the altitude hold the loop writes (altitude set-point = altitude +
+    vs / 0.1 /s, the hold's own law, plus the half tick the altitude moves before the next
+    update), its rate limits written outside the command so that the hold never clips it.
+    One code path for the loop (samples, observer, monitor), no second set of autopilot
+    modes; `leg` is the powered plan's last leg (the glide's samples are no plan's)."""
+
+    def __init__(self, controller: GlideController, *, leg: int, tick_s: float):
+        self.controller = controller
+        self.leg, self.tick_s = leg, tick_s
+        self.arrivals: list[tuple[int, float]] = []  # a glide reaches no plan's waypoint
+        self.last: GlideCommand | None = None
+
+    def update(self, x: GuidanceInput) -> Setpoints:
+        c = self.controller.update(x)
+        self.last = c
+        lead_m = 0.5 * self.tick_s * c.vs_mps  # the altitude lost before the next update
+        alt_sp = x.alt_m + lead_m + c.vs_mps / ALTITUDE_HOLD_GAIN_PER_S
+        return Setpoints(bank_rad=c.bank_rad, altitude_m=alt_sp,
+                         climb_rate_max_mps=c.climb_rate_max_mps,
+                         descent_rate_max_mps=c.descent_rate_max_mps, tas_mps=c.tas_mps,
+                         leg=self.leg, course_rad=math.atan2(x.v_east_mps, x.v_north_mps),
+                         xtrack_m=c.xtrack_m, along_m=0.0, remaining_m=c.distance_to_field_m,
+                         straight_ahead_m=0.0,
+                         in_turn=c.phase in (GlidePhase.TURN, GlidePhase.ORBIT), level=False,
+                         finished=c.finished)
+
+
+@dataclass(frozen=True)
+class GlideFlown:
+    """The glide flown (simulation s, m MSL, m): when it took over and ended, where it was
+    when the track passed abeam the field (None: never), how it ended (at the approach height
+    over the field, or the world's floor), and its distance to the field and phase then."""
+
+    start_sim_s: float
+    end_sim_s: float
+    start_alt_m: float
+    arrival_sim_s: float | None
+    arrival_alt_m: float | None
+    end_alt_m: float
+    end_distance_m: float
+    end_phase: str
+    finished: bool  # over the field at the approach height (the controller's DONE)
 
 
 def take_off(world: World, onboard: OnboardSystem, recorder: Recorder, clock: MissionClock, *,
@@ -91,6 +145,7 @@ class Flight:
         self.wind_en_mps = wind_en_mps  # the wind known on board (the forecast)
         self.state_hz = state_hz
         self.arrivals: list[ArrivalFlown] = []
+        self.glide: GlideFlown | None = None  # the engine-out glide, when one was flown
         self.waypoints = onboard.active.fp.waypoints  # of the flight plan guidance flies now
         self._seen_arrivals = 0
         self._last_aware_s = -math.inf
@@ -105,6 +160,8 @@ class Flight:
             outcome = self.loop.fly(guidance, until_time_s=until, monitor=self._tick)
             if self.world.ended:
                 return FlightEnd.ENDED
+            if outcome is LoopOutcome.STOPPED and self.onboard.glide_due:
+                return self._glide(until)
             if outcome is not LoopOutcome.STOPPED:
                 if outcome is LoopOutcome.FINISHED:
                     if self.plan_arrival is not None:
@@ -162,6 +219,66 @@ class Flight:
         self.recorder.note(self.clock.mission_s(self.loop.time_s), "landing_failed",
                            f"no landing after {MAX_APPROACHES} approaches", LogLevel.ERROR)
         return FlightEnd.ENDED
+
+    def _glide(self, until_sim_s: float) -> FlightEnd:
+        """The engine-out glide the on-board system decided: the propeller feathered, the
+        throttle closed and the airspeed hold off (the glide holds speed by pitch), the glide
+        controller flown by the loop until it is over the field at the approach height or the
+        world's floor is reached. Only the world (floor, exposure) and the awareness are run
+        meanwhile: no event, arrival or replan is served once the aircraft glides. The
+        dead-stick landing after it is not flown (the flight ends over the field)."""
+        ac = self.world.ac
+        decision = self.onboard.glide
+        ac.set("fcs/feather-cmd-norm", 1.0)
+        ac.set("fcs/throttle-cmd-norm[0]", 0.0)
+        ac.set("ap/airspeed-hold", 0)
+        ac.set("ap/altitude-hold", 1)
+        s0 = self.loop.read()
+        t0 = self.clock.mission_s(s0.time_s)
+        leg = self.loop.samples[-1].leg if self.loop.samples else 0
+        ctl = GlideController(decision.option.plan, self.world.frame)
+        guidance = GlideGuidance(ctl, leg=leg,
+                                 tick_s=self.loop.steps_per_tick * ac.dt_s)
+        self.recorder.note(t0, "glide", f"propeller feathered: gliding to "
+                           f"{decision.option.field_id}", LogLevel.INFO)
+        outcome = self.loop.fly(guidance, until_time_s=until_sim_s, monitor=self._glide_tick)
+        s = self.loop.read()
+        c = guidance.last
+        arrival = ctl.arrival
+        self.glide = GlideFlown(
+            start_sim_s=s0.time_s, end_sim_s=s.time_s, start_alt_m=s0.alt_m,
+            arrival_sim_s=None if arrival is None else arrival[0],
+            arrival_alt_m=None if arrival is None else arrival[1], end_alt_m=s.alt_m,
+            end_distance_m=c.distance_to_field_m if c is not None else math.nan,
+            end_phase=(c.phase.value if c is not None else GlidePhase.TURN.value),
+            finished=outcome is LoopOutcome.FINISHED)
+        t = self.clock.mission_s(s.time_s)
+        fld = decision.field
+        if self.glide.finished:
+            self.recorder.note(t, "glide_done", f"glided to {fld.id}: over its field at "
+                               f"{s.alt_m - fld.elevation_m:.0f} m above it", LogLevel.INFO)
+            return FlightEnd.GLIDED
+        if self.world.ended:
+            return FlightEnd.ENDED
+        return FlightEnd(outcome.value)
+
+    def _glide_tick(self, s: GuidanceInput, _sp: Setpoints) -> bool:
+        """One guidance tick of the glide: the world's floor and exposure, the navigated
+        exposure and the awareness; True when the world ends the flight."""
+        t = self.clock.mission_s(s.time_s)
+        dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
+        self._last_tick_s = s.time_s
+        e, n, _ = self.world.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
+        if not self.world.advance(t, dt, e, n, s.alt_m):
+            self.recorder.note(t, "flight_ended", f"flight ended: {self.world.ended}",
+                               LogLevel.ERROR)
+            return True
+        self.onboard.navigate(dt, e, n, s.alt_m)
+        if t - self._last_aware_s >= self.onboard.settings.aware_period_s - 1e-9:
+            self._last_aware_s = t
+            self.world.sample_exposure(t)
+            self.onboard.sense(t, self.world.state())
+        return False
 
     def _land(self, arrival) -> LandingFlown:
         """The landing from the FAF (the loop's autopilot handed over), logged like the

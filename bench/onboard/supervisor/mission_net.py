@@ -139,7 +139,9 @@ OnChange = Callable[[float, dict[str, int], str | None, str, str | None], None]
 #: (bench.departure), and the landing's
 SUB_PHASES = {"TO": ("runup", "roll", "rotate", "climb", "departure"),
               "GO2LW": ("divert", "approach", "final", "flare", "touchdown", "rollout",
-                        "stopped", "go_around")}
+                        "stopped", "go_around", "glide")}
+"""Steps of the phases flown in steps; GO2LW's "glide": the engine-out glide to a field, which
+the on-board system enters when the glide takes over from a powered plan (after the fallback)."""
 
 
 class Supervisor:
