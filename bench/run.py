@@ -4,6 +4,7 @@ recorder (`bench.recorder`) and the evaluation (`bench.evaluation`) do the work.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from collections.abc import Callable
@@ -432,6 +433,13 @@ def _glide_record(flight: Flight, onboard: OnboardSystem) -> GlideRecord | None:
         end_phase=f.end_phase, finished=f.finished)
 
 
+@functools.cache
+def feathered_polar() -> GlidePolar:
+    """The engine-out polar the on-board glide plans with (propeller feathered, as the flight
+    flies it), read once per process when an engine stop first needs it."""
+    return GlidePolar(propeller="feathered")
+
+
 def glide_fields_of(sc: Scenario, mission: Mission):
     """The engine-out glide's field of every LW of the mission (`bench.onboard.glide`): its
     runway's threshold when the scenario has one for it, else the LW at `[flight]
@@ -465,7 +473,7 @@ def _onboard_system(sc: Scenario, seed: int, table: PerformanceTable, perf: Perf
             close_budget_nodes=sc.close_budget_nodes, replan_latency_s=sc.replan_latency_s,
             close_latency_s=sc.close_latency_s, planner=external),
         glide_fields=glide_fields_of(sc, initial.mission),
-        glide_model=GlidePolar(propeller="feathered"), wind_en_mps=wind_east_north_mps(sc))
+        glide_model=feathered_polar, wind_en_mps=wind_east_north_mps(sc))
 
 
 def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSystem,

@@ -7,7 +7,7 @@ predicted at the end of its latency, and takes over then."""
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -72,7 +72,7 @@ class OnboardSystem:
                  recorder: Recorder, settings: ReplanSettings,
                  planning: PerformanceModel | None = None,
                  glide_fields: tuple[LandingField, ...] = (),
-                 glide_model: GlideModel | None = None,
+                 glide_model: Callable[[], GlideModel] | None = None,
                  wind_en_mps: tuple[float, float] = (0.0, 0.0)):
         self.table, self.frame, self.clock = table, frame, clock
         self.planning = planning if planning is not None else table  # what replans are given
@@ -95,9 +95,10 @@ class OnboardSystem:
         self._net_follows = True  # the net's phase follows the active plan (not going home)
         self.exposure = 0.0  # Σ λ·dt believed flown: known zones along the navigated track
         self._assumed: tuple[ActivePlan, Figures] | None = None  # the active plan's figures
-        # the engine-out glide: the fields of the mission's LWs, the feathered polar and the
-        # known wind (the scenario's forecast, as the replans use); without fields or model an
-        # engine stop falls back to a powered plan home, as before the glide existed
+        # the engine-out glide: the fields of the mission's LWs, the feathered polar (made when
+        # first needed: reading it costs ~0.7 s) and the known wind (the scenario's forecast,
+        # as the replans use); without fields or model an engine stop falls back to a powered
+        # plan home, as before the glide existed
         self.glide_fields, self.glide_model = glide_fields, glide_model
         self.wind_en_mps = wind_en_mps
         self.glide: GlideDecision | None = None  # decided: the flight glides from now
@@ -251,7 +252,7 @@ class OnboardSystem:
             float(e), float(n), s.alt_m, first.mass_kg - (first.fuel_kg - fuel),
             s.v_east_mps, s.v_north_mps, self.wind_en_mps)
         self.glide = decide_glide(t_s, start, self.wind_en_mps, self.glide_fields,
-                                  self.glide_model)
+                                  self.glide_model())
         self._glide_wanted = False
         self._queue = RequestQueue()  # no powered plan will fly any more
         if self._pending is not None:
