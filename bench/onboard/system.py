@@ -65,7 +65,10 @@ class _Pending:
 class OnboardSystem:
     """The autonomy of one flight; `plans` are the plans that took over, in order. `table` is
     the aircraft's calm performance (guidance's envelope), `planning` the model the planner is
-    given (default the table; in turbulence, with its calibrated costs)."""
+    given (default the table; in turbulence, with its calibrated costs). After an engine stop
+    it plans a glide to the best of `glide_fields` with `glide_model()` (the engine-out polar)
+    in the known wind `wind_en_mps` (m/s towards east, north) instead of a powered fallback:
+    `glide` holds the decision, and the flight flies it."""
 
     def __init__(self, *, initial: ActivePlan, table: PerformanceModel, frame: LocalFrame,
                  clock: MissionClock, awareness: Awareness, supervisor: Supervisor,

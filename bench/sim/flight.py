@@ -1,6 +1,8 @@
 """One flight: the loop steps the world (JSBSim) and, at each guidance tick, accounts for the
 truth (floor, exposure), hands guidance's arrivals, the sensors, the due events and the queued
-replans to the on-board system, and switches guidance when a replan takes over."""
+replans to the on-board system, and switches guidance when a replan takes over. After an
+engine stop, when the on-board system has decided its glide, the flight feathers the propeller
+(the on-board system never touches the aircraft) and flies the glide to its end."""
 
 from __future__ import annotations
 
