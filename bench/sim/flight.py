@@ -51,7 +51,10 @@ class GlideGuidance:
     vs / 0.1 /s, the hold's own law, plus the half tick the altitude moves before the next
     update), its rate limits written outside the command so that the hold never clips it.
     One code path for the loop (samples, observer, monitor), no second set of autopilot
-    modes; `leg` is the powered plan's last leg (the glide's samples are no plan's)."""
+    modes; `leg` is the powered plan's last leg (the glide's samples are no plan's). Measured
+    against the glide helper's direct vertical speed on its two cases
+    (tests/bench/bench_glide_adapter.py): +6.9 and +4.6 m over the field against +6.9 and
+    +4.4 m."""
 
     def __init__(self, controller: GlideController, *, leg: int, tick_s: float):
         self.controller = controller
