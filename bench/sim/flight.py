@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import StrEnum
 from typing import Any
 
@@ -25,6 +25,7 @@ from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.takeoff import TakeoffFlown, fly_takeoff
 from bench.sim.timeline import Timeline
 from bench.sim.world import World
+from guidance.deadstick import DeadstickPattern, PatternPhase
 from guidance.glide import GlideCommand, GlideController, GlidePhase
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from guidance.takeoff import Runway, TakeoffSettings
@@ -56,14 +57,17 @@ class GlideGuidance:
     (tests/bench/bench_glide_adapter.py): +6.9 and +4.6 m over the field against +6.9 and
     +4.4 m."""
 
-    def __init__(self, controller: GlideController, *, leg: int, tick_s: float):
-        self.controller = controller
+    def __init__(self, controller: GlideController, *, leg: int, tick_s: float,
+                 pattern: DeadstickPattern | None = None):
+        self.controller, self.pattern = controller, pattern
         self.leg, self.tick_s = leg, tick_s
         self.arrivals: list[tuple[int, float]] = []  # a glide reaches no plan's waypoint
         self.last: GlideCommand | None = None
 
     def update(self, x: GuidanceInput) -> Setpoints:
         c = self.controller.update(x)
+        if self.pattern is not None:  # after the orbit: the pattern's bank, the glide's speed
+            c = self.pattern.update(x, c)
         self.last = c
         lead_m = 0.5 * self.tick_s * c.vs_mps  # the altitude lost before the next update
         alt_sp = x.alt_m + lead_m + c.vs_mps / ALTITUDE_HOLD_GAIN_PER_S
@@ -262,10 +266,51 @@ class Flight:
         if self.glide.finished:
             self.recorder.note(t, "glide_done", f"glided to {fld.id}: over its field at "
                                f"{s.alt_m - fld.elevation_m:.0f} m above it", LogLevel.INFO)
+            if self.plan_arrival is not None and decision.reachable:
+                return self._deadstick(fld.id, ctl, guidance.leg, until_sim_s)
             return FlightEnd.GLIDED
         if self.world.ended:
             return FlightEnd.ENDED
         return FlightEnd(outcome.value)
+
+    def _deadstick(self, field_id: str, ctl: GlideController, leg: int,
+                   until_sim_s: float) -> FlightEnd:
+        """From the glide's end over the field: the engine-out pattern (downwind, base) to the
+        runway's centreline, then the landing, engine out, on a 5 deg path."""
+        ac = self.world.ac
+        s = self.loop.read()
+        t = self.clock.mission_s(s.time_s)
+        arrival = self.plan_arrival(field_id, lat_deg=s.lat_deg, lon_deg=s.lon_deg,
+                                    alt_m=s.alt_m,
+                                    course_rad=math.atan2(s.v_east_mps, s.v_north_mps),
+                                    mass_kg=s.mass_kg)
+        if arrival.lw_id != field_id:  # over the crosswind limit: no diversion without power
+            return FlightEnd.GLIDED
+        arrival = replace(arrival, landing=replace(arrival.landing, engine_out=True,
+                                                   glide_path_rad=math.radians(5.0)))
+        ac.set("position/terrain-elevation-asl-ft", arrival.runway.elevation_m / M_PER_FT)
+        self.onboard.landing_step(t, "approach")
+        pattern = DeadstickPattern(arrival.runway, self.wind_en_mps, s.tas_mps)
+        guidance = GlideGuidance(ctl, leg=leg, tick_s=self.loop.steps_per_tick * ac.dt_s,
+                                 pattern=pattern)
+        fuel0 = self.world.state().fuel_kg
+        outcome = self.loop.fly(guidance, until_time_s=until_sim_s, monitor=self._glide_tick)
+        if outcome is not LoopOutcome.FINISHED or pattern.phase is not PatternPhase.FINAL:
+            return FlightEnd.ENDED if self.world.ended else FlightEnd(outcome.value)
+        faf = self.loop.read()
+        along, xtrack = arrival.runway.along_xtrack_m(faf.lat_deg, faf.lon_deg)
+        self.recorder.note(self.clock.mission_s(faf.time_s), "deadstick_final",
+                           f"on final {-along:.0f} m before the threshold, "
+                           f"{xtrack:+.0f} m off the centreline, "
+                           f"{faf.alt_m - arrival.runway.elevation_m:.0f} m above the runway "
+                           f"(path {pattern.path_height_m(along):.0f} m)", LogLevel.INFO)
+        flown = self._land(arrival)
+        self.arrivals.append(ArrivalFlown(arrival, s.time_s, fuel0, s.mass_kg, faf.time_s,
+                                          flown))
+        if flown.stopped:
+            self.onboard.landed(flown.end_sim_s)
+            return FlightEnd.FINISHED
+        return FlightEnd.ENDED
 
     def _glide_tick(self, s: GuidanceInput, _sp: Setpoints) -> bool:
         """One guidance tick of the glide: the world's floor and exposure, the navigated
