@@ -301,7 +301,8 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
         if record.landings:
             result.landing = landing_figures(record.landings)
         if record.glide is not None:
-            result.glide = glide_figures(record.glide, record.clock, sc.flight.landing)
+            result.glide = glide_figures(record.glide, record.clock, bool(record.landings),
+                                         sc.flight.landing)
         _judge(sc, record, recorder, result)
         log.add_metadata(MISSION_METADATA, result.mission_figures())
     result.mcap = str(log.path)  # the name the file got (NAME-2.mcap, ... if NAME.mcap exists)
@@ -389,12 +390,13 @@ def landing_figures(attempts: tuple[ArrivalFlown, ...]) -> dict:
                       "phases": [p for p, _ in x.landing.phases]} for x in attempts]}
 
 
-def glide_figures(g: GlideRecord, clock: MissionClock, landing: bool) -> dict:
+def glide_figures(g: GlideRecord, clock: MissionClock, landing_flown: bool,
+                  landing_wanted: bool) -> dict:
     """The `glide` object of `bench run --json`: the field glided to, whether the on-board
     system predicted it within reach, the predicted and flown heights over it (m above its
     elevation; flown null when the glide never got abeam it), the predicted margin above the
     approach height, the straight glide's distance, the on-board verdict, how the glide ended
-    and what followed (no dead-stick landing is flown: the flight ends over the field)."""
+    and what followed: the dead-stick landing (the `landing` object), or why none was flown."""
     def height(alt_m: float | None) -> float | None:
         return None if alt_m is None else alt_m - g.field_elevation_m
 
@@ -404,6 +406,15 @@ def glide_figures(g: GlideRecord, clock: MissionClock, landing: bool) -> dict:
     else:
         ended = (f"the glide ended {g.end_distance_m / 1000.0:.1f} km from {g.field_id} at "
                  f"{g.end_alt_m:.0f} m MSL")
+    if landing_flown:
+        landing = "dead-stick: see the run's landing object"
+    elif not landing_wanted:
+        landing = None  # [flight] landing off: the run ends over the field
+    elif g.finished and g.reachable:
+        landing = ("not flown: the crosswind over the limit, or the pattern did not reach "
+                   "the final (see the events)")
+    else:
+        landing = "not flown: the field was not reached"
     return {"field": g.field_id, "reachable": g.reachable,
             "predicted_arrival_height_m": height(g.predicted_arrival_alt_m),
             "flown_arrival_height_m": height(g.arrival_alt_m),
@@ -413,8 +424,7 @@ def glide_figures(g: GlideRecord, clock: MissionClock, landing: bool) -> dict:
             "start_s": clock.mission_s(g.start_sim_s),
             "end_alt_m": g.end_alt_m, "end_distance_m": g.end_distance_m,
             "end_phase": g.end_phase, "finished": g.finished, "ended": ended,
-            "landing": ("not flown: the dead-stick landing after the glide is not built; the "
-                        "flight ends over the field") if landing else None}
+            "landing": landing}
 
 
 def _glide_record(flight: Flight, onboard: OnboardSystem) -> GlideRecord | None:

@@ -53,6 +53,7 @@ class GlideMeasures:
     predicted_reachable: bool
     reached: bool  # flown: abeam the field at or above the approach height
     height_error_m: float  # flown - predicted, abeam the field or where the glide ended
+    landing_attempted: bool = False  # a dead-stick landing was flown after the glide
 
 
 @dataclass(frozen=True)
@@ -113,6 +114,9 @@ def glide_checks(m: FlightMeasures, *, checks: Checks, expect: Expectations
         CheckResult("glide_prediction", abs(g.height_error_m) <= GLIDE_HEIGHT_TOL_M,
                     g.height_error_m, GLIDE_HEIGHT_TOL_M, "m"),
     ]
+    out += _landing_checks(m)  # the dead-stick landing after the glide, when flown
+    if g.landing_attempted and m.landing is None:  # flown, but never came to a stop
+        out.append(CheckResult("stopped_on_runway", False, 0.0, 1.0, "bool"))
     if expect.glide_reachable is not None:
         out.append(CheckResult("glide_reachable_expected",
                                g.predicted_reachable == expect.glide_reachable,
@@ -147,6 +151,17 @@ def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
                                float(m.replans), float(expect.replans_max), "replans"))
         out.append(CheckResult("safe_plan_held", not m.fallback_unsafe,
                                float(not m.fallback_unsafe), 1.0, "bool"))
+    out += _landing_checks(m)
+    for fid, delay in m.detection_delays_s:
+        out.append(CheckResult(f"detection_delay[{fid}]",
+                               delay <= expect.detection_delay_max_s, delay,
+                               expect.detection_delay_max_s, "s"))
+    return out
+
+
+def _landing_checks(m: FlightMeasures) -> list[CheckResult]:
+    """The landing's checks, when one was flown to the end (powered or dead-stick)."""
+    out: list[CheckResult] = []
     ld = m.landing
     if ld is not None:
         first, last = ld.touchdown_zone_m
@@ -160,10 +175,6 @@ def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
             CheckResult("stopped_on_runway", ld.stopped_on_runway,
                         float(ld.stopped_on_runway), 1.0, "bool"),
         ]
-    for fid, delay in m.detection_delays_s:
-        out.append(CheckResult(f"detection_delay[{fid}]",
-                               delay <= expect.detection_delay_max_s, delay,
-                               expect.detection_delay_max_s, "s"))
     return out
 
 

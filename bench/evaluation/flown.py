@@ -4,6 +4,7 @@ judge."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -158,5 +159,6 @@ def judge_flight(rec: FlightRecord, *, window_tol_s: float, supervised: bool) ->
         detection_delays_s=tuple((f.event.id, d) for f, d, _ in
                                  detection_delays_s(rec.failures, rec.alarm_times_s)),
         landing=None if last is None or not last.landing.stopped else landing_measures(last),
-        glide=None if rec.glide is None else glide_measures(rec.glide))
+        glide=None if rec.glide is None else dataclasses.replace(
+            glide_measures(rec.glide), landing_attempted=bool(rec.landings)))
     return FlownMission(legs, measures, out)

@@ -234,8 +234,9 @@ class Flight:
         throttle closed and the airspeed hold off (the glide holds speed by pitch), the glide
         controller flown by the loop until it is over the field at the approach height or the
         world's floor is reached. Only the world (floor, exposure) and the awareness are run
-        meanwhile: no event, arrival or replan is served once the aircraft glides. The
-        dead-stick landing after it is not flown (the flight ends over the field)."""
+        meanwhile: no event, arrival or replan is served once the aircraft glides. With the
+        landing flown (`plan_arrival`) and the field reached, the dead-stick pattern and landing
+        follow (`_deadstick`); else the flight ends over the field."""
         ac = self.world.ac
         decision = self.onboard.glide
         ac.set("fcs/feather-cmd-norm", 1.0)
