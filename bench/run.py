@@ -410,7 +410,7 @@ def glide_figures(g: GlideRecord, clock: MissionClock, landing_flown: bool,
         landing = "dead-stick: see the run's landing object"
     elif not landing_wanted:
         landing = None  # [flight] landing off: the run ends over the field
-    elif g.finished and g.reachable:
+    elif g.finished:
         landing = ("not flown: the crosswind over the limit, or the pattern did not reach "
                    "the final (see the events)")
     else:

@@ -7,7 +7,8 @@ Lateral only, with the glide's speed law: `DeadstickPattern.update` takes the gl
 controller's command (its speed-by-pitch vertical speed and TAS, orbit schedule) and replaces
 its bank. Geometry in the runway's (along, xtrack) frame (m): the downwind line at xtrack
 `side` x 2R, flown opposite to the landing direction; the base a constant-bank 180 deg turn of
-radius R = V^2 / (g tan(bank)) towards the runway, which ends on the centreline in calm air.
+radius R = V^2 / (g tan(bank)) towards the runway, which ends on the centreline: the downwind
+line is moved by the crosswind's drift during the turn (t_turn times the wind across).
 The base decision: past abeam the threshold (along < 0) and
 h - t_turn * sink * n^1.5 <= (aim - along_exit) tan(path), with the sink measured on the
 downwind leg, t_turn = pi V / (g tan(bank)) and along_exit = along + the wind along the runway
@@ -57,6 +58,10 @@ class DeadstickPattern:
         self._tas = tas_mps
         ue, un = runway.unit_en
         self._wind_along = wind_en_mps[0] * ue + wind_en_mps[1] * un
+        self._wind_cross = wind_en_mps[0] * un - wind_en_mps[1] * ue  # towards +xtrack
+        self.turn_s = math.pi * tas_mps / (G0_MPS2 * math.tan(st.bank_rad))
+        #: the downwind line's xtrack: two radii out, less the drift across in the base turn
+        self.downwind_xtrack_m = st.side * 2.0 * self.radius_m - self._wind_cross * self.turn_s
         self._gains = L1Gains.of(st.l1)
         self.phase = PatternPhase.DOWNWIND
         self._alts: list[tuple[float, float]] = []
@@ -77,7 +82,7 @@ class DeadstickPattern:
         ue, un = rw.unit_en
         h = self.height_m(x.alt_m)
         if self.phase is PatternPhase.DOWNWIND:
-            offset = st.side * 2.0 * self.radius_m
+            offset = self.downwind_xtrack_m
             # the line at xtrack = offset, flown towards -along: in ENU through en_of(0, offset)
             pe, pn = rw.en_of(0.0, offset)
             e, n, _ = rw.frame.to_enu(x.lat_deg, x.lon_deg, rw.elevation_m)
@@ -91,7 +96,7 @@ class DeadstickPattern:
             if on_line and course_ok and along < 0.0 and len(self._alts) > 5:
                 (t0, a0), (t1, a1) = self._alts[0], self._alts[-1]
                 sink = max(0.0, (a0 - a1) / max(t1 - t0, 1e-6))
-                t_turn = math.pi * self._tas / (G0_MPS2 * math.tan(st.bank_rad))
+                t_turn = self.turn_s
                 loss = t_turn * sink / math.cos(st.bank_rad) ** 1.5
                 exit_along = along + self._wind_along * t_turn
                 if h - loss <= self.path_height_m(exit_along):

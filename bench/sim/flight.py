@@ -41,6 +41,9 @@ class FlightEnd(StrEnum):
     GLIDED = "glided"  # after an engine stop, the glide ended over its field
 
 
+#: the dead-stick pattern is given up this low above the runway before it reaches the final
+PATTERN_FLOOR_M = 15.0
+
 #: the autopilot's altitude hold asks 0.1 m/s of vertical speed per metre of altitude error
 #: (aircraft/male/Systems/autopilot.xml, "ap/vs-from-altitude-mps")
 ALTITUDE_HOLD_GAIN_PER_S = 0.1
@@ -267,7 +270,8 @@ class Flight:
         if self.glide.finished:
             self.recorder.note(t, "glide_done", f"glided to {fld.id}: over its field at "
                                f"{s.alt_m - fld.elevation_m:.0f} m above it", LogLevel.INFO)
-            if self.plan_arrival is not None and decision.reachable:
+            if self.plan_arrival is not None:  # over the field, even if below the planned
+                # approach height: the pattern's base decision uses the height there is
                 return self._deadstick(fld.id, ctl, guidance.leg, until_sim_s)
             return FlightEnd.GLIDED
         if self.world.ended:
@@ -295,8 +299,18 @@ class Flight:
         guidance = GlideGuidance(ctl, leg=leg, tick_s=self.loop.steps_per_tick * ac.dt_s,
                                  pattern=pattern)
         fuel0 = self.world.state().fuel_kg
-        outcome = self.loop.fly(guidance, until_time_s=until_sim_s, monitor=self._glide_tick)
+        elevation = arrival.runway.elevation_m
+
+        def monitor(x: GuidanceInput, sp: Setpoints) -> bool:
+            return self._glide_tick(x, sp) or x.alt_m - elevation < PATTERN_FLOOR_M
+
+        outcome = self.loop.fly(guidance, until_time_s=until_sim_s, monitor=monitor)
         if outcome is not LoopOutcome.FINISHED or pattern.phase is not PatternPhase.FINAL:
+            low = self.loop.read()
+            self.recorder.note(self.clock.mission_s(low.time_s), "deadstick_failed",
+                               f"the dead-stick pattern ended {low.alt_m - elevation:.0f} m "
+                               f"above the runway in its {pattern.phase.value} leg",
+                               LogLevel.ERROR)
             return FlightEnd.ENDED if self.world.ended else FlightEnd(outcome.value)
         faf = self.loop.read()
         along, xtrack = arrival.runway.along_xtrack_m(faf.lat_deg, faf.lon_deg)
