@@ -311,7 +311,7 @@ class Flight:
                                f"the dead-stick pattern ended {low.alt_m - elevation:.0f} m "
                                f"above the runway in its {pattern.phase.value} leg",
                                LogLevel.ERROR)
-            return FlightEnd.ENDED if self.world.ended else FlightEnd(outcome.value)
+            return FlightEnd.TIMEOUT if outcome is LoopOutcome.TIMEOUT else FlightEnd.ENDED
         faf = self.loop.read()
         along, xtrack = arrival.runway.along_xtrack_m(faf.lat_deg, faf.lon_deg)
         self.recorder.note(self.clock.mission_s(faf.time_s), "deadstick_final",
