@@ -12,6 +12,8 @@ from dataclasses import dataclass, replace
 from enum import StrEnum
 from typing import Any
 
+import numpy as np
+
 from aircraft.flight import engage_autopilot_from_manual
 from aircraft.units import M_PER_FT, MPS_PER_KT
 from bench.clock import MissionClock
@@ -40,6 +42,9 @@ class FlightEnd(StrEnum):
     ENDED = "ended"  # the world stopped it (below the floor)
     GLIDED = "glided"  # after an engine stop, the glide ended over its field
 
+
+#: the height above the runway the base turn is sized at (m): about where it is flown
+BASE_HEIGHT_M = 150.0
 
 #: the dead-stick pattern is given up this low above the runway before it reaches the final
 PATTERN_FLOOR_M = 15.0
@@ -295,7 +300,12 @@ class Flight:
                                                    glide_path_rad=math.radians(5.0)))
         ac.set("position/terrain-elevation-asl-ft", arrival.runway.elevation_m / M_PER_FT)
         self.onboard.landing_step(t, "approach")
-        pattern = DeadstickPattern(arrival.runway, self.wind_en_mps, s.tas_mps)
+        # the turn's radius at the speed the glide law flies at the base's height (its orbit
+        # schedule), not at today's: the TAS falls with the altitude
+        plan = ctl.route
+        base_tas = float(np.interp(arrival.runway.elevation_m + BASE_HEIGHT_M,
+                                   plan.orbit_alt_m, plan.orbit_tas_mps))
+        pattern = DeadstickPattern(arrival.runway, self.wind_en_mps, base_tas)
         guidance = GlideGuidance(ctl, leg=leg, tick_s=self.loop.steps_per_tick * ac.dt_s,
                                  pattern=pattern)
         fuel0 = self.world.state().fuel_kg
