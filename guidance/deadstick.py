@@ -6,9 +6,11 @@ centreline.
 Lateral only, with the glide's speed law: `DeadstickPattern.update` takes the glide
 controller's command (its speed-by-pitch vertical speed and TAS, orbit schedule) and replaces
 its bank. Geometry in the runway's (along, xtrack) frame (m): the downwind line at xtrack
-`side` x 2R, flown opposite to the landing direction; the base a constant-bank 180 deg turn of
-radius R = V^2 / (g tan(bank)) towards the runway, which ends on the centreline: the downwind
-line is moved by the crosswind's drift during the turn (t_turn times the wind across).
+`side` x 2R (R = V^2 / (g tan(bank)) at the base's speed), flown opposite to the landing
+direction, moved by the crosswind's drift during the turn (t_turn times the wind across); the
+base a ground semicircle from where it began to the centreline, flown by the L1 law on its
+tangent with the centripetal acceleration fed forward (a constant-bank turn ended 70 m short of
+the centreline in calm air: measured on smoke_glide, -71 m against -3 m on the semicircle).
 The base decision: past abeam the threshold (along < 0) and
 h - t_turn * sink * n^1.5 <= (aim - along_exit) tan(path), with the sink measured on the
 downwind leg, t_turn = pi V / (g tan(bank)) and along_exit = along + the wind along the runway
@@ -68,6 +70,23 @@ class DeadstickPattern:
         #: (time s, along m, height m) where the base turn began
         self.base_start: tuple[float, float, float] | None = None
 
+    def _base_bank(self, x: GuidanceInput) -> float:
+        rw, st = self.runway, self.settings
+        assert self.base_start is not None
+        radius = abs(self.downwind_xtrack_m) / 2.0
+        ce, cn = rw.en_of(self.base_start[1], self.downwind_xtrack_m / 2.0)
+        e, n, _ = rw.frame.to_enu(x.lat_deg, x.lon_deg, rw.elevation_m)
+        de, dn = float(e) - ce, float(n) - cn
+        dist = math.hypot(de, dn)
+        ue, un = (de / dist, dn / dist) if dist > 1e-6 else (1.0, 0.0)
+        d = st.side  # +1 clockwise (right turns): a left-hand pattern turns anticlockwise
+        te, tn = (un, -ue) if d > 0 else (-un, ue)
+        pe, pn = ce + radius * ue, cn + radius * un
+        ve, vn = x.v_east_mps, x.v_north_mps
+        bank, _, _ = l1_track(float(e), float(n), ve, vn, pe, pn, te, tn, self._gains,
+                              d * (ve * ve + vn * vn) / radius)
+        return bank
+
     def height_m(self, alt_m: float) -> float:
         return alt_m - self.runway.elevation_m
 
@@ -105,13 +124,15 @@ class DeadstickPattern:
             if self.phase is PatternPhase.DOWNWIND:
                 return glide._replace(bank_rad=bank, xtrack_m=xtrack - offset, finished=False)
         if self.phase is PatternPhase.BASE:
-            # on the `side` of the runway flying its reciprocal, the runway lies towards
-            # -side in xtrack: a left-hand pattern (side -1) turns left, a right-hand one right
+            # a ground semicircle from where the base began to the centreline, flown by L1 on
+            # its tangent at the closest point with the centripetal acceleration fed forward
+            # (as guidance flies fly-by turns): the runway lies towards -side in xtrack from
+            # the downwind leg, so a left-hand pattern (side -1) turns left (anticlockwise)
             course = math.atan2(x.v_east_mps, x.v_north_mps)
             to_go = math.remainder(rw.heading_rad - course, 2.0 * math.pi)
             if abs(to_go) <= st.rollout_rad:
                 self.phase = PatternPhase.FINAL
             else:
-                return glide._replace(bank_rad=st.side * st.bank_rad, finished=False)
+                return glide._replace(bank_rad=self._base_bank(x), finished=False)
         return glide._replace(bank_rad=0.0, finished=True)
 

@@ -1,6 +1,6 @@
 """The engine-out pattern's laws on a stub state: the downwind line's side, the base decision
 against the glide path where the turn will end (independent arithmetic), the base turn's
-direction and its end on the runway's heading."""
+direction and bank on its semicircle and its end on the runway's heading."""
 
 from __future__ import annotations
 
@@ -50,9 +50,10 @@ def test_downwind_then_base_when_the_height_left_meets_the_path():
     tan5 = math.tan(math.radians(5.0))
     expected = (200.0 * tan5 + loss - 400.0 + 500.0 * sink / TAS) / (sink / TAS + tan5)
     assert due is not None and due == pytest.approx(expected, abs=TAS * 0.5 + 1.0)
-    # the base turns left (towards the runway from its left), until the runway's heading
+    # the base turns left (towards the runway from its left) on the semicircle of radius R
+    # through the centreline: on it, the bank is the circle's, atan(V^2 / (g R)) = 20 deg
     c = p.update(_at(100.0, due, -2.0 * r, 150.0, 0.0, -TAS), GLIDE)
-    assert c.bank_rad == pytest.approx(-st.bank_rad) and not c.finished
+    assert c.bank_rad == pytest.approx(-st.bank_rad, abs=math.radians(1.0)) and not c.finished
     c = p.update(_at(130.0, due, -r, 140.0, TAS, 0.0), GLIDE)  # eastbound, half-way
     assert p.phase is PatternPhase.BASE
     c = p.update(_at(160.0, due, 0.0, 130.0, 0.0, TAS), GLIDE)  # northbound: on final
