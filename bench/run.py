@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from aircraft.calibrate import EMPTY_MASS_KG
+from aircraft.errors import PerformanceTableError
 from aircraft.glide import GlidePolar
 from aircraft.landing_table import LandingTable
 from aircraft.performance import PerformanceTable
@@ -47,7 +48,7 @@ from bench.scenario.mission import (
     planning_performance,
     wind_east_north_mps,
 )
-from bench.sim.flight import Flight, FlightEnd, GlideFlown, take_off
+from bench.sim.flight import ArrivalImpossible, Flight, FlightEnd, GlideFlown, take_off
 from bench.sim.landing import ArrivalFlown
 from bench.sim.loop import FlightLoop
 from bench.sim.timeline import Timeline, event_summaries
@@ -281,12 +282,14 @@ def fly_initial_plan(sc: Scenario, initial: InitialPlan, result: RunResult, *, s
                              vr_mps=departure.vr_mps, vy_mps=departure.vy_mps,
                              climb_out_agl_m=departure.climb_out_agl_m,
                              state_hz=settings.state_hz)
-            takeoff = TakeoffRecord(departure.runway_id, plan.node_ids[0],
+            takeoff = TakeoffRecord(departure.runway_id, departure.runway.length_m,
+                                    plan.node_ids[0],
                                     departure.cost.time_s, departure.cost.fuel_kg, flown)
         timeline = Timeline(sc.events, frame)
         hook = None if progress is None else (lambda t: progress(t, ev.duration_s))
         record, realtime_factor = _fly(sc, settings, world, onboard, recorder, clock, timeline,
-                                       max_time_s=settings.time_limit_factor * ev.duration_s
+                                       max_time_s=ev.arrival_s[0]
+                                       + settings.time_limit_factor * ev.duration_s
                                        + settings.time_limit_margin_s, progress=hook,
                                        takeoff=takeoff)
         result.fuel_gust_kg = world.gust_fuel_kg
@@ -326,22 +329,34 @@ def _start_world(sc: Scenario, seed: int, mission: Mission, plan: Plan, tas_mps:
         heading_rad=math.atan2(nxt[0] - tow[0], nxt[1] - tow[1]), fuel_kg=sc.fuel_kg,
         payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc), turbulence=sc.turbulence,
         seed=seed, table=table,
-        settings=WorldSettings(turbulence_wind_20ft_mps=sc.turbulence_wind_20ft_mps))
+        settings=WorldSettings(turbulence_wind_20ft_mps=sc.turbulence_wind_20ft_mps,
+                               floor_m=world_floor_m(sc)))
+
+
+def world_floor_m(sc: Scenario) -> float:
+    """The world's floor in flight (m MSL; the approach lowers it to the runway's): the
+    default (no terrain model below it), or, for a whole flight, half the climb-out height
+    above the highest runway in use, the ground the scenario knows (every waypoint is at least
+    the climb-out height above it)."""
+    fl = sc.flight
+    if not (fl.takeoff or fl.landing):
+        return WorldSettings.floor_m
+    used = [w.id for w in sc.waypoints
+            if (w.type == "TOW" and fl.takeoff) or (w.type == "LW" and fl.landing)]
+    return max(sc.runway_of(i).elevation_m for i in used) + 0.5 * fl.climb_out_agl_m
 
 
 def _runway_world(sc: Scenario, seed: int, mission: Mission, departure: Departure,
                   frame: LocalFrame, table: PerformanceTable) -> World:
-    """The aircraft at rest at the start of the departure's runway, before brake release; the
-    world's floor below the climb-out (the runway is the ground there)."""
+    """The aircraft at rest at the start of the departure's runway, before brake release."""
     rw = departure.runway
-    floor = min(WorldSettings.floor_m, rw.elevation_m + 0.5 * departure.climb_out_agl_m)
     return World.on_runway(
         frame=frame, zones=mission.zones, lat_deg=rw.threshold_lat_deg,
         lon_deg=rw.threshold_lon_deg, elevation_m=rw.elevation_m, heading_rad=rw.heading_rad,
         fuel_kg=sc.fuel_kg, payload_kg=sc.payload_kg, wind_en_mps=wind_east_north_mps(sc),
         turbulence=sc.turbulence, seed=seed, table=table,
         settings=WorldSettings(turbulence_wind_20ft_mps=sc.turbulence_wind_20ft_mps,
-                               floor_m=floor))
+                               floor_m=world_floor_m(sc)))
 
 
 def takeoff_figures(to: TakeoffRecord, departure: Departure) -> dict:
@@ -357,6 +372,8 @@ def takeoff_figures(to: TakeoffRecord, departure: Departure) -> dict:
             "vr_kt": departure.vr_mps / MPS_PER_KT, "vy_kt": departure.vy_mps / MPS_PER_KT,
             "time_planned_s": c.time_s, "time_flown_s": f.time_s,
             "fuel_planned_kg": c.fuel_kg, "fuel_flown_kg": f.fuel_kg,
+            "liftoff_from_threshold_m": f.liftoff_along_m,
+            "runway_length_m": to.runway_length_m,
             "climb_out_along_error_m": f.end_along_m - c.along_m,
             "climb_out_xtrack_m": f.end_xtrack_m,
             "centreline_max_m": f.max_xtrack_on_ground_m,
@@ -385,6 +402,12 @@ def landing_figures(attempts: tuple[ArrivalFlown, ...]) -> dict:
         "headwind_kt": arr.headwind_mps / MPS_PER_KT,
         "time_planned_s": arr.time_s, "time_flown_s": f.end_sim_s - a.start_sim_s,
         "fuel_planned_kg": arr.fuel_kg, "fuel_flown_kg": a.fuel_start_kg - f.fuel_end_kg,
+        "approach_time_planned_s": arr.approach_time_s,
+        "approach_time_flown_s": a.faf_sim_s - a.start_sim_s,
+        "approach_fuel_planned_kg": arr.approach_fuel_kg,
+        "approach_fuel_flown_kg": a.fuel_start_kg - f.fuel_start_kg,
+        "landing_time_planned_s": arr.landing_cost.time_s, "landing_time_flown_s": f.time_s,
+        "landing_fuel_planned_kg": arr.landing_cost.fuel_kg, "landing_fuel_flown_kg": f.fuel_kg,
         "attempts": [{"runway": x.arrival.runway_id, "go_around": x.landing.go_around_reason,
                       "stopped": x.landing.stopped,
                       "phases": [p for p, _ in x.landing.phases]} for x in attempts]}
@@ -506,8 +529,11 @@ def _fly(sc: Scenario, settings: RunSettings, world: World, onboard: OnboardSyst
         landing_table = LandingTable()
 
         def arrive(lw_id: str, **at) -> Arrival:
-            return plan_arrival(sc, lw_id, lw_ids, wind_en_mps=wind, table=onboard.table,
-                                landing_table=landing_table, **at)
+            try:
+                return plan_arrival(sc, lw_id, lw_ids, table=onboard.table,
+                                    landing_table=landing_table, **at)
+            except (PerformanceTableError, ValueError) as exc:  # a wind event made it so
+                raise ArrivalImpossible(str(exc)) from None
 
     flight = Flight(world=world, onboard=onboard, timeline=timeline,
                     recorder=recorder, loop=loop, clock=clock, envelope=onboard.table,

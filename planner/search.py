@@ -42,6 +42,12 @@ climb's fuel per metre climbed falls with the rate. Method F, a heuristic, is st
 
 A node whose bound is exact up to tolerances cannot cut the optimum: the default rules end with
 the optimum proven (up to the Frank-Wolfe tolerance), for every H and R.
+
+Work kept across searches of one mission (on the mission object, `planner.heuristics.
+kept_for_mission`): the heuristic tables with the route problems solved on them, keyed on the
+model and the state's mass, fuel and survival (`search_tables`), and the per-arc cache keyed on
+the model and the whole state, less its path-dependent entries (`_per_arc_cache`). A second
+search finds the same plan, with the same counts, faster.
 """
 
 from __future__ import annotations
@@ -60,8 +66,9 @@ from planner.heuristics import (
     DANGER_X_MAX,
     HeuristicTables,
     RouteBound,
-    build_tables,
     estimate,
+    kept_for_mission,
+    search_tables,
 )
 from planner.lmo import chain_polytope, feasible_near
 from planner.mission import Mission, NodeType, PrecomputationTimeout
@@ -174,7 +181,7 @@ class _Ctx:
     stats: dict = field(default_factory=dict)
     lw_failures: dict = field(default_factory=dict)
     other_failures: dict = field(default_factory=dict)
-    cache: dict = field(default_factory=dict)  # per-arc data and speed bands of this search
+    cache: dict = field(default_factory=dict)  # per-arc data and speed bands (`_per_arc_cache`)
     sub_ids: dict = field(default_factory=dict)
     profit: dict = field(default_factory=dict)
     settings: SearchSettings = DEFAULT_SEARCH_SETTINGS
@@ -222,10 +229,12 @@ def _available(ctx: _Ctx, observed, used: frozenset[int], here: int) -> tuple[in
 def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozenset[int], *,
        fixed: fixed_speed.FixedSpeed | None = None, visited: frozenset[int] = frozenset(),
        p_bounds: tuple[float, float, float] | None = None, observed=None, pend_ids=None,
-       want_bound: bool = True, t_min: float = 0.0) -> tuple[float, float]:
+       want_bound: bool = True, want_h: bool = True, t_min: float = 0.0
+       ) -> tuple[float, float]:
     """(h of the variant, route bound b) at the end of legs; b is nan with the paper's rules.
     p_bounds (survival now, at most, at least) and observed/pending override the solution's
-    (a child before its speeds are optimised)."""
+    (a child before its speeds are optimised). With the default rules and `want_h` false, h is
+    not computed (nan): the callers that prune or steer on b alone skip its route problem."""
     m = ctx.mission
     node = legs[-1].node if legs else m.index[ctx.state.node_id]
     if observed is not None:
@@ -253,9 +262,12 @@ def _h(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution | None, used: frozen
     if legs and ctx.tables.line is not None:
         prev = legs[-2].node if len(legs) > 1 else m.index[ctx.state.node_id]
         last_arc = int(ctx.tables.line.arc_id[prev, node])
-    h = estimate(strat.heuristic, m, ctx.tables, node=node, available=avail,
-                 pending_profit=pending, p_alive=p_cur, p_alive_max=p_max, p_alive_min=p_min,
-                 visited=visited, route=ctx.route, paper=strat.paper_rules, last_arc=last_arc)
+    h = math.nan
+    if want_h or strat.paper_rules or not want_bound:
+        h = estimate(strat.heuristic, m, ctx.tables, node=node, available=avail,
+                     pending_profit=pending, p_alive=p_cur, p_alive_max=p_max,
+                     p_alive_min=p_min, visited=visited, route=ctx.route,
+                     paper=strat.paper_rules, last_arc=last_arc)
     if strat.paper_rules or not want_bound:
         return h, math.nan
     t = ctx.tables
@@ -465,13 +477,14 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
         developed += 1
         cands = []
         u = node.legs[-1].node if node.legs else m.index[ctx.state.node_id]
-        for leg, used in _children(ctx, node):
+        kids = list(_children(ctx, node))
+        fxs = [None] * len(kids)
+        if node.fixed is not None and kids:  # every child's fixed-speed leg in one fuel call
+            fxs = fixed_speed.extend_many(m, ctx.state, ctx.perf, ctx.cache,
+                                          ctx.tables.econ_tas_mps, node.fixed, u,
+                                          tuple((leg.node, leg.bypass) for leg, _ in kids))
+        for (leg, used), fx in zip(kids, fxs, strict=True):
             legs = (*node.legs, leg)
-            fx = None
-            if node.fixed is not None:
-                fx = fixed_speed.extend(m, ctx.state, ctx.perf, ctx.cache,
-                                        ctx.tables.econ_tas_mps, node.fixed, u, leg.node,
-                                        leg.bypass)
             if fx is not None:
                 est = fx.g, np.array(fx.durations_s)
             else:
@@ -494,7 +507,7 @@ def _fast_first(ctx: _Ctx, root: _Node) -> None:
             else:  # F steers by the relaxed route problem: a first plan near the optimum
                 p = ctx.state.p_alive * math.exp(-fx.exposure) if fx is not None else 1.0
                 child.h = _h(ctx, legs, None, used, fixed=fx, visited=child.visited,
-                             p_bounds=(p, p, p))[1]
+                             p_bounds=(p, p, p), want_h=False)[1]
             cands.append(child)
         cands.sort(key=lambda c: c.g + c.h)
         for child in cands:
@@ -575,7 +588,8 @@ def search(
                         continue
                 else:
                     h_pre, b_pre = _h(ctx, legs, None, used, visited=visited, p_bounds=pre[1],
-                                      observed=pre[2], pend_ids=pre[3], t_min=pre[4])
+                                      observed=pre[2], pend_ids=pre[3], t_min=pre[4],
+                                      want_h=False)  # the paper's rules compute h anyway
                     est = _prune_value(ctx, h_pre, b_pre)
                     if strat.prunes(pre[0], est, ctx.bound):
                         _count(ctx, 'pruned_before_fw', est)
@@ -634,15 +648,32 @@ def search(
                         stats(), "", strat.name)
 
 
+#: Kinds of entries of a search's per-arc cache that depend on the paths optimised before (an
+#: arc's own best TAS, kept the first time the arc ends a path: `planner.speed`): another
+#: search, which optimises other paths first, must not inherit them.
+PATH_DEPENDENT_ENTRIES = ("leg_tas",)
+
+
+def _per_arc_cache(mission: Mission, state: PlanState, perf: PerformanceModel) -> dict:
+    """A search's per-arc cache (arc scalars, speed bands, turn cuts, zones near: functions of
+    the mission, the state and the model), seeded with the entries of the last search of the
+    same mission from the same state (every field equal) with the same model, less the
+    path-dependent ones (`PATH_DEPENDENT_ENTRIES`)."""
+    holder = kept_for_mission(mission, "per_arc", (id(perf), state), perf, lambda: [{}])
+    cache = {k: v for k, v in holder[0].items() if k[0] not in PATH_DEPENDENT_ENTRIES}
+    holder[0] = cache  # filled by this search, for the next one
+    return cache
+
+
 def _context(mission: Mission, state: PlanState, perf: PerformanceModel, strat: Strategy, *,
              fw_opts: dict, t0: float, bound0: float = 0.0,
              settings: SearchSettings = DEFAULT_SEARCH_SETTINGS, deadline: float = math.inf
              ) -> tuple[_Ctx, _Node]:
     """The search's context (tables, route bound, caches) and its root node."""
-    tables = build_tables(mission, state, perf, bypass=strat.bypass,
-                          time_s=LINE_GRAPH_SHARE * (deadline - t0))
+    tables, route = search_tables(mission, state, perf, bypass=strat.bypass,
+                                  time_s=LINE_GRAPH_SHARE * (deadline - t0))
     ctx = _Ctx(mission, state, perf, strat, tables, fw_opts, t0, bound0, settings=settings,
-               route=RouteBound(mission, tables), deadline=deadline,
+               cache=_per_arc_cache(mission, state, perf), route=route, deadline=deadline,
                lam_sum=sum(z.kill_rate_per_s for z in mission.zones),
                windows_rel=mission.windows_s - state.time_s,
                lw_nodes=np.array([i for i, nd in enumerate(mission.nodes)
@@ -668,7 +699,7 @@ def node_bounds(ctx: _Ctx, legs: tuple[Leg, ...], sol: SpeedSolution, used: froz
     it is g_lb + b > BOUND (for the tests of admissibility)."""
     g_lb, p_max, p_min, t_min = _anchor(ctx, legs, sol)
     _, b = _h(ctx, legs, sol, used, visited=visited,
-              p_bounds=(sol.terms.p_alive_end, p_max, p_min), t_min=t_min)
+              p_bounds=(sol.terms.p_alive_end, p_max, p_min), t_min=t_min, want_h=False)
     return g_lb, b
 
 
@@ -689,7 +720,7 @@ def child_bounds(ctx: _Ctx, parent_legs: tuple[Leg, ...], parent_sol: SpeedSolut
         return None
     legs = (*parent_legs, leg)
     _, b = _h(ctx, legs, None, used, visited=parent_visited | {leg.node}, p_bounds=pre[1],
-              observed=pre[2], pend_ids=pre[3], t_min=pre[4])
+              observed=pre[2], pend_ids=pre[3], t_min=pre[4], want_h=False)
     return pre[0], b
 
 

@@ -75,6 +75,8 @@ class FlightMeasures:
     detection_delays_s: tuple[tuple[str, float], ...]
     landing: LandingMeasures | None = None  # a landing was flown to the end
     glide: GlideMeasures | None = None  # the flight ended with an engine-out glide
+    #: a take-off was flown: (where it lifted off, the runway's length), m from the threshold
+    takeoff_liftoff_m: tuple[float, float] | None = None
 
     @property
     def fuel_error_pct(self) -> float:
@@ -160,8 +162,12 @@ def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
 
 
 def _landing_checks(m: FlightMeasures) -> list[CheckResult]:
-    """The landing's checks, when one was flown to the end (powered or dead-stick)."""
+    """The take-off's and the landing's checks, when they were flown (the landing to the
+    end, powered or dead-stick)."""
     out: list[CheckResult] = []
+    if m.takeoff_liftoff_m is not None:
+        along, length = m.takeoff_liftoff_m
+        out.append(CheckResult("liftoff_on_runway", along <= length, along, length, "m"))
     ld = m.landing
     if ld is not None:
         first, last = ld.touchdown_zone_m
