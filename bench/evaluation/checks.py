@@ -38,6 +38,24 @@ class LandingMeasures:
     stopped_on_runway: bool
 
 
+#: how far the flown glide's height may lie from the predicted one (m): the glide's measured
+#: spread is -2..+13 m over seven JSBSim glides of 20-30 km in 15 kt of wind
+#: (tests/guidance/test_glide_flown.py); 100 m is about 4 % of the 2,700 m such a glide uses and
+#: half an orbit's height loss, what an engine-out approach's circuit height can absorb
+GLIDE_HEIGHT_TOL_M = 100.0
+
+
+@dataclass(frozen=True)
+class GlideMeasures:
+    """What the engine-out checks judge (m MSL): the prediction (reachable or not, the height
+    over the field or where the glide ended) against what was flown."""
+
+    predicted_reachable: bool
+    reached: bool  # flown: abeam the field at or above the approach height
+    height_error_m: float  # flown - predicted, abeam the field or where the glide ended
+    landing_attempted: bool = False  # a dead-stick landing was flown after the glide
+
+
 @dataclass(frozen=True)
 class FlightMeasures:
     """What the checks judge (kg, s, Σλ·s, %); `detection_delays_s` is (failure id, delay)."""
@@ -56,6 +74,7 @@ class FlightMeasures:
     supervised: bool  # the scenario has events: replan count and safety are judged
     detection_delays_s: tuple[tuple[str, float], ...]
     landing: LandingMeasures | None = None  # a landing was flown to the end
+    glide: GlideMeasures | None = None  # the flight ended with an engine-out glide
     #: a take-off was flown: (where it lifted off, the runway's length), m from the threshold
     takeoff_liftoff_m: tuple[float, float] | None = None
 
@@ -71,9 +90,49 @@ class FlightMeasures:
                 / self.duration_planned_s * 100.0)
 
 
+def glide_checks(m: FlightMeasures, *, checks: Checks, expect: Expectations
+                 ) -> list[CheckResult]:
+    """An engine-out flight is judged on what the stop leaves to judge: the arrivals and the
+    exposure before it, the stop's detection delay, the glide reaching the field when it was
+    predicted to (and not when it was not), the flown height against the predicted one, and
+    the scenario's expectation of reach when it states one. The powered mission's fuel, time,
+    reserve, landing and replan count are not judged: the glide replaced them."""
+    g = m.glide
+    assert g is not None
+    expo_limit = m.exposure_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol
+    out = [
+        CheckResult("time_windows", m.worst_window_s <= checks.window_tol_s, m.worst_window_s,
+                    checks.window_tol_s, "s"),
+        CheckResult("danger_exposure", m.exposure_flown <= expo_limit, m.exposure_flown,
+                    expo_limit, "lambda*s"),
+    ]
+    for fid, delay in m.detection_delays_s:
+        out.append(CheckResult(f"detection_delay[{fid}]",
+                               delay <= expect.detection_delay_max_s, delay,
+                               expect.detection_delay_max_s, "s"))
+    out += [
+        CheckResult("glide_reached", g.reached == g.predicted_reachable, float(g.reached),
+                    float(g.predicted_reachable), "bool"),
+        CheckResult("glide_prediction", abs(g.height_error_m) <= GLIDE_HEIGHT_TOL_M,
+                    g.height_error_m, GLIDE_HEIGHT_TOL_M, "m"),
+    ]
+    out += _landing_checks(m)  # the dead-stick landing after the glide, when flown
+    if g.landing_attempted and m.landing is None:  # flown, but never came to a stop
+        out.append(CheckResult("stopped_on_runway", False, 0.0, 1.0, "bool"))
+    if expect.glide_reachable is not None:
+        out.append(CheckResult("glide_reachable_expected",
+                               g.predicted_reachable == expect.glide_reachable,
+                               float(g.predicted_reachable), float(expect.glide_reachable),
+                               "bool"))
+    return out
+
+
 def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
                   expect: Expectations) -> list[CheckResult]:
-    """The checks of a flown mission, in the order they are reported."""
+    """The checks of a flown mission, in the order they are reported (an engine-out glide's:
+    `glide_checks`)."""
+    if m.glide is not None:
+        return glide_checks(m, checks=checks, expect=expect)
     expo_limit = m.exposure_planned * (1 + checks.exposure_rel_tol) + checks.exposure_abs_tol
     out = [
         CheckResult("landing_reached", m.landed, float(m.landed), 1.0, "bool"),
@@ -94,6 +153,18 @@ def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
                                float(m.replans), float(expect.replans_max), "replans"))
         out.append(CheckResult("safe_plan_held", not m.fallback_unsafe,
                                float(not m.fallback_unsafe), 1.0, "bool"))
+    out += _landing_checks(m)
+    for fid, delay in m.detection_delays_s:
+        out.append(CheckResult(f"detection_delay[{fid}]",
+                               delay <= expect.detection_delay_max_s, delay,
+                               expect.detection_delay_max_s, "s"))
+    return out
+
+
+def _landing_checks(m: FlightMeasures) -> list[CheckResult]:
+    """The take-off's and the landing's checks, when they were flown (the landing to the
+    end, powered or dead-stick)."""
+    out: list[CheckResult] = []
     if m.takeoff_liftoff_m is not None:
         along, length = m.takeoff_liftoff_m
         out.append(CheckResult("liftoff_on_runway", along <= length, along, length, "m"))
@@ -110,10 +181,6 @@ def flight_checks(m: FlightMeasures, *, reserve_kg: float, checks: Checks,
             CheckResult("stopped_on_runway", ld.stopped_on_runway,
                         float(ld.stopped_on_runway), 1.0, "bool"),
         ]
-    for fid, delay in m.detection_delays_s:
-        out.append(CheckResult(f"detection_delay[{fid}]",
-                               delay <= expect.detection_delay_max_s, delay,
-                               expect.detection_delay_max_s, "s"))
     return out
 
 

@@ -1,14 +1,18 @@
 """One flight: the loop steps the world (JSBSim) and, at each guidance tick, accounts for the
 truth (floor, exposure), hands guidance's arrivals, the sensors, the due events and the queued
-replans to the on-board system, and switches guidance when a replan takes over."""
+replans to the on-board system, and switches guidance when a replan takes over. After an
+engine stop, when the on-board system has decided its glide, the flight feathers the propeller
+(the on-board system never touches the aircraft) and flies the glide to its end."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from enum import StrEnum
 from typing import Any
+
+import numpy as np
 
 from aircraft.flight import engage_autopilot_from_manual
 from aircraft.units import M_PER_FT, MPS_PER_KT
@@ -23,6 +27,8 @@ from bench.sim.loop import FlightLoop, LoopOutcome
 from bench.sim.takeoff import TakeoffFlown, fly_takeoff
 from bench.sim.timeline import Timeline
 from bench.sim.world import World
+from guidance.deadstick import DeadstickPattern, PatternPhase
+from guidance.glide import GlideCommand, GlideController, GlidePhase
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from guidance.takeoff import Runway, TakeoffSettings
 from planner.performance import PerformanceModel
@@ -34,6 +40,70 @@ class FlightEnd(StrEnum):
     FINISHED = "finished"  # the last plan's last waypoint was reached
     TIMEOUT = "timeout"  # the time limit came first
     ENDED = "ended"  # the world stopped it (below the floor)
+    GLIDED = "glided"  # after an engine stop, the glide ended over its field
+
+
+#: the height above the runway the base turn is sized at (m): about where it is flown
+BASE_HEIGHT_M = 150.0
+
+#: the dead-stick pattern is given up this low above the runway before it reaches the final
+PATTERN_FLOOR_M = 15.0
+
+#: the autopilot's altitude hold asks 0.1 m/s of vertical speed per metre of altitude error
+#: (aircraft/male/Systems/autopilot.xml, "ap/vs-from-altitude-mps")
+ALTITUDE_HOLD_GAIN_PER_S = 0.1
+
+
+class GlideGuidance:
+    """The glide controller as the flight loop's guidance: its vertical-speed set-point is
+    expressed through the altitude hold the loop writes (altitude set-point = altitude +
+    vs / 0.1 /s, the hold's own law, plus the half tick the altitude moves before the next
+    update), its rate limits written outside the command so that the hold never clips it.
+    One code path for the loop (samples, observer, monitor), no second set of autopilot
+    modes; `leg` is the powered plan's last leg (the glide's samples are no plan's). Measured
+    against the glide helper's direct vertical speed on its two cases
+    (tests/bench/bench_glide_adapter.py): +6.9 and +4.6 m over the field against +6.9 and
+    +4.4 m."""
+
+    def __init__(self, controller: GlideController, *, leg: int, tick_s: float,
+                 pattern: DeadstickPattern | None = None):
+        self.controller, self.pattern = controller, pattern
+        self.leg, self.tick_s = leg, tick_s
+        self.arrivals: list[tuple[int, float]] = []  # a glide reaches no plan's waypoint
+        self.last: GlideCommand | None = None
+
+    def update(self, x: GuidanceInput) -> Setpoints:
+        c = self.controller.update(x)
+        if self.pattern is not None:  # after the orbit: the pattern's bank, the glide's speed
+            c = self.pattern.update(x, c)
+        self.last = c
+        lead_m = 0.5 * self.tick_s * c.vs_mps  # the altitude lost before the next update
+        alt_sp = x.alt_m + lead_m + c.vs_mps / ALTITUDE_HOLD_GAIN_PER_S
+        return Setpoints(bank_rad=c.bank_rad, altitude_m=alt_sp,
+                         climb_rate_max_mps=c.climb_rate_max_mps,
+                         descent_rate_max_mps=c.descent_rate_max_mps, tas_mps=c.tas_mps,
+                         leg=self.leg, course_rad=math.atan2(x.v_east_mps, x.v_north_mps),
+                         xtrack_m=c.xtrack_m, along_m=0.0, remaining_m=c.distance_to_field_m,
+                         straight_ahead_m=0.0,
+                         in_turn=c.phase in (GlidePhase.TURN, GlidePhase.ORBIT), level=False,
+                         finished=c.finished)
+
+
+@dataclass(frozen=True)
+class GlideFlown:
+    """The glide flown (simulation s, m MSL, m): when it took over and ended, where it was
+    when the track passed abeam the field (None: never), how it ended (at the approach height
+    over the field, or the world's floor), and its distance to the field and phase then."""
+
+    start_sim_s: float
+    end_sim_s: float
+    start_alt_m: float
+    arrival_sim_s: float | None
+    arrival_alt_m: float | None
+    end_alt_m: float
+    end_distance_m: float
+    end_phase: str
+    finished: bool  # over the field at the approach height (the controller's DONE)
 
 
 def take_off(world: World, onboard: OnboardSystem, recorder: Recorder, clock: MissionClock, *,
@@ -103,6 +173,7 @@ class Flight:
         self.wind_en_mps = wind_en_mps  # the wind known on board (the forecast)
         self.state_hz = state_hz
         self.arrivals: list[ArrivalFlown] = []
+        self.glide: GlideFlown | None = None  # the engine-out glide, when one was flown
         self.waypoints = onboard.active.fp.waypoints  # of the flight plan guidance flies now
         self._seen_arrivals = 0
         self._last_aware_s = -math.inf
@@ -117,6 +188,8 @@ class Flight:
             outcome = self.loop.fly(guidance, until_time_s=until, monitor=self._tick)
             if self.world.ended:
                 return FlightEnd.ENDED
+            if outcome is LoopOutcome.STOPPED and self.onboard.glide_due:
+                return self._glide(until)
             if outcome is not LoopOutcome.STOPPED:
                 if outcome is LoopOutcome.FINISHED:
                     if self.plan_arrival is not None:
@@ -192,6 +265,133 @@ class Flight:
         self.recorder.note(self.clock.mission_s(self.loop.time_s), "landing_failed",
                            f"no landing after {MAX_APPROACHES} approaches", LogLevel.ERROR)
         return FlightEnd.ENDED
+
+    def _glide(self, until_sim_s: float) -> FlightEnd:
+        """The engine-out glide the on-board system decided: the propeller feathered, the
+        throttle closed and the airspeed hold off (the glide holds speed by pitch), the glide
+        controller flown by the loop until it is over the field at the approach height or the
+        world's floor is reached. Only the world (floor, exposure) and the awareness are run
+        meanwhile: no event, arrival or replan is served once the aircraft glides. With the
+        landing flown (`plan_arrival`) and the field reached, the dead-stick pattern and landing
+        follow (`_deadstick`); else the flight ends over the field."""
+        ac = self.world.ac
+        decision = self.onboard.glide
+        ac.set("fcs/feather-cmd-norm", 1.0)
+        ac.set("fcs/throttle-cmd-norm[0]", 0.0)
+        ac.set("ap/airspeed-hold", 0)
+        ac.set("ap/altitude-hold", 1)
+        s0 = self.loop.read()
+        t0 = self.clock.mission_s(s0.time_s)
+        leg = self.loop.samples[-1].leg if self.loop.samples else 0
+        ctl = GlideController(decision.option.plan, self.world.frame)
+        guidance = GlideGuidance(ctl, leg=leg,
+                                 tick_s=self.loop.steps_per_tick * ac.dt_s)
+        self.recorder.note(t0, "glide", f"propeller feathered: gliding to "
+                           f"{decision.option.field_id}", LogLevel.INFO)
+        outcome = self.loop.fly(guidance, until_time_s=until_sim_s, monitor=self._glide_tick)
+        s = self.loop.read()
+        c = guidance.last
+        arrival = ctl.arrival
+        self.glide = GlideFlown(
+            start_sim_s=s0.time_s, end_sim_s=s.time_s, start_alt_m=s0.alt_m,
+            arrival_sim_s=None if arrival is None else arrival[0],
+            arrival_alt_m=None if arrival is None else arrival[1], end_alt_m=s.alt_m,
+            end_distance_m=c.distance_to_field_m if c is not None else math.nan,
+            end_phase=(c.phase.value if c is not None else GlidePhase.TURN.value),
+            finished=outcome is LoopOutcome.FINISHED)
+        t = self.clock.mission_s(s.time_s)
+        fld = decision.field
+        if self.glide.finished:
+            self.recorder.note(t, "glide_done", f"glided to {fld.id}: over its field at "
+                               f"{s.alt_m - fld.elevation_m:.0f} m above it", LogLevel.INFO)
+            if self.plan_arrival is not None:  # over the field, even if below the planned
+                # approach height: the pattern's base decision uses the height there is
+                return self._deadstick(fld.id, ctl, guidance.leg, until_sim_s)
+            return FlightEnd.GLIDED
+        if self.world.ended:
+            return FlightEnd.ENDED
+        return FlightEnd(outcome.value)
+
+    def _deadstick(self, field_id: str, ctl: GlideController, leg: int,
+                   until_sim_s: float) -> FlightEnd:
+        """From the glide's end over the field: the engine-out pattern (downwind, base) to the
+        runway's centreline, then the landing, engine out, on a 5 deg path."""
+        ac = self.world.ac
+        s = self.loop.read()
+        t = self.clock.mission_s(s.time_s)
+        try:
+            arrival = self.plan_arrival(field_id, lat_deg=s.lat_deg, lon_deg=s.lon_deg,
+                                        alt_m=s.alt_m,
+                                        course_rad=math.atan2(s.v_east_mps, s.v_north_mps),
+                                        mass_kg=self.onboard.mass_estimate_kg(),
+                                        wind_en_mps=self.wind_en_mps)
+        except ArrivalImpossible as exc:
+            self.recorder.note(t, "landing_failed", f"no arrival at {field_id}: {exc}",
+                               LogLevel.ERROR)
+            return FlightEnd.GLIDED
+        if arrival.lw_id != field_id:  # over the crosswind limit: no diversion without power
+            return FlightEnd.GLIDED
+        arrival = replace(arrival, landing=replace(arrival.landing, engine_out=True,
+                                                   glide_path_rad=math.radians(5.0)))
+        ac.set("position/terrain-elevation-asl-ft", arrival.runway.elevation_m / M_PER_FT)
+        # below the runway is below the ground: the world's floor for the pattern
+        self.world.settings = replace(self.world.settings,
+                                      floor_m=arrival.runway.elevation_m - FLOOR_BELOW_RUNWAY_M)
+        self.onboard.landing_step(t, "approach")
+        # the turn's radius at the speed the glide law flies at the base's height (its orbit
+        # schedule), not at today's: the TAS falls with the altitude
+        plan = ctl.route
+        base_tas = float(np.interp(arrival.runway.elevation_m + BASE_HEIGHT_M,
+                                   plan.orbit_alt_m, plan.orbit_tas_mps))
+        pattern = DeadstickPattern(arrival.runway, self.wind_en_mps, base_tas)
+        guidance = GlideGuidance(ctl, leg=leg, tick_s=self.loop.steps_per_tick * ac.dt_s,
+                                 pattern=pattern)
+        fuel0 = self.world.state().fuel_kg
+        elevation = arrival.runway.elevation_m
+
+        def monitor(x: GuidanceInput, sp: Setpoints) -> bool:
+            return self._glide_tick(x, sp) or x.alt_m - elevation < PATTERN_FLOOR_M
+
+        outcome = self.loop.fly(guidance, until_time_s=until_sim_s, monitor=monitor)
+        if outcome is not LoopOutcome.FINISHED or pattern.phase is not PatternPhase.FINAL:
+            low = self.loop.read()
+            self.recorder.note(self.clock.mission_s(low.time_s), "deadstick_failed",
+                               f"the dead-stick pattern ended {low.alt_m - elevation:.0f} m "
+                               f"above the runway in its {pattern.phase.value} leg",
+                               LogLevel.ERROR)
+            return FlightEnd.TIMEOUT if outcome is LoopOutcome.TIMEOUT else FlightEnd.ENDED
+        faf = self.loop.read()
+        along, xtrack = arrival.runway.along_xtrack_m(faf.lat_deg, faf.lon_deg)
+        self.recorder.note(self.clock.mission_s(faf.time_s), "deadstick_final",
+                           f"on final {-along:.0f} m before the threshold, "
+                           f"{xtrack:+.0f} m off the centreline, "
+                           f"{faf.alt_m - arrival.runway.elevation_m:.0f} m above the runway "
+                           f"(path {pattern.path_height_m(along):.0f} m)", LogLevel.INFO)
+        flown = self._land(arrival)
+        self.arrivals.append(ArrivalFlown(arrival, s.time_s, fuel0, s.mass_kg, faf.time_s,
+                                          flown))
+        if flown.stopped:
+            self.onboard.landed(flown.end_sim_s)
+            return FlightEnd.FINISHED
+        return FlightEnd.ENDED
+
+    def _glide_tick(self, s: GuidanceInput, _sp: Setpoints) -> bool:
+        """One guidance tick of the glide: the world's floor and exposure, the navigated
+        exposure and the awareness; True when the world ends the flight."""
+        t = self.clock.mission_s(s.time_s)
+        dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
+        self._last_tick_s = s.time_s
+        e, n, _ = self.world.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
+        if not self.world.advance(t, dt, e, n, s.alt_m):
+            self.recorder.note(t, "flight_ended", f"flight ended: {self.world.ended}",
+                               LogLevel.ERROR)
+            return True
+        self.onboard.navigate(dt, e, n, s.alt_m)
+        if t - self._last_aware_s >= self.onboard.settings.aware_period_s - 1e-9:
+            self._last_aware_s = t
+            self.world.sample_exposure(t)
+            self.onboard.sense(t, self.world.state())
+        return False
 
     def _approach_tick(self, s: GuidanceInput, sp: Setpoints) -> bool:
         """A guidance tick of the approach: the world's truth (floor, exposure, gusts) goes on;
