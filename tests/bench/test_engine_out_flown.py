@@ -10,9 +10,9 @@ import json
 import re
 
 import pytest
+from shared_flights import ROOT, bench
 
 from bench.evaluation.checks import GLIDE_HEIGHT_TOL_M
-from tests.bench.shared_flights import ROOT, bench
 
 SMOKE_GLIDE = ROOT / "tests" / "bench" / "data" / "whole" / "smoke_glide.toml"
 
