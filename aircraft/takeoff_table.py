@@ -14,13 +14,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import RegularGridInterpolator
 
-from aircraft.calibrate import model_hash
-from aircraft.errors import PerformanceTableError
+from aircraft.grid_table import GridTable
 from aircraft.performance import PerformanceTable
 from aircraft.sim import PROJECT_ROOT
-from aircraft.table_file import read_table_file
 
 FORMAT_VERSION = 1
 COLUMNS = ("mass_kg", "elevation_m", "headwind_mps", "agl_m", "time_s", "fuel_kg", "along_m",
@@ -60,33 +57,16 @@ class TakeoffTable:
 
     def __init__(self, path: Path | None = None, *, model: str = "male"):
         self.path = Path(path) if path else PROJECT_ROOT / "aircraft" / model / "takeoff.csv"
-        self.meta, cols = read_table_file(self.path, COLUMNS)
-        if self.meta.get("model_sha256") != model_hash(model):
-            raise PerformanceTableError(f"{self.path}: made for another version of the model "
-                                        f"{model!r}; regenerate with `bench calibrate --takeoff`")
-        self.axes = tuple(np.unique(cols[a]) for a in AXES)
-        shape = tuple(len(a) for a in self.axes)
-        if int(np.prod(shape)) != len(cols["mass_kg"]):
-            raise PerformanceTableError(f"{self.path}: not a full regular grid over {AXES}")
-        order = np.lexsort(tuple(cols[a] for a in reversed(AXES)))
-        self._interp = {
-            v: RegularGridInterpolator(self.axes, cols[v][order].reshape(shape),
-                                       bounds_error=True) for v in VALUES}
+        self._grid = GridTable(self.path, axes=AXES, values=VALUES, model=model,
+                               regenerate="bench calibrate --takeoff")
+        self.meta = self._grid.meta
 
     def limits(self) -> dict[str, tuple[float, float]]:
         """Each axis's range (its name -> (min, max))."""
-        return {a: (float(ax[0]), float(ax[-1])) for a, ax in zip(AXES, self.axes, strict=True)}
+        return self._grid.limits()
 
     def cost(self, *, mass_kg: float, elevation_m: float, headwind_mps: float,
              climb_out_agl_m: float) -> TakeoffCost:
         """The take-off's cost at this condition (linear in each axis)."""
-        point = (mass_kg, elevation_m, headwind_mps, climb_out_agl_m)
-        for name, x, (lo, hi) in zip(AXES, point, self.limits().values(), strict=True):
-            if not lo - 1e-9 <= x <= hi + 1e-9:
-                raise PerformanceTableError(
-                    f"{self.path}: {name} {x:g} outside the calibrated {lo:g}..{hi:g}")
-        clipped = tuple(min(max(x, ax[0]), ax[-1]) for x, ax in zip(point, self.axes,
-                                                                      strict=True))
-        q = np.array([clipped])
-        v = {k: float(f(q)[0]) for k, f in self._interp.items()}
-        return TakeoffCost(**v)
+        return TakeoffCost(**self._grid.at((mass_kg, elevation_m, headwind_mps,
+                                            climb_out_agl_m)))

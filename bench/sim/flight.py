@@ -378,14 +378,10 @@ class Flight:
     def _glide_tick(self, s: GuidanceInput, _sp: Setpoints) -> bool:
         """One guidance tick of the glide: the world's floor and exposure, the navigated
         exposure and the awareness; True when the world ends the flight."""
-        t = self.clock.mission_s(s.time_s)
-        dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
-        self._last_tick_s = s.time_s
-        e, n, _ = self.world.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
-        if not self.world.advance(t, dt, e, n, s.alt_m):
-            self.recorder.note(t, "flight_ended", f"flight ended: {self.world.ended}",
-                               LogLevel.ERROR)
+        truth = self._advance_world(s)
+        if truth is None:
             return True
+        t, dt, e, n = truth
         self.onboard.navigate(dt, e, n, s.alt_m)
         if t - self._last_aware_s >= self.onboard.settings.aware_period_s - 1e-9:
             self._last_aware_s = t
@@ -396,14 +392,10 @@ class Flight:
     def _approach_tick(self, s: GuidanceInput, sp: Setpoints) -> bool:
         """A guidance tick of the approach: the world's truth (floor, exposure, gusts) goes on;
         nothing on board is served (the mission is over). True: the flight ended."""
-        t = self.clock.mission_s(s.time_s)
-        dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
-        self._last_tick_s = s.time_s
-        e, n, _ = self.world.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
-        if not self.world.advance(t, dt, e, n, s.alt_m):
-            self.recorder.note(t, "flight_ended", f"flight ended: {self.world.ended}",
-                               LogLevel.ERROR)
+        truth = self._advance_world(s)
+        if truth is None:
             return True
+        t = truth[0]
         if t - self._last_aware_s >= self.onboard.settings.aware_period_s - 1e-9:
             self._last_aware_s = t
             self.world.sample_exposure(t)
@@ -441,8 +433,10 @@ class Flight:
             engage_autopilot_from_manual(ac)
         return flown
 
-    def _tick(self, s: GuidanceInput, sp: Setpoints) -> bool:
-        """One guidance tick; True stops the loop (flight over, or a replan takes over)."""
+    def _advance_world(self, s: GuidanceInput) -> tuple[float, float, float, float] | None:
+        """The truth at a guidance tick: the world accounts for the time flown since the last
+        tick (floor, exposure, gusts); (mission s, dt s, east m, north m), or None when the
+        world ended the flight (logged)."""
         t = self.clock.mission_s(s.time_s)
         dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
         self._last_tick_s = s.time_s
@@ -450,7 +444,15 @@ class Flight:
         if not self.world.advance(t, dt, e, n, s.alt_m):
             self.recorder.note(t, "flight_ended", f"flight ended: {self.world.ended}",
                                LogLevel.ERROR)
+            return None
+        return t, dt, float(e), float(n)
+
+    def _tick(self, s: GuidanceInput, sp: Setpoints) -> bool:
+        """One guidance tick; True stops the loop (flight over, or a replan takes over)."""
+        truth = self._advance_world(s)
+        if truth is None:
             return True
+        t, dt, e, n = truth
         self.onboard.navigate(dt, e, n, s.alt_m)
         new = self.loop.arrivals[self._seen_arrivals:]
         self._seen_arrivals = len(self.loop.arrivals)

@@ -69,12 +69,7 @@ class World:
         start_trimmed(ac, lat_rad=math.radians(lat_deg), lon_rad=math.radians(lon_deg),
                       alt_m=alt_m, tas_mps=tas_mps, heading_rad=heading_rad, fuel_kg=fuel_kg,
                       payload_kg=payload_kg)
-        ac.set_wind_ned(wind_en_mps[1], wind_en_mps[0])
-        if turbulence:
-            ac.set_turbulence(severity=turbulence,
-                              wind_20ft_mps=settings.turbulence_wind_20ft_mps, seed=seed)
-        return cls(ac=ac, frame=frame, zones=list(zones), settings=settings,
-                   table=table if turbulence else None)
+        return cls._in_air(ac, frame, zones, wind_en_mps, turbulence, seed, settings, table)
 
     @classmethod
     def on_runway(cls, *, frame: LocalFrame, zones: tuple[DangerZone, ...], lat_deg: float,
@@ -89,6 +84,13 @@ class World:
         start_on_runway(ac, lat_rad=math.radians(lat_deg), lon_rad=math.radians(lon_deg),
                         elevation_m=elevation_m, heading_rad=heading_rad, fuel_kg=fuel_kg,
                         payload_kg=payload_kg)
+        return cls._in_air(ac, frame, zones, wind_en_mps, turbulence, seed, settings, table)
+
+    @classmethod
+    def _in_air(cls, ac: Aircraft, frame: LocalFrame, zones: tuple[DangerZone, ...],
+                wind_en_mps: tuple[float, float], turbulence: int, seed: int,
+                settings: WorldSettings, table: PerformanceTable | None) -> World:
+        """The world around a started aircraft: the steady wind and the seeded turbulence."""
         ac.set_wind_ned(wind_en_mps[1], wind_en_mps[0])
         if turbulence:
             ac.set_turbulence(severity=turbulence,
