@@ -61,6 +61,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from guidance.control import clip, wrap_rad
 from guidance.lateral import L1Gains, L1Settings, l1_track
 from guidance.runway import Runway
 
@@ -206,12 +207,6 @@ class LandingCommand(NamedTuple):
     path_error_m: float  # height above the glide path (positive: high)
 
 
-def _wrap(angle: float) -> float:
-    return math.atan2(math.sin(angle), math.cos(angle))
-
-
-def _clip(x: float, lo: float = -1.0, hi: float = 1.0) -> float:
-    return lo if x < lo else hi if x > hi else x
 
 
 def crosswind_mps(runway: Runway, wind_north_mps: float, wind_east_mps: float) -> float:
@@ -385,16 +380,16 @@ class LandingController:
         bank, _, _ = l1_track(east, north, x.v_east_mps, x.v_north_mps, 0.0, 0.0,
                               *self.runway.unit_en, self._gains)
         if phase == "flare":
-            bank = _clip(bank, -st.flare_bank_limit_rad, st.flare_bank_limit_rad)
+            bank = clip(bank, -st.flare_bank_limit_rad, st.flare_bank_limit_rad)
         if phase == "flare" and (self._decrabbing or height < st.decrab_height_m):
             self._decrabbing = True
-            rudder = self._heading_rudder(_wrap(self.runway.heading_rad - x.heading_rad), x)
+            rudder = self._heading_rudder(wrap_rad(self.runway.heading_rad - x.heading_rad), x)
         else:
-            rudder = _clip(st.yaw_damper_kr * (x.r_rad_s - self._washout)
+            rudder = clip(st.yaw_damper_kr * (x.r_rad_s - self._washout)
                            - st.yaw_damper_kbeta * x.beta_rad)
         if phase == "go_around":
             course = math.atan2(x.v_east_mps, x.v_north_mps)
-            bank = _clip(1.0 * _wrap(self.runway.heading_rad - course), -st.bank_limit_rad,
+            bank = clip(1.0 * wrap_rad(self.runway.heading_rad - course), -st.bank_limit_rad,
                          st.bank_limit_rad)
         aileron = self._roll_law(bank, x, st.decrab_roll_kp if self._decrabbing else st.roll_kp)
         # vertical
@@ -406,7 +401,7 @@ class LandingController:
                 vs_cmd = -(max(height, 0.0) / self._flare_tau_s) - st.touchdown_sink_mps
                 pitch_hi = st.flare_pitch_max_rad
             else:
-                correction = _clip(-path_error / st.path_time_s, -st.path_vs_correction_max_mps,
+                correction = clip(-path_error / st.path_time_s, -st.path_vs_correction_max_mps,
                                    st.path_vs_correction_max_mps)
                 vs_cmd = -max(gs_along, 0.0) * self._tan_gp + correction
                 pitch_hi = st.pitch_max_rad
@@ -414,7 +409,7 @@ class LandingController:
             throttle = self._throttle(x, vs_cmd)
         step = (st.flare_pitch_rate_max_rad_s if phase == "flare"
                 else st.pitch_rate_max_rad_s) * self.dt_s
-        self._pitch_cmd = _clip(pitch_target, self._pitch_cmd - step, self._pitch_cmd + step)
+        self._pitch_cmd = clip(pitch_target, self._pitch_cmd - step, self._pitch_cmd + step)
         elevator = self._pitch_law(self._pitch_cmd, x)
         return throttle, 0.0, 0.0, rudder, aileron, elevator
 
@@ -422,7 +417,7 @@ class LandingController:
         """Aileron for `bank_cmd`: proportional on the bank error with roll-rate damping."""
         st = self.settings
         gain = st.roll_kp if kp is None else kp
-        return _clip(gain * (bank_cmd - x.roll_rad) - st.roll_kp_rate * x.p_rad_s)
+        return clip(gain * (bank_cmd - x.roll_rad) - st.roll_kp_rate * x.p_rad_s)
 
     def _heading_rudder(self, heading_err: float, x: LandingInput) -> float:
         """Rudder bringing the heading to the runway's (PI with yaw-rate damping); the flare's
@@ -430,9 +425,9 @@ class LandingController:
         st = self.settings
         raw = -(st.decrab_kp * heading_err + self._decrab_integral) + st.decrab_kr * x.r_rad_s
         if -1.0 < raw < 1.0:
-            self._decrab_integral = _clip(self._decrab_integral
+            self._decrab_integral = clip(self._decrab_integral
                                           + st.decrab_ki * heading_err * self.dt_s)
-        return _clip(raw)
+        return clip(raw)
 
     def _path_pitch(self, x: LandingInput, vs_cmd: float, pitch_hi: float) -> float:
         """Pitch for the vertical speed `vs_cmd` (flight-path feed-forward and PI), giving way
@@ -445,9 +440,9 @@ class LandingController:
         if slow > 0.0:
             cmd -= st.min_speed_pitch_per_mps * slow
         if st.pitch_min_rad < cmd < pitch_hi and slow <= 0.0:
-            self._vs_integral = _clip(self._vs_integral + st.vs_ki * err * self.dt_s,
+            self._vs_integral = clip(self._vs_integral + st.vs_ki * err * self.dt_s,
                                       -st.vs_integral_max_rad, st.vs_integral_max_rad)
-        return _clip(cmd, st.pitch_min_rad, pitch_hi)
+        return clip(cmd, st.pitch_min_rad, pitch_hi)
 
     def _throttle(self, x: LandingInput, vs_cmd: float) -> float:
         st = self.settings
@@ -457,9 +452,9 @@ class LandingController:
         err = target - x.tas_mps
         raw = st.speed_kp * err + st.throttle_per_vs * vs_cmd + self._throttle_integral
         if st.throttle_min < raw < st.throttle_max or (raw >= st.throttle_max) != (err > 0):
-            self._throttle_integral = _clip(self._throttle_integral + st.speed_ki * err
+            self._throttle_integral = clip(self._throttle_integral + st.speed_ki * err
                                             * self.dt_s, 0.0, 1.0)
-        return _clip(raw, st.throttle_min, st.throttle_max)
+        return clip(raw, st.throttle_min, st.throttle_max)
 
     def _go_around_pitch(self, x: LandingInput) -> float:
         """Speed by pitch at the go-around speed: too fast, pitch up (rad)."""
@@ -467,9 +462,9 @@ class LandingController:
         err = x.tas_mps - st.go_around_mps
         cmd = self._pitch_base + math.radians(5.0) + 0.03 * err + self._vs_integral
         if 0.0 < cmd < st.pitch_max_rad:
-            self._vs_integral = _clip(self._vs_integral + 0.006 * err * self.dt_s,
+            self._vs_integral = clip(self._vs_integral + 0.006 * err * self.dt_s,
                                       -st.vs_integral_max_rad, st.vs_integral_max_rad)
-        return _clip(cmd, 0.0, st.pitch_max_rad)
+        return clip(cmd, 0.0, st.pitch_max_rad)
 
     def _pitch_law(self, pitch_cmd: float, x: LandingInput) -> float:
         """Elevator for `pitch_cmd`: PI on the pitch error with pitch-rate damping."""
@@ -477,19 +472,19 @@ class LandingController:
         err = pitch_cmd - x.pitch_rad
         raw = -(st.pitch_kp * err + self._pitch_integral) + st.pitch_kq * x.q_rad_s
         if -1.0 < raw < 1.0:  # conditional integration: no wind-up against the stops
-            self._pitch_integral = _clip(self._pitch_integral + st.pitch_ki * err * self.dt_s,
+            self._pitch_integral = clip(self._pitch_integral + st.pitch_ki * err * self.dt_s,
                                          -st.pitch_integral_max, st.pitch_integral_max)
-        return _clip(raw)
+        return clip(raw)
 
     # -- ground laws --
     def _on_ground(self, x: LandingInput, xtrack: float) -> tuple[float, ...]:
         st = self.settings
         heading_cmd = self.runway.heading_rad - math.atan2(xtrack, st.centreline_lookahead_m)
-        heading_err = _wrap(heading_cmd - x.heading_rad)
+        heading_err = wrap_rad(heading_cmd - x.heading_rad)
         # positive steer: nose right; positive rudder: nose left. The rudder keeps the flare's
         # heading law and its integral (the rudder the crosswind needs), the steering takes
         # over as the rudder loses its authority with speed
-        steer = _clip(st.steer_gain_per_rad * (heading_err - st.steer_damping_s * x.r_rad_s))
+        steer = clip(st.steer_gain_per_rad * (heading_err - st.steer_damping_s * x.r_rad_s))
         rudder = self._heading_rudder(heading_err, x)
         aileron = self._roll_law(0.0, x)
         if self._phase == "touchdown":
@@ -500,5 +495,5 @@ class LandingController:
         if self._phase == "stopped":
             return 0.0, 1.0, steer, rudder, aileron, 0.0
         ramp = (x.time_s - self._brake_start_s) / st.brake_ramp_s
-        brake = st.brake_norm * _clip(ramp, 0.0, 1.0)
+        brake = st.brake_norm * clip(ramp, 0.0, 1.0)
         return 0.0, brake, steer, rudder, aileron, 0.0

@@ -27,6 +27,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from guidance.control import clip, wrap_rad
 from guidance.frames import LocalFrame
 from guidance.runway import Runway  # its home; `from guidance.takeoff import Runway` works
 
@@ -95,12 +96,6 @@ class TakeoffCommand(NamedTuple):
     xtrack_m: float  # right of the centreline, positive
 
 
-def _wrap(angle: float) -> float:
-    return math.atan2(math.sin(angle), math.cos(angle))
-
-
-def _clip(x: float, lo: float = -1.0, hi: float = 1.0) -> float:
-    return lo if x < lo else hi if x > hi else x
 
 
 class TakeoffController:
@@ -140,18 +135,18 @@ class TakeoffController:
         along, xtrack = self.runway_position(x.lat_deg, x.lon_deg, x.alt_m)
         self._advance_phase(x)
         heading_cmd = self.runway.heading_rad - math.atan2(xtrack, st.centreline_lookahead_m)
-        heading_err = _wrap(heading_cmd - x.heading_rad)
+        heading_err = wrap_rad(heading_cmd - x.heading_rad)
         brake = 1.0 if self._phase == "runup" else 0.0
         if self._phase in ("runup", "roll", "rotate"):
-            yaw = _clip(st.steer_gain_per_rad * heading_err - st.steer_damping_s * x.r_rad_s
+            yaw = clip(st.steer_gain_per_rad * heading_err - st.steer_damping_s * x.r_rad_s
                         * st.steer_gain_per_rad)
             # JSBSim: positive steer turns the nose right; positive rudder yaws the nose left
             steer, rudder = yaw, -yaw
             aileron = self._roll_law(0.0, x)
         else:
             steer = 0.0
-            rudder = _clip(-0.5 * heading_err)  # keeps the nose on the track while banking
-            bank = _clip(st.heading_to_bank * heading_err, -st.bank_limit_rad, st.bank_limit_rad)
+            rudder = clip(-0.5 * heading_err)  # keeps the nose on the track while banking
+            bank = clip(st.heading_to_bank * heading_err, -st.bank_limit_rad, st.bank_limit_rad)
             aileron = self._roll_law(bank, x)
         pitch_cmd = self._pitch_command(x)
         elevator = self._pitch_law(pitch_cmd, x)
@@ -193,7 +188,7 @@ class TakeoffController:
         cmd = st.rotation_pitch_rad + st.speed_kp * err + self._speed_integral
         if st.climb_pitch_min_rad < cmd < st.climb_pitch_max_rad:
             self._speed_integral += st.speed_ki * err * self.dt_s
-        return _clip(cmd, st.climb_pitch_min_rad, st.climb_pitch_max_rad)
+        return clip(cmd, st.climb_pitch_min_rad, st.climb_pitch_max_rad)
 
     def _pitch_law(self, pitch_cmd: float, x: TakeoffInput) -> float:
         st = self.settings
@@ -205,10 +200,10 @@ class TakeoffController:
         kp = st.rotation_pitch_kp if self._phase == "rotate" else st.pitch_kp
         raw = ff - (kp * err + self._pitch_integral) + st.pitch_kq * x.q_rad_s
         if -1.0 < raw < 1.0:  # conditional integration: no wind-up against the stops
-            self._pitch_integral = _clip(self._pitch_integral + st.pitch_ki * err * self.dt_s,
+            self._pitch_integral = clip(self._pitch_integral + st.pitch_ki * err * self.dt_s,
                                          -st.pitch_integral_max, st.pitch_integral_max)
-        return _clip(raw)
+        return clip(raw)
 
     def _roll_law(self, bank_cmd: float, x: TakeoffInput) -> float:
         st = self.settings
-        return _clip(st.roll_kp * (bank_cmd - x.roll_rad) - st.roll_kp_rate * x.p_rad_s)
+        return clip(st.roll_kp * (bank_cmd - x.roll_rad) - st.roll_kp_rate * x.p_rad_s)

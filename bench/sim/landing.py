@@ -11,15 +11,12 @@ from dataclasses import dataclass
 from typing import Any
 
 from aircraft.sim import Aircraft
+from bench.sim.takeoff import DIRECT_COMMANDS
 from guidance.guide import GuidanceInput
 from guidance.landing import LandingCommand, LandingController, LandingInput, LandingSettings
 from guidance.runway import Runway
 
 MAINS, NOSE, STRUCTURE = (1, 2), 0, (3, 4, 5)  # male.xml's contact units
-_COMMANDS = (("fcs/throttle-cmd-norm[0]", "throttle"), ("fcs/left-brake-cmd-norm", "brake_norm"),
-             ("fcs/right-brake-cmd-norm", "brake_norm"), ("fcs/steer-cmd-norm", "steer_norm"),
-             ("fcs/rudder-cmd-norm", "rudder_norm"), ("fcs/aileron-cmd-norm", "aileron_norm"),
-             ("fcs/elevator-cmd-norm", "elevator_norm"))
 #: a go-around is flown this long (climbing straight ahead at full power) before the caller
 #: takes over again
 GO_AROUND_S = 10.0
@@ -83,7 +80,7 @@ def fly_landing(ac: Aircraft, runway: Runway, settings: LandingSettings, *,
     mains = [ac.node(f"gear/unit[{i}]/WOW") for i in MAINS]
     nose = ac.node(f"gear/unit[{NOSE}]/WOW")
     structure = [ac.node(f"contact/unit[{i}]/WOW") for i in STRUCTURE]
-    writes = [(ac.node(name), field) for name, field in _COMMANDS]
+    writes = [(ac.node(name), field) for name, field in DIRECT_COMMANDS]
     we, wn = wind_en_mps
     s = ac.state()
     start, fuel0 = s.time_s, s.fuel_kg

@@ -26,10 +26,12 @@ from guidance.takeoff import (
 WHEELS = (0, 1, 2)
 STRUCTURE = (3, 4, 5)
 
-_COMMANDS = (("fcs/throttle-cmd-norm[0]", "throttle"), ("fcs/left-brake-cmd-norm", "brake_norm"),
-             ("fcs/right-brake-cmd-norm", "brake_norm"), ("fcs/steer-cmd-norm", "steer_norm"),
-             ("fcs/rudder-cmd-norm", "rudder_norm"), ("fcs/aileron-cmd-norm", "aileron_norm"),
-             ("fcs/elevator-cmd-norm", "elevator_norm"))
+#: the direct commands a controller writes each step: JSBSim property, command field
+DIRECT_COMMANDS = (
+    ("fcs/throttle-cmd-norm[0]", "throttle"), ("fcs/left-brake-cmd-norm", "brake_norm"),
+    ("fcs/right-brake-cmd-norm", "brake_norm"), ("fcs/steer-cmd-norm", "steer_norm"),
+    ("fcs/rudder-cmd-norm", "rudder_norm"), ("fcs/aileron-cmd-norm", "aileron_norm"),
+    ("fcs/elevator-cmd-norm", "elevator_norm"))
 
 
 class TakeoffFailed(AircraftError):
@@ -99,7 +101,7 @@ def fly_takeoff(ac: Aircraft, runway: Runway, settings: TakeoffSettings, *,
     ctl = TakeoffController(runway, settings, ac.dt_s)
     wheels = [ac.node(f"gear/unit[{i}]/WOW") for i in WHEELS]
     structure = [ac.node(f"contact/unit[{i}]/WOW") for i in STRUCTURE]
-    writes = [(ac.node(name), field) for name, field in _COMMANDS]
+    writes = [(ac.node(name), field) for name, field in DIRECT_COMMANDS]
     s = ac.state()
     start_s, fuel_start = s.time_s, s.fuel_kg
     phases: list[tuple[str, float]] = []
