@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from aircraft.sim import Aircraft
-from bench.sim.takeoff import DIRECT_COMMANDS
+from bench.sim.takeoff import DIRECT_COMMANDS, guidance_input
 from guidance.guide import GuidanceInput
 from guidance.landing import LandingCommand, LandingController, LandingInput, LandingSettings
 from guidance.runway import Runway
@@ -112,10 +112,7 @@ def fly_landing(ac: Aircraft, runway: Runway, settings: LandingSettings, *,
         if td is not None:
             max_x = max(max_x, abs(cmd.xtrack_m))
         if observer is not None and step % observe_every_steps == 0:
-            observer(GuidanceInput(time_s=s.time_s, lat_deg=x.lat_deg, lon_deg=x.lon_deg,
-                                   alt_m=s.alt_m, v_north_mps=s.v_north_mps,
-                                   v_east_mps=s.v_east_mps, tas_mps=s.tas_mps,
-                                   mass_kg=s.mass_kg), cmd)
+            observer(guidance_input(s), cmd)
         if (cmd.phase == "stopped" or s.time_s - start > max_time_s
                 or (cmd.phase == "go_around" and s.time_s - phases[-1][1] >= GO_AROUND_S)):
             break

@@ -79,7 +79,8 @@ class TakeoffFlown:
 Observer = Callable[[GuidanceInput, TakeoffCommand], None]
 
 
-def _guidance_input(s) -> GuidanceInput:
+def guidance_input(s) -> GuidanceInput:
+    """Guidance's view (geodetic degrees, SI) of an `Aircraft.state()` snapshot."""
     return GuidanceInput(time_s=s.time_s, lat_deg=math.degrees(s.lat_rad),
                          lon_deg=math.degrees(s.lon_rad), alt_m=s.alt_m,
                          v_north_mps=s.v_north_mps, v_east_mps=s.v_east_mps, tas_mps=s.tas_mps,
@@ -131,7 +132,7 @@ def fly_takeoff(ac: Aircraft, runway: Runway, settings: TakeoffSettings, *,
         elif liftoff is None and release_along is not None:
             liftoff = (s.time_s, cmd.along_m, s.tas_mps, s.ground_speed_mps)
         if observer is not None and step % observe_every_steps == 0:
-            observer(_guidance_input(s), cmd)
+            observer(guidance_input(s), cmd)
         agl = s.alt_m - runway.elevation_m
         while heights and cmd.phase == "climb" and agl >= heights[0]:
             crossings.append((heights.pop(0), s.time_s, s.fuel_kg, cmd.along_m))
