@@ -121,6 +121,10 @@ def _run_optw(args: argparse.Namespace) -> int:
         print("bench plan: error: --algorithm does not apply to --optw (F construction, local "
               "search, then the tree search)", file=sys.stderr)
         return ExitCode.BAD_INPUT
+    if args.plan_out is not None:  # a plan file flies a scenario's mission: none here
+        print("bench plan: error: --plan-out does not apply to --optw (an OPTW instance has "
+              "no aircraft or waypoints to fly: its route is in the output)", file=sys.stderr)
+        return ExitCode.BAD_INPUT
     try:
         inst = read_optw(args.optw)
     except OptwFormatError as exc:  # names the file, line, column and field itself

@@ -54,3 +54,12 @@ def test_optw_bad_file_is_one_line_exit_2(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "bad.txt" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_optw_with_plan_out_is_refused_and_writes_nothing(tmp_path):
+    out = tmp_path / "plan.json"
+    proc = subprocess.run([sys.executable, "-m", "bench", "plan", "--optw", str(OPTW),
+                           "--plan-out", str(out)], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "--plan-out" in proc.stderr and proc.stderr.count("\n") == 1
+    assert "Traceback" not in proc.stderr and not out.exists()
