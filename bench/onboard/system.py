@@ -357,9 +357,10 @@ class OnboardSystem:
         self.recorder.note(t_s, "replan_request", f"replan ({request.reason.value}, "
                            f"{mode.value}) from {iw}: {rec.status} {' '.join(rec.new_path)}{by}")
 
-    def take_over(self, sim_s: float, s: GuidanceInput) -> Guidance:
-        """The waiting replan takes over from the aircraft's position `s` (or, when guidance
-        cannot fly it, the old plan goes on); the guidance to fly from now."""
+    def take_over(self, sim_s: float, s: GuidanceInput) -> Guidance | None:
+        """The waiting replan takes over from the aircraft's position `s`: the guidance to fly
+        from now; None when guidance cannot fly it, and the plan in force goes on where it is
+        (its guidance kept by the caller, not restarted at its first leg)."""
         pend, self._pending = self._pending, None
         replan, rec = pend.replan, pend.replan.record
         t = self.clock.mission_s(sim_s)
@@ -386,7 +387,7 @@ class OnboardSystem:
             self.fallback_unsafe = True
             self.recorder.note(t, "no_safe_plan", f"no flyable plan ({rec.status}): flying on",
                                LogLevel.ERROR)
-            return Guidance(self.active.fp, envelope=self.table)
+            return None
         act = ActivePlan(len(self.plans), rec.request.reason.value, replan.mission,
                          replan.state, replan.plan, replan.ev, fp, sim_s, replan.perf, leg_of)
         self.active = act

@@ -196,7 +196,10 @@ class Flight:
                         return self._arrive(until)
                     self.onboard.landed(self.loop.time_s)
                 return FlightEnd(outcome.value)
-            guidance = self.onboard.take_over(self.loop.time_s, self.loop.read())
+            new = self.onboard.take_over(self.loop.time_s, self.loop.read())
+            if new is None:  # the replan cannot be flown: the plan in force goes on from here
+                continue
+            guidance = new
             self.waypoints = self.onboard.active.fp.waypoints
             self.loop.plan_index = self.onboard.active.index
             self._seen_arrivals = len(self.loop.arrivals)

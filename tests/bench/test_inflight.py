@@ -96,6 +96,32 @@ at_s = 700.0
     assert marks[-1]["phase"] == "END"
 
 
+def test_an_unflyable_replan_leaves_the_flight_as_it_was(tmp_path, monkeypatch, smoke_run):
+    # guidance refuses every replan's flight plan: the plan in force goes on where it is, so
+    # the flight is the one without the abort (it used to restart the plan's guidance)
+    import bench.onboard.system as system
+    from guidance.flight_plan import FlightPlanError
+
+    def refuse(*args, **kwargs):
+        raise FlightPlanError("refused by the test")
+
+    monkeypatch.setattr(system, "flight_plan_of", refuse)
+    sc = _scenario(tmp_path, """
+[[events]]
+id = "ABORT"
+type = "abort"
+at_s = 700.0
+""")
+    result = run_scenario(sc, seed=0, out_dir=tmp_path)
+    (rec,) = result.replans
+    assert rec["status"].startswith("unflyable: refused by the test")
+    assert not _check(result, "safe_plan_held").passed  # said, not hidden
+    plain = smoke_run.result
+    assert result.path == plain["path"]
+    assert result.duration_flown_s == plain["duration_flown_s"]
+    assert result.fuel_flown_kg == plain["fuel_flown_kg"]
+
+
 def test_a_threat_fires_at_its_detection_range(tmp_path):
     # on the ENU1 -> ENO11 leg, 30 km ahead: detected at 20 km from its centre
     sc = _scenario(tmp_path, """
