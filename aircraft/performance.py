@@ -85,6 +85,10 @@ class _Knots:
         self.x0, self.inv_step, self.step = knots_mps[0], 1.0 / step[0], step[0]
         self.k_max = float(self.n_pieces - 1)
         self.inner_list, self.knots_list = self.inner.tolist(), knots_mps.tolist()
+        # `TableCurves.kernel_arrays`' knots and piece parameters (own writable copies)
+        self.kernel_knots = np.array(knots_mps, dtype=float)
+        self.kernel_params = np.array((float(self.uniform), self.x0, self.inv_step, self.step,
+                                       self.k_max, float(self.n_pieces)))
 
     def piece_of(self, v: float) -> tuple[int, float]:
         """`piece` of one TAS (m/s), on Python floats, as scipy's PPoly finds it (the offset
@@ -132,6 +136,17 @@ class TableCurves:
         cubic's second derivative too, for Newton steps on the speeds."""
         m = self.values(tas_mps)
         return m[..., 0], m[..., 1], m[..., 2]
+
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What a compiled evaluation needs (`planner.face_kernel`), the same numbers as
+        `values`: the knots (m/s); (uniform 1/0, first knot m/s, 1/step, step m/s, last
+        piece index, pieces), the piece lookup of `_Knots.piece`; and the coefficients
+        (rows·pieces, 3, 4), C-contiguous float64: row r's piece k at index r·pieces + k,
+        its flow, slope and curvature along (1, dx, dx², dx³)."""
+        d = self._derivs
+        if not (d.flags.c_contiguous and d.flags.writeable and d.dtype == np.float64):
+            d = self._derivs = np.array(d, dtype=float)
+        return self._knots.kernel_knots, self._knots.kernel_params, d
 
     def select(self, rows: np.ndarray) -> TableCurves:
         """The curves of these rows only (indices into this object's rows), in that order."""

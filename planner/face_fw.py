@@ -215,6 +215,38 @@ def separable_start(ev: FrozenObjective, lo_s: np.ndarray, hi_s: np.ndarray, *,
 
 _GRIDS: dict[int, np.ndarray] = {}  # the separable start's grids on [0, 1], by size
 
+#: whether `face_frank_wolfe` runs the compiled solver (`planner.face_kernel`) where it can
+#: (its `compiled` argument's default); the Python code below is the reference it agrees with
+COMPILED = True
+_NO_START = np.empty(0)
+
+
+def _polytope_arrays(poly: ChainPolytope) -> np.ndarray:
+    """The polytope's duration and arrival bounds (4, n), s, stacked once and kept on it."""
+    pol = poly.__dict__.get("_stacked")
+    if pol is None:
+        pol = np.array((poly.lo_s, poly.hi_s, poly.arr_lo_s, poly.arr_hi_s), dtype=float)
+        object.__setattr__(poly, "_stacked", pol)
+    return pol
+
+
+def _compiled_solve(ev: FrozenObjective, poly: ChainPolytope, start_s, mu: float,
+                    gap_rel_tol: float, max_iter: int) -> FWResult | None:
+    """The solve in one compiled call (`planner.face_kernel.solve`, imported, hence numba,
+    on first use), None when the problem's curves have no cubic pieces to give it."""
+    data = ev.kernel_data() if isinstance(ev, FrozenObjective) else None
+    if data is None or ev.n == 0:
+        return None
+    from planner.face_kernel import solve
+
+    has_start = start_s is not None
+    start = np.array(start_s, dtype=float) if has_start else _NO_START
+    x, f, fuel, gap, it, h, evals = solve(*data, _polytope_arrays(poly), bool(poly.box_only),
+                                          start, has_start, float(mu), float(gap_rel_tol),
+                                          int(max_iter))
+    ev.evaluations += evals
+    return FWResult(x, f, fuel, gap, it, (), (), h)
+
 
 def face_frank_wolfe(
     prob: SpeedProblem,
@@ -226,13 +258,20 @@ def face_frank_wolfe(
     max_iter: int = 500,
     objective: FrozenObjective | None = None,
     curvature: np.ndarray | None = None,
+    compiled: bool | None = None,
 ) -> FWResult:
     """Minimise g + μ·fuel over the chain polytope from a feasible point near start_s (default:
     the separable problem's minimiser); stop when the Frank-Wolfe gap is ≤ gap_rel_tol ·
-    max(1, |f|). `curvature` is accepted for warm starts but the exact diagonal is used."""
+    max(1, |f|). `curvature` is accepted for warm starts but the exact diagonal is used.
+    `compiled` (default `COMPILED`): the same algorithm in one compiled call
+    (`planner.face_kernel`) where the curves allow it, else this Python code."""
     del curvature  # the evaluator's exact diagonal replaces a carried-over estimate
     ev = objective if objective is not None else prob.objective
     mu = fuel_multiplier
+    if COMPILED if compiled is None else compiled:
+        res = _compiled_solve(ev, poly, start_s, mu, gap_rel_tol, max_iter)
+        if res is not None:
+            return res
     lo, hi = poly.lo_s, poly.hi_s
     face = _Face(poly)
     if start_s is None:  # the separable problem's minimiser, its coupling at mid-band frozen

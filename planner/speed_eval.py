@@ -25,13 +25,23 @@ class FrozenObjective:
     fuel (kg) of a frozen SpeedProblem."""
 
     def __init__(self, prob: SpeedProblem):
+        # the set-up below is made on first use of the Python evaluation: the compiled solver
+        # (`planner.face_kernel`) takes `kernel_data` instead and needs none of it
+        self._prob = prob
+        self.n = prob.n
+        self.evaluations = 0
+        self._ready = False
+        self._kernel = None  # kernel_data's arrays once packed, False where there are none
+
+    def _setup(self) -> None:
+        """The duration-independent parts of the Python evaluation, computed once."""
+        prob = self._prob
         d = prob.data
         n = prob.n
         climb = prob.climb_s
         vert = prob.vertical_tas_mps
         split = np.zeros(n, dtype=bool) if vert is None else np.isfinite(vert)
         curves = prob.curves
-        self.n = n
         self._const = -float(d.tx_profit.sum()) * prob.p_alive0  # g's profit term, no danger
         self._climb = climb
         self._fixed_fuel = None  # fuel of the split legs' vertical phases (kg), per leg
@@ -59,7 +69,7 @@ class FrozenObjective:
         self._tx = d.tx_profit
         self._p0, self._price = prob.p_alive0, prob.price
         self._cf, self._ct = prob.fuel_cost_per_kg, prob.time_cost_per_s
-        self.evaluations = 0
+        self._ready = True
 
     def tas(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Level TAS (m/s) and d TAS/d duration (m/s²) per leg; x may be a batch (..., n)."""
@@ -68,6 +78,8 @@ class FrozenObjective:
 
     def _tas(self, x: np.ndarray, second: bool):
         """Level TAS (m/s), its first and (if `second`) second derivative w.r.t. the duration."""
+        if not self._ready:
+            self._setup()
         dt = x - self._t_off if self._t_off is not None else x
         gs = self._ground / dt
         dgs = -gs / dt
@@ -111,7 +123,8 @@ class FrozenObjective:
     def leg_slopes(self, x: np.ndarray, mu: float = 0.0) -> np.ndarray:
         """d/dT_i of each leg's own cost (c_fuel + μ)·fuel_i + c_time·T_i (money/s) at a batch
         of duration vectors (..., n): the separable part of the gradient."""
-        return (self._cf + mu) * self._fuel(x)[1] + self._ct
+        dfuel = self._fuel(x)[1]  # (sets up the evaluation if need be)
+        return (self._cf + mu) * dfuel + self._ct
 
     def __call__(self, x: np.ndarray, mu: float = 0.0) -> tuple[float, np.ndarray, float]:
         """(g + μ·fuel, its gradient w.r.t. the durations, fuel kg) at durations x (s)."""
@@ -122,7 +135,7 @@ class FrozenObjective:
         """(g + μ·fuel, gradient (money/s), fuel kg, Hessian diagonal (money/s², floored
         positive; None unless `curvature`)) at durations x (s)."""
         self.evaluations += 1
-        fuel, dfuel, d2fuel = self._fuel(x, curvature)
+        fuel, dfuel, d2fuel = self._fuel(x, curvature)  # (sets up the evaluation if need be)
         total = float(fuel.sum())
         cf = self._cf + mu
         h = None
@@ -148,8 +161,32 @@ class FrozenObjective:
     def coupling(self, x: np.ndarray) -> np.ndarray:
         """The non-separable part of the gradient (money/s): survival's e_i·(Σ_{k≥i} profit_k·
         P_k + price·P_end); zero without danger."""
+        if not self._ready:
+            self._setup()
         if not self._danger:
             return np.zeros(self.n)
         p = self._p0 * np.exp(-np.cumsum(self._expo * x))
         tail = np.cumsum((self._tx * p)[::-1])[::-1]
         return self._expo * (tail + self._price * float(p[-1]))
+
+    def kernel_data(self) -> tuple | None:
+        """The problem as the compiled solver takes it (`planner.face_kernel.solve`'s first five
+        arguments: per-leg data (7, n), scalars, the curves' knots, piece parameters and cubic
+        coefficients), packed once; None when the curves do not give their cubic pieces
+        (`kernel_arrays`: `aircraft.performance.TableCurves` does; analytic models' do not)."""
+        kd = self._kernel
+        if kd is None:
+            prob = self._prob
+            own = getattr(prob.curves, "kernel_arrays", None)
+            if own is None:
+                self._kernel = False
+                return None
+            d = prob.data
+            vert = prob.vertical_tas_mps
+            legs = np.array((d.ground_m, d.along_mps, d.cross_mps, prob.climb_s,
+                             np.full(self.n, np.nan) if vert is None else vert,
+                             d.exposure_per_s, d.tx_profit), dtype=float)
+            scal = np.array((prob.p_alive0, prob.price, prob.fuel_cost_per_kg,
+                             prob.time_cost_per_s), dtype=float)
+            kd = self._kernel = (legs, scal, *own())
+        return kd or None
