@@ -151,6 +151,18 @@ class _DegradedCurves:
         ff, sl, cv = with_curvature(self._base, tas_mps)
         return self._factor * ff + self._extra, self._factor * sl, self._factor * cv
 
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The base curves' cubic pieces (`kernel_arrays`, for `planner.face_kernel`) scaled
+        by the flow factor, the leak added to each row's flow; None when the base has none."""
+        own = getattr(self._base, "kernel_arrays", None)
+        base = own() if own is not None else None
+        if base is None:
+            return None
+        knots, params, derivs = base
+        scaled = self._factor * derivs
+        scaled[:, 0, 0] += np.repeat(self._extra, derivs.shape[0] // len(self._extra))
+        return knots, params, scaled
+
     def select(self, rows: np.ndarray) -> _DegradedCurves:
         """The curves of these phases only, in that order."""
         rows = np.asarray(rows, dtype=int)

@@ -21,6 +21,7 @@ from itertools import accumulate
 
 import numpy as np
 
+from planner import speed_eval
 from planner.frank_wolfe import FWResult
 from planner.lmo import ChainPolytope, feasible_near, linear_minimiser
 from planner.path_problem import SpeedProblem
@@ -155,6 +156,23 @@ def face_response(x: np.ndarray, g: np.ndarray, h: np.ndarray, poly: ChainPolyto
     return _in_face(vl, fixed, wins, lam, inv)
 
 
+def fuel_slope(ev: FrozenObjective, poly: ChainPolytope, x: np.ndarray, h: np.ndarray,
+               mu: float, *, compiled: bool | None = None) -> float:
+    """d fuel/d μ (kg per money/kg) of the in-face optimum at x, h the solve's curvature:
+    dfuel·(dx/dμ), dx/dμ the face's response to the fuel multiplier (`face_response` with
+    v = d fuel/d T, on the face that the gradient at μ holds); compiled as
+    `face_frank_wolfe` where it can be."""
+    data = ev.kernel_data() if (speed_eval.COMPILED if compiled is None else compiled) else None
+    if data is not None and ev.n:
+        from planner.face_kernel import fuel_slope as kernel_fuel_slope
+
+        return kernel_fuel_slope(*data, _polytope_arrays(poly), bool(poly.box_only),
+                                 np.array(x, dtype=float), np.array(h, dtype=float), float(mu))
+    _, g, _ = ev(x, mu)
+    dfuel = ev._fuel(x)[1]
+    return float(dfuel @ face_response(x, g, h, poly, dfuel))
+
+
 def _max_step(x: np.ndarray, d: np.ndarray, face: _Face) -> float:
     """Largest α ≤ 1 keeping x + α·d in the polytope (ratio test on bounds and windows)."""
     alpha = 1.0
@@ -215,9 +233,6 @@ def separable_start(ev: FrozenObjective, lo_s: np.ndarray, hi_s: np.ndarray, *,
 
 _GRIDS: dict[int, np.ndarray] = {}  # the separable start's grids on [0, 1], by size
 
-#: whether `face_frank_wolfe` runs the compiled solver (`planner.face_kernel`) where it can
-#: (its `compiled` argument's default); the Python code below is the reference it agrees with
-COMPILED = True
 _NO_START = np.empty(0)
 
 
@@ -263,12 +278,12 @@ def face_frank_wolfe(
     """Minimise g + μ·fuel over the chain polytope from a feasible point near start_s (default:
     the separable problem's minimiser); stop when the Frank-Wolfe gap is ≤ gap_rel_tol ·
     max(1, |f|). `curvature` is accepted for warm starts but the exact diagonal is used.
-    `compiled` (default `COMPILED`): the same algorithm in one compiled call
+    `compiled` (default `planner.speed_eval.COMPILED`): the same algorithm in one compiled call
     (`planner.face_kernel`) where the curves allow it, else this Python code."""
     del curvature  # the evaluator's exact diagonal replaces a carried-over estimate
     ev = objective if objective is not None else prob.objective
     mu = fuel_multiplier
-    if COMPILED if compiled is None else compiled:
+    if speed_eval.COMPILED if compiled is None else compiled:
         res = _compiled_solve(ev, poly, start_s, mu, gap_rel_tol, max_iter)
         if res is not None:
             return res

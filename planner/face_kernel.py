@@ -615,3 +615,52 @@ def solve(legs, scal, knots, kp, derivs, pol, box, start, has_start, mu, gap_rel
         for i in range(n):
             gap += g[i] * (x[i] - s[i])
     return x, f, fuel, max(gap, 0.0), it, h, evals
+
+
+@njit(**_JIT)
+def fuel_slope(legs, scal, knots, kp, derivs, pol, box, x, h, mu):
+    """d fuel/d μ (kg per money/kg) of the in-face optimum at x (`planner.face_fw.fuel_slope`):
+    dfuel · (−P·dfuel/h), P the face that x's gradient at μ holds, h the solve's curvature."""
+    n = legs.shape[1]
+    pre, calm, danger, const = _prepare(legs, scal, knots, kp, derivs)
+    lo, hi, arr_lo, arr_hi = pol[0], pol[1], pol[2], pol[3]
+    lo_t, hi_t = np.empty(n), np.empty(n)
+    arr_lo_t, arr_hi_t = np.empty(n), np.empty(n)
+    tol_s = 0.0
+    for i in range(n):
+        tol = _ACTIVE_REL * (hi[i] - lo[i] + 1.0)
+        lo_t[i], hi_t[i] = lo[i] + tol, hi[i] - tol
+        tol_s += tol
+        arr_lo_t[i], arr_hi_t[i] = arr_lo[i] + tol_s, arr_hi[i] - tol_s
+    g, tmp = np.empty(n), np.empty((3, n))
+    _evaluate(x, mu, False, pre, calm, danger, const, scal, knots, kp, derivs, g, g, tmp)
+    v = tmp[0].copy()  # d fuel/d T per leg (kg/s)
+    d, inv, eff, lam = np.empty(n), np.empty(n), np.empty(n), np.empty(n + 1)
+    at_lo, at_hi, fixed = np.empty(n, np.bool_), np.empty(n, np.bool_), np.empty(n, np.bool_)
+    upl, downl, wins = np.empty(n, np.bool_), np.empty(n, np.bool_), np.empty(n, np.int64)
+    nw = _face_direction(x, g, h, lo_t, hi_t, arr_lo_t, arr_hi_t, box, d, inv, eff, lam,
+                         at_lo, at_hi, fixed, upl, downl, wins)
+    if nw > 0:
+        if _segment_prices(v, fixed, inv, wins, nw, lam) >= 0:
+            for k in range(nw + 1):
+                lam[k] = 0.0
+        _priced(v, lam, wins, nw, eff)
+    else:
+        for i in range(n):
+            eff[i] = v[i]
+    slope = 0.0
+    for i in range(n):
+        if not fixed[i]:
+            slope += v[i] * (-eff[i] * inv[i])
+    return slope
+
+
+@njit(**_JIT)
+def leg_fuel(legs, scal, knots, kp, derivs, x):
+    """Fuel per leg (kg) at durations x (s) (`FrozenObjective.leg_fuel_kg`)."""
+    n = legs.shape[1]
+    pre, calm, _, _ = _prepare(legs, scal, knots, kp, derivs)
+    out = np.empty(n)
+    for i in range(n):
+        out[i] = _leg(i, x[i], False, pre, calm, knots, kp, derivs)[0]
+    return out

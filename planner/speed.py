@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from planner.criterion import Breakdown, breakdown
-from planner.face_fw import face_frank_wolfe, face_response, separable_start
+from planner.face_fw import face_frank_wolfe, fuel_slope, separable_start
 from planner.frank_wolfe import Atoms, FWResult, frank_wolfe
 from planner.lmo import chain_polytope, linear_minimiser
 from planner.mission import Mission
@@ -324,9 +324,7 @@ def _fuel_newton(prob: SpeedProblem, poly, ev: FrozenObjective, res0: FWResult,
         if np.isfinite(hi_mu) and hi_mu - lo_mu <= 1e-9 * hi_mu:
             break
         x = r.durations_s
-        _, g, _ = ev(x, mu)
-        dfuel = ev._fuel(x)[1]
-        slope = float(dfuel @ face_response(x, g, r.curvature, poly, dfuel))
+        slope = fuel_slope(ev, poly, x, r.curvature, mu)
         new = mu + (r.fuel_kg - target) / -slope if slope < 0.0 else np.nan
         if not lo_mu < new < hi_mu:
             new = (0.5 * (lo_mu + hi_mu) if np.isfinite(hi_mu)

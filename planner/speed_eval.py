@@ -19,6 +19,10 @@ from planner.leg_fuel import ground_speed_mps
 from planner.path_problem import SpeedProblem
 from planner.performance import curve_values, select_rows
 
+#: whether the solves of `planner.face_fw` and `FrozenObjective.leg_fuel_kg` run compiled
+#: (`planner.face_kernel`) where the curves allow it; False: the Python reference throughout
+COMPILED = True
+
 
 class FrozenObjective:
     """g + μ·fuel (money), its gradient (money/s), its Hessian's diagonal (money/s²) and the
@@ -117,7 +121,13 @@ class FrozenObjective:
         return fuel, dfuel, sums[..., 2] * dv * dv + (slope_v * d2v + 2.0 * sll * dv)
 
     def leg_fuel_kg(self, x: np.ndarray) -> np.ndarray:
-        """Fuel per leg (kg) at durations x (s)."""
+        """Fuel per leg (kg) at durations x (s); compiled where `kernel_data` is (`COMPILED`)."""
+        if COMPILED and np.ndim(x) == 1 and self.n:
+            kd = self.kernel_data()
+            if kd is not None:
+                from planner.face_kernel import leg_fuel
+
+                return leg_fuel(*kd, np.array(x, dtype=float))
         return self._fuel(x)[0]
 
     def leg_slopes(self, x: np.ndarray, mu: float = 0.0) -> np.ndarray:
@@ -173,12 +183,14 @@ class FrozenObjective:
         """The problem as the compiled solver takes it (`planner.face_kernel.solve`'s first five
         arguments: per-leg data (7, n), scalars, the curves' knots, piece parameters and cubic
         coefficients), packed once; None when the curves do not give their cubic pieces
-        (`kernel_arrays`: `aircraft.performance.TableCurves` does; analytic models' do not)."""
+        (`kernel_arrays`: `aircraft.performance.TableCurves` do, and a degraded model's curves
+        on them; analytic models' do not)."""
         kd = self._kernel
         if kd is None:
             prob = self._prob
             own = getattr(prob.curves, "kernel_arrays", None)
-            if own is None:
+            curves = own() if own is not None else None
+            if curves is None:
                 self._kernel = False
                 return None
             d = prob.data
@@ -188,5 +200,5 @@ class FrozenObjective:
                              d.exposure_per_s, d.tx_profit), dtype=float)
             scal = np.array((prob.p_alive0, prob.price, prob.fuel_cost_per_kg,
                              prob.time_cost_per_s), dtype=float)
-            kd = self._kernel = (legs, scal, *own())
+            kd = self._kernel = (legs, scal, *curves)
         return kd or None

@@ -12,7 +12,10 @@ speed optimiser against cvxpy, the search on nominal and on the paper-size missi
   times each, and the best of each is kept: the machines are shared, and the best is the run
   the least disturbed.
 - `fw_10leg_us`, `cvxpy_10leg_us`: one 10-leg speed optimisation with the JSBSim table, ours
-  and cvxpy's (`bench.benchmarks.speed_optimiser`, which says what problem is timed).
+  (compiled, warmed) and cvxpy's (`bench.benchmarks.speed_optimiser`, which says what problem
+  is timed); `fw_10leg_python_us`, ours on its Python reference path; `fw_kernel_compile_s`
+  and `fw_kernel_cached_load_s`, the compiled solver's one-off compilation and its load from
+  the cache in a fresh process.
 - `nominal_fh3e2r4_first_ms`, `nominal_fh3e2r4_end_ms`, `paper_size_fh3e2r4_end_s` (and the
   mission of our own with FH2E1R4): `bench.benchmarks.search_speed`, each search on a fresh
   mission (cold); nominal's `_median` figures, and its `_warm` ones: a second search of one

@@ -10,11 +10,21 @@ unconstrained optimum has there. It is frozen once (`planner.path_problem.freeze
 reference: masses and climb times fixed), then solved from scratch by:
 
 - `fw_10leg_us`: Frank-Wolfe with in-face Newton steps (`planner.face_fw`, the default of
-  `optimise_speeds`), cold (no warm start: its own separable start), to a Frank-Wolfe gap of
-  1e-6 · |g|, its evaluator's set-up (`planner.speed_eval.FrozenObjective`) included, the
-  freeze (masses, climbs, bands and the table's curves for the legs' phases) not;
-- `fw_10leg_solve_us`: the same solve with the evaluator already built (as `optimise_speeds`
-  reuses it across its fuel-multiplier solves);
+  `optimise_speeds`) as it runs by default, compiled (`planner.face_kernel`: the whole solve
+  in one numba call), cold (no warm start: its own separable start), to a Frank-Wolfe gap of
+  1e-6 · |g|, its evaluator's set-up (`planner.speed_eval.FrozenObjective` and the packing of
+  its arrays for the kernel) included, the freeze (masses, climbs, bands and the table's
+  curves for the legs' phases) not. Warmed: the kernel's compilation (or its load from the
+  cache) is paid before the timer, by the runs below, and timed apart;
+- `fw_10leg_python_us`: the same solve on the Python reference path (compiled=False), its
+  evaluator's Python set-up included;
+- `fw_kernel_compile_s`: the kernel's one-off compilation, the first call in a fresh process
+  with an empty numba cache (a temporary NUMBA_CACHE_DIR); `fw_kernel_cached_load_s`: the
+  first call in a second fresh process on that cache (what a `bench run` pays once);
+  `numba_import_s`: numba's import in that process, not in the first call's figure (the
+  three: wall s, one run each, in subprocesses);
+- `fw_10leg_solve_us`: the compiled solve with the evaluator already built and packed (as
+  `optimise_speeds` reuses it across its fuel-multiplier solves);
 - `fw_10leg_warm_us`: the cold figure's solve, set-up included, warm-started from the 9-leg
   parent's durations plus the new leg at the parent's last TAS (the search's former start);
 - `fw_10leg_warm_arc_us`: the same with the new leg at its arc's own best TAS, as the search
@@ -32,15 +42,19 @@ reference: masses and climb times fixed), then solved from scratch by:
 Each figure is the median over `repeats` calls, all in the same run, and `*_min_us` the
 fastest call (on a shared, loaded machine the minimum is the better estimate of the cost);
 `*_g` and gaps show that the solvers agree (cvxpy's value is a lower bound: tangents
-under-estimate a convex fuel).
+under-estimate a convex fuel); `cvxpy_over_fw` is cvxpy's median over the default (compiled)
+solve's, `fw_python_over_compiled` the Python path's over the compiled one's.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -96,6 +110,36 @@ def _problem():
     return mission, state, perf, legs, prob, poly
 
 
+_FIRST_CALL = """
+import json, time
+import planner.face_fw as face_fw
+import planner.speed_eval as speed_eval
+from bench.benchmarks.speed_optimiser import GAP_REL_TOL, _problem
+from planner.speed_eval import FrozenObjective
+speed_eval.COMPILED = False  # the problem set up on the Python path: nothing compiled yet
+prob, poly = _problem()[4:]
+t0 = time.perf_counter()
+import numba  # noqa: F401
+t1 = time.perf_counter()
+face_fw.face_frank_wolfe(prob, poly, gap_rel_tol=GAP_REL_TOL, objective=FrozenObjective(prob),
+                         compiled=True)
+print(json.dumps({"import_s": t1 - t0, "first_call_s": time.perf_counter() - t1}))
+"""
+
+
+def kernel_first_calls() -> dict:
+    """The kernel's compilation and its cached load (module docstring), each the first
+    compiled call of a fresh Python process, on a numba cache of their own."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        runs = [json.loads(subprocess.run(
+            [sys.executable, "-c", _FIRST_CALL], env=env, cwd=ROOT, check=True,
+            capture_output=True, text=True).stdout) for _ in range(2)]
+    return {"fw_kernel_compile_s": runs[0]["first_call_s"],
+            "fw_kernel_cached_load_s": runs[1]["first_call_s"],
+            "numba_import_s": runs[1]["import_s"]}
+
+
 def measure(repeats: int = 200) -> dict:
     """The figures described in the module docstring (µs, medians), and the optima found."""
     sys.path.insert(0, str(ROOT / "tests" / "planner"))
@@ -103,9 +147,15 @@ def measure(repeats: int = 200) -> dict:
 
     mission, state, perf, legs, prob, poly = _problem()
 
+    first_calls = kernel_first_calls()
+
     def face():
         return face_frank_wolfe(prob, poly, gap_rel_tol=GAP_REL_TOL,
                                 objective=FrozenObjective(prob))
+
+    def face_python():
+        return face_frank_wolfe(prob, poly, gap_rel_tol=GAP_REL_TOL,
+                                objective=FrozenObjective(prob), compiled=False)
 
     built = FrozenObjective(prob)
 
@@ -113,6 +163,7 @@ def measure(repeats: int = 200) -> dict:
         return face_frank_wolfe(prob, poly, gap_rel_tol=GAP_REL_TOL, objective=built)
 
     res = face()
+    res_python = face_python()
     parent = optimise_speeds(mission, state, perf, legs[:-1], gap_rel_tol=1e-5)
     v = float(parent.terms.tas_mps[-1])
     d = prob.data
@@ -159,6 +210,7 @@ def measure(repeats: int = 200) -> dict:
     cvx_repeats = max(5, repeats // 20)
     timed = {
         "fw_10leg": (face, repeats),
+        "fw_10leg_python": (face_python, repeats),
         "fw_10leg_solve": (face_solve, repeats),
         "fw_10leg_warm": (face_warm, repeats),
         "fw_10leg_warm_arc": (face_warm_arc, repeats),
@@ -181,6 +233,9 @@ def measure(repeats: int = 200) -> dict:
         "fw_atoms_iterations": res_atoms.iterations,
         "fw_g": res.value,
         "fw_gap": res.gap,
+        "fw_python_iterations": res_python.iterations,
+        "fw_python_g": res_python.value,
+        "fw_python_gap": res_python.gap,
         "fw_warm_g": res_warm.value,
         "fw_atoms_g": res_atoms.value,
         "cvxpy_g_lower_bound": cvx_value,
@@ -190,6 +245,8 @@ def measure(repeats: int = 200) -> dict:
     })
     out["cvxpy_over_fw"] = out["cvxpy_10leg_us"] / out["fw_10leg_us"]
     out["cvxpy_over_fw_min"] = out["cvxpy_10leg_min_us"] / out["fw_10leg_min_us"]
+    out["fw_python_over_compiled"] = out["fw_10leg_python_us"] / out["fw_10leg_us"]
+    out.update(first_calls)
     return out
 
 
