@@ -32,19 +32,22 @@ def chain_polytope(
     cum_lo, cum_hi = np.cumsum(lo_s), np.cumsum(hi_s)
     if np.all(win_lo_s <= cum_lo + tol_s) and np.all(win_hi_s >= cum_hi - tol_s):
         return ChainPolytope(lo_s, hi_s, cum_lo, cum_hi, True)
-    big_l, big_u = np.empty(n), np.empty(n)
+    # on Python floats (indexing numpy arrays element by element costs more than the loop)
+    lo, hi, w_lo, w_hi = (np.asarray(a, dtype=float).tolist()
+                          for a in (lo_s, hi_s, win_lo_s, win_hi_s))
+    big_l, big_u = [0.0] * n, [0.0] * n
     prev_l = prev_u = 0.0
     for j in range(n):
-        big_l[j] = max(win_lo_s[j], prev_l + lo_s[j])
-        big_u[j] = min(win_hi_s[j], prev_u + hi_s[j])
-        if big_l[j] > big_u[j] + tol_s:
+        a = max(w_lo[j], prev_l + lo[j])
+        b = min(w_hi[j], prev_u + hi[j])
+        if a > b + tol_s:
             return None
-        big_u[j] = max(big_u[j], big_l[j])
-        prev_l, prev_u = big_l[j], big_u[j]
+        big_l[j], big_u[j] = a, max(b, a)
+        prev_l, prev_u = a, big_u[j]
     for j in range(n - 2, -1, -1):
-        big_l[j] = max(big_l[j], big_l[j + 1] - hi_s[j + 1])
-        big_u[j] = min(big_u[j], big_u[j + 1] - lo_s[j + 1])
-    return ChainPolytope(lo_s, hi_s, big_l, big_u, False)
+        big_l[j] = max(big_l[j], big_l[j + 1] - hi[j + 1])
+        big_u[j] = min(big_u[j], big_u[j + 1] - lo[j + 1])
+    return ChainPolytope(lo_s, hi_s, np.array(big_l), np.array(big_u), False)
 
 
 def feasible_near(poly: ChainPolytope, target_s: np.ndarray, *, snap_s: float = 1e-3) -> np.ndarray:

@@ -18,9 +18,10 @@ reference: masses and climb times fixed), then solved from scratch by:
   cache) is paid before the timer, by the runs below, and timed apart;
 - `fw_10leg_python_us`: the same solve on the Python reference path (compiled=False), its
   evaluator's Python set-up included;
-- `fw_kernel_compile_s`: the kernel's one-off compilation, the first call in a fresh process
-  with an empty numba cache (a temporary NUMBA_CACHE_DIR); `fw_kernel_cached_load_s`: the
-  first call in a second fresh process on that cache (what a `bench run` pays once);
+- `fw_kernel_compile_s`: the kernel's one-off compilation, the first calls of its three entry
+  points (the solve, the fuel multiplier's slope, the leg fuel) in a fresh process with an
+  empty numba cache (a temporary NUMBA_CACHE_DIR); `fw_kernel_cached_load_s`: the same first
+  calls in a second fresh process on that cache (what a `bench run` pays once);
   `numba_import_s`: numba's import in that process, not in the first call's figure (the
   three: wall s, one run each, in subprocesses);
 - `fw_10leg_solve_us`: the compiled solve with the evaluator already built and packed (as
@@ -115,14 +116,16 @@ import json, time
 import planner.face_fw as face_fw
 import planner.speed_eval as speed_eval
 from bench.benchmarks.speed_optimiser import GAP_REL_TOL, _problem
-from planner.speed_eval import FrozenObjective
 speed_eval.COMPILED = False  # the problem set up on the Python path: nothing compiled yet
 prob, poly = _problem()[4:]
 t0 = time.perf_counter()
 import numba  # noqa: F401
 t1 = time.perf_counter()
-face_fw.face_frank_wolfe(prob, poly, gap_rel_tol=GAP_REL_TOL, objective=FrozenObjective(prob),
-                         compiled=True)
+ev = speed_eval.FrozenObjective(prob)
+r = face_fw.face_frank_wolfe(prob, poly, gap_rel_tol=GAP_REL_TOL, objective=ev, compiled=True)
+face_fw.fuel_slope(ev, poly, r.durations_s, r.curvature, 0.0, compiled=True)
+speed_eval.COMPILED = True
+ev.leg_fuel_kg(r.durations_s)
 print(json.dumps({"import_s": t1 - t0, "first_call_s": time.perf_counter() - t1}))
 """
 
