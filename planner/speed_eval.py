@@ -9,6 +9,10 @@ time per phase from the problem's frozen flow curves, survival exp(−Σ λ·T) 
 Only the phases whose TAS moves with the duration are evaluated: every leg's level phase and
 the vertical phase of one-TAS legs that climb or descend; a split leg's vertical phase, at its
 fixed TAS, is a constant computed once.
+
+The same evaluation runs compiled inside `planner.face_kernel`, which takes the problem as
+plain arrays (`FrozenObjective.kernel_data`); the Python set-up is then made only if a Python
+evaluation is asked for, so that a compiled solve does not pay for it.
 """
 
 from __future__ import annotations
