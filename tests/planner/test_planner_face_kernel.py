@@ -172,7 +172,10 @@ def _split_chain(rng) -> Mission:
 
 @pytest.mark.parametrize("seed", range(4))
 def test_compiled_and_python_solvers_agree_on_split_legs(table, seed):
-    slow = DegradedPerformance(table, max_tas_factor=0.66, fuel_flow_factor=1.1)
+    """A degraded table (after a failure: maximum speed, flow factor, a leak), whose curves
+    give the kernel their scaled pieces, splits the descent of the chain."""
+    slow = DegradedPerformance(table, max_tas_factor=0.66, fuel_flow_factor=1.1,
+                               extra_flow_kg_s=2e-4)  # and a leak
     rng = np.random.default_rng(1400 + seed)
     m = _split_chain(rng)
     state = PlanState("A", fuel_kg=250.0, mass_kg=900.0)
