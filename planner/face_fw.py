@@ -13,6 +13,11 @@ say so) and at the end, so that every answer carries its gap. No atoms are kept:
 is any feasible duration vector. The curvature is the objective's exact Hessian diagonal
 (`planner.speed_eval`), so that on a problem without danger zones the steps are Newton's on
 the KKT conditions and converge quadratically.
+
+By default the solve runs compiled, in one call (`planner.face_kernel`, numba), where the
+problem's flow curves give their cubic pieces (the JSBSim table's do); the Python code here is
+the reference it agrees with and the path for other curves (`compiled=False`, or
+`planner.speed_eval.COMPILED = False` for every solve).
 """
 
 from __future__ import annotations
