@@ -13,6 +13,11 @@ say so) and at the end, so that every answer carries its gap. No atoms are kept:
 is any feasible duration vector. The curvature is the objective's exact Hessian diagonal
 (`planner.speed_eval`), so that on a problem without danger zones the steps are Newton's on
 the KKT conditions and converge quadratically.
+
+By default the solve runs compiled, in one call (`planner.face_kernel`, numba), where the
+problem's flow curves give their cubic pieces (the JSBSim table's do); the Python code here is
+the reference it agrees with and the path for other curves (`compiled=False`, or
+`planner.speed_eval.COMPILED = False` for every solve).
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ from itertools import accumulate
 
 import numpy as np
 
+from planner import speed_eval
 from planner.frank_wolfe import FWResult
 from planner.lmo import ChainPolytope, feasible_near, linear_minimiser
 from planner.path_problem import SpeedProblem
@@ -155,6 +161,23 @@ def face_response(x: np.ndarray, g: np.ndarray, h: np.ndarray, poly: ChainPolyto
     return _in_face(vl, fixed, wins, lam, inv)
 
 
+def fuel_slope(ev: FrozenObjective, poly: ChainPolytope, x: np.ndarray, h: np.ndarray,
+               mu: float, *, compiled: bool | None = None) -> float:
+    """d fuel/d μ (kg per money/kg) of the in-face optimum at x, h the solve's curvature:
+    dfuel·(dx/dμ), dx/dμ the face's response to the fuel multiplier (`face_response` with
+    v = d fuel/d T, on the face that the gradient at μ holds); compiled as
+    `face_frank_wolfe` where it can be."""
+    data = ev.kernel_data() if (speed_eval.COMPILED if compiled is None else compiled) else None
+    if data is not None and ev.n:
+        from planner.face_kernel import fuel_slope as kernel_fuel_slope
+
+        return kernel_fuel_slope(*data, _polytope_arrays(poly), bool(poly.box_only),
+                                 np.array(x, dtype=float), np.array(h, dtype=float), float(mu))
+    _, g, _ = ev(x, mu)
+    dfuel = ev._fuel(x)[1]
+    return float(dfuel @ face_response(x, g, h, poly, dfuel))
+
+
 def _max_step(x: np.ndarray, d: np.ndarray, face: _Face) -> float:
     """Largest α ≤ 1 keeping x + α·d in the polytope (ratio test on bounds and windows)."""
     alpha = 1.0
@@ -215,6 +238,35 @@ def separable_start(ev: FrozenObjective, lo_s: np.ndarray, hi_s: np.ndarray, *,
 
 _GRIDS: dict[int, np.ndarray] = {}  # the separable start's grids on [0, 1], by size
 
+_NO_START = np.empty(0)
+
+
+def _polytope_arrays(poly: ChainPolytope) -> np.ndarray:
+    """The polytope's duration and arrival bounds (4, n), s, stacked once and kept on it."""
+    pol = poly.__dict__.get("_stacked")
+    if pol is None:
+        pol = np.array((poly.lo_s, poly.hi_s, poly.arr_lo_s, poly.arr_hi_s), dtype=float)
+        object.__setattr__(poly, "_stacked", pol)
+    return pol
+
+
+def _compiled_solve(ev: FrozenObjective, poly: ChainPolytope, start_s, mu: float,
+                    gap_rel_tol: float, max_iter: int) -> FWResult | None:
+    """The solve in one compiled call (`planner.face_kernel.solve`, imported, hence numba,
+    on first use), None when the problem's curves have no cubic pieces to give it."""
+    data = ev.kernel_data() if isinstance(ev, FrozenObjective) else None
+    if data is None or ev.n == 0:
+        return None
+    from planner.face_kernel import solve
+
+    has_start = start_s is not None
+    start = np.array(start_s, dtype=float) if has_start else _NO_START
+    x, f, fuel, gap, it, h, evals = solve(*data, _polytope_arrays(poly), bool(poly.box_only),
+                                          start, has_start, float(mu), float(gap_rel_tol),
+                                          int(max_iter))
+    ev.evaluations += evals
+    return FWResult(x, f, fuel, gap, it, (), (), h)
+
 
 def face_frank_wolfe(
     prob: SpeedProblem,
@@ -226,13 +278,20 @@ def face_frank_wolfe(
     max_iter: int = 500,
     objective: FrozenObjective | None = None,
     curvature: np.ndarray | None = None,
+    compiled: bool | None = None,
 ) -> FWResult:
     """Minimise g + μ·fuel over the chain polytope from a feasible point near start_s (default:
     the separable problem's minimiser); stop when the Frank-Wolfe gap is ≤ gap_rel_tol ·
-    max(1, |f|). `curvature` is accepted for warm starts but the exact diagonal is used."""
+    max(1, |f|). `curvature` is accepted for warm starts but the exact diagonal is used.
+    `compiled` (default `planner.speed_eval.COMPILED`): the same algorithm in one compiled call
+    (`planner.face_kernel`) where the curves allow it, else this Python code."""
     del curvature  # the evaluator's exact diagonal replaces a carried-over estimate
     ev = objective if objective is not None else prob.objective
     mu = fuel_multiplier
+    if speed_eval.COMPILED if compiled is None else compiled:
+        res = _compiled_solve(ev, poly, start_s, mu, gap_rel_tol, max_iter)
+        if res is not None:
+            return res
     lo, hi = poly.lo_s, poly.hi_s
     face = _Face(poly)
     if start_s is None:  # the separable problem's minimiser, its coupling at mid-band frozen
