@@ -126,7 +126,9 @@ def _active_face(x: np.ndarray, g: np.ndarray, h: np.ndarray, face: _Face
         if drop is not None:
             wins.pop(drop)
             continue
-        new_fixed = _fixed(at_lo, at_hi, _priced(gl, lam, wins))
+        eff = [0.0 if abs(e) <= 1e-12 * abs(v) else e  # a price that cancels v: zero
+               for e, v in zip(_priced(gl, lam, wins), gl, strict=True)]
+        new_fixed = _fixed(at_lo, at_hi, eff)
         if new_fixed == fixed:
             break
         fixed = new_fixed
@@ -182,22 +184,22 @@ def _max_step(x: np.ndarray, d: np.ndarray, face: _Face) -> float:
     """Largest α ≤ 1 keeping x + α·d in the polytope (ratio test on bounds and windows)."""
     alpha = 1.0
     xl, dl = x.tolist(), d.tolist()
+    noise = 1e-9 * sum(abs(di) for di in dl)  # a component this small: a held equality's rounding
     for xi, di, lo, hi in zip(xl, dl, face.lo_l, face.hi_l, strict=True):
-        if di > 0.0:
+        if di > noise:
             r = (hi - xi) / di
-        elif di < 0.0:
+        elif di < -noise:
             r = (lo - xi) / di
         else:
             continue
         if r < alpha:
             alpha = r
     if not face.box_only:
-        s = ds = dabs = 0.0
+        s = ds = 0.0
         for xi, di, lo, hi in zip(xl, dl, face.arr_lo, face.arr_hi, strict=True):
             s += xi
             ds += di
-            dabs += abs(di)
-            if abs(ds) <= 1e-9 * dabs:  # a held window, up to rounding
+            if abs(ds) <= noise:  # a held window, up to rounding
                 continue
             r = ((hi if ds > 0.0 else lo) - s) / ds
             if r < alpha:

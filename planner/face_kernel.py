@@ -440,6 +440,9 @@ def _face_direction(x, g, h, lo_t, hi_t, arr_lo_t, arr_hi_t, box, d, inv, eff, l
                 nw = _pop(wins, nw, drop)
                 continue
             _priced(g, lam, wins, nw, eff)
+            for i in range(n):  # a price that cancels the gradient: zero, not its rounding
+                if abs(eff[i]) <= 1e-12 * abs(g[i]):
+                    eff[i] = 0.0
             if not _fixed(at_lo, at_hi, eff, fixed):
                 break
     if nw > 0:
@@ -456,11 +459,15 @@ def _face_direction(x, g, h, lo_t, hi_t, arr_lo_t, arr_hi_t, box, d, inv, eff, l
 def _max_step(x, d, lo, hi, arr_lo, arr_hi, box):
     """Largest α ≤ 1 keeping x + α·d in the polytope (`planner.face_fw._max_step`)."""
     alpha = 1.0
+    noise = 0.0
+    for i in range(x.shape[0]):
+        noise += abs(d[i])
+    noise *= 1e-9  # a component this small is the rounding of a held equality
     for i in range(x.shape[0]):
         di = d[i]
-        if di > 0.0:
+        if di > noise:
             r = (hi[i] - x[i]) / di
-        elif di < 0.0:
+        elif di < -noise:
             r = (lo[i] - x[i]) / di
         else:
             continue
@@ -469,12 +476,10 @@ def _max_step(x, d, lo, hi, arr_lo, arr_hi, box):
     if not box:
         s = 0.0
         ds = 0.0
-        dabs = 0.0
         for i in range(x.shape[0]):
             s += x[i]
             ds += d[i]
-            dabs += abs(d[i])
-            if abs(ds) <= 1e-9 * dabs:  # a held window, up to rounding
+            if abs(ds) <= noise:  # a held window, up to rounding
                 continue
             r = ((arr_hi[i] if ds > 0.0 else arr_lo[i]) - s) / ds
             if r < alpha:

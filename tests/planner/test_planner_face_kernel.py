@@ -244,3 +244,44 @@ def test_compiled_solver_matches_cvxpy(table, seed):
     assert status == "optimal"
     assert res.value - lb <= 2e-6 * abs(lb), (res.value, lb)
     assert lb - res.value <= 3e-5 * abs(lb), (res.value, lb)
+
+
+def _random_split(table, seed):
+    """The review's random problems on split chains (`_split_chain`, a degraded table, wind
+    half the time) and their starts: the separable one, a random one, one on mixed bounds,
+    all low, all high."""
+    rng = np.random.default_rng(seed)
+    perf = DegradedPerformance(table, max_tas_factor=float(rng.uniform(0.6, 0.9)),
+                               fuel_flow_factor=float(rng.uniform(0.9, 1.5)),
+                               extra_flow_kg_s=float(rng.uniform(0, 5e-4)))
+    m = _split_chain(rng)
+    if rng.random() < 0.5:
+        m = dataclasses.replace(m, wind_mps=(float(rng.uniform(-8, 8)),
+                                             float(rng.uniform(-8, 8))))
+    state = PlanState("A", fuel_kg=250.0, mass_kg=900.0)
+    legs = tuple(Leg(i) for i in range(1, m.n_nodes))
+    data = path_data(m, state, legs)
+    prob, _ = freeze(data, m, state, perf, None)
+    poly = chain_polytope(prob.lo_s, prob.hi_s, data.window_lo_s, data.window_hi_s)
+    lo, hi = prob.lo_s, prob.hi_s
+    sel = rng.integers(0, 3, prob.n)
+    starts = [(None, 0.0), (rng.uniform(lo, hi), 0.0),
+              (np.where(sel == 0, lo, np.where(sel == 1, hi, rng.uniform(lo, hi))),
+               float(rng.uniform(0, 100))),
+              (lo.copy(), 0.0), (hi.copy(), float(rng.uniform(0, 100)))]
+    return prob, poly, starts
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+@pytest.mark.parametrize(("seed", "start"), [(5, 2), (80, 4), (2465, 1)])
+def test_rounding_in_a_held_face_does_not_block_the_newton_step(table, seed, start, compiled):
+    """A held window whose segment's free durations have a zero Newton step up to rounding (a
+    1e-13 s component pointing out of the window, or out of a bound), or a leg whose priced
+    gradient is zero up to rounding, used to block every Newton step (ratio test α = 0): the
+    FW steps then crawled and 100 iterations ended at gaps up to 1e5 times the tolerance, on
+    one side or the other depending on the rounding. Both solvers now converge."""
+    prob, poly, starts = _random_split(table, seed)
+    start_s, mu = starts[start]
+    r = face_frank_wolfe(prob, poly, objective=FrozenObjective(prob), compiled=compiled,
+                         start_s=start_s, fuel_multiplier=mu, gap_rel_tol=TOL, max_iter=100)
+    assert r.gap <= TOL * max(1.0, abs(r.value)), (r.gap, r.iterations)
