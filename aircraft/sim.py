@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from math import isfinite
 from pathlib import Path
 
 from aircraft.errors import (
@@ -132,6 +133,7 @@ class Aircraft:
         self._nodes: dict[str, object] = {}
         self._state_nodes: tuple | None = None  # (state nodes, tank nodes), made at first read
         self._logged_nodes: tuple | None = None
+        self._check_nodes: tuple | None = None  # the step's finiteness check (bound reads)
         self._tank_count = sum(
             1 for n in self._catalogue
             if n.startswith("propulsion/tank") and n.endswith("/contents-lbs")
@@ -312,8 +314,11 @@ class Aircraft:
         for _ in range(n):
             if not run():
                 raise SimulationDiverged(f"JSBSim stopped at t = {self.time_s:.2f} s")
-        alt = self.get("position/h-sl-ft")
-        if not math.isfinite(alt) or not math.isfinite(self.get("velocities/vtrue-fps")):
+        check = self._check_nodes
+        if check is None:  # cached nodes: the check is two C calls, not two lookups by name
+            check = self._check_nodes = (self._node("position/h-sl-ft").get_double_value,
+                                         self._node("velocities/vtrue-fps").get_double_value)
+        if not (isfinite(check[0]()) and isfinite(check[1]())):
             raise SimulationDiverged(f"non-finite state at t = {self.time_s:.2f} s")
 
     @property

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
+from math import hypot
 from typing import Any
 
 from aircraft.performance import PerformanceTable
@@ -67,6 +68,7 @@ class Recorder:
         self._setpoints = SetpointsEncoder()
         self._last_setpoints: Setpoints | None = None
         self._next_track_s = -math.inf
+        self._write = log.write_encoded  # the rate topics' path, bound once
 
     # ----- events and replans ----------------------------------------------------------------
     def note(self, t_s: float, kind: str, text: str, level: LogLevel = LogLevel.INFO,
@@ -87,25 +89,25 @@ class Recorder:
         in `waypoints`, when guidance has made new ones since the last call (a repeat would say
         nothing new)."""
         self.aircraft_state(t_s, s, logged)
-        write = self.log.write_encoded
         if sp is not self._last_setpoints:
             self._last_setpoints = sp
-            write(_SETPOINTS, t_s, self._setpoints.encode(
-                t_s, waypoints[sp.leg].name, waypoints[sp.leg + 1].name, sp.tas_mps,
+            leg = sp.leg
+            self._write(_SETPOINTS, t_s, self._setpoints.encode(
+                t_s, waypoints[leg].name, waypoints[leg + 1].name, sp.tas_mps,
                 sp.altitude_m, sp.course_rad, sp.bank_rad, sp.xtrack_m))
 
     def aircraft_state(self, t_s: float, s: GuidanceInput, logged: tuple[float, ...]) -> None:
         """The aircraft state alone (/state, and /track once per `track_period_s`): what is
         logged when no guidance flies (the take-off's direct control)."""
         heading, roll, pitch, vs, fuel, flow, throttle, rpm = logged
-        write = self.log.write_encoded
+        write = self._write
+        lat, lon, alt = s.lat_deg, s.lon_deg, s.alt_m
         write(_STATE, t_s, encode_state((
-            t_s, s.lat_deg, s.lon_deg, s.alt_m, s.tas_mps, math.hypot(s.v_north_mps,
-                                                                       s.v_east_mps),
+            t_s, lat, lon, alt, s.tas_mps, hypot(s.v_north_mps, s.v_east_mps),
             heading, roll, pitch, vs, fuel, flow, throttle, rpm)))
         if t_s >= self._next_track_s:
             self._next_track_s = t_s + self.track_period_s - 1e-9
-            write(_TRACK, t_s, encode_track(t_s, s.lat_deg, s.lon_deg, s.alt_m, heading))
+            write(_TRACK, t_s, encode_track(t_s, lat, lon, alt, heading))
 
     def supervisor(self, t_s: float, marking: dict, fired: str | None, phase: str,
                    sub_phase: str | None = None) -> None:

@@ -52,6 +52,9 @@ class _NullLog:
     def write(self, topic: Any, t_s: float, message: Any) -> None:
         """Discard one message."""
 
+    def write_encoded(self, topic: Any, t_s: float, data: bytes) -> None:
+        """Discard one encoded message (the rate topics' path)."""
+
 
 def _system(sc: Any, table: PerformanceTable) -> tuple[OnboardSystem, Timeline, Any, float]:
     """The on-board system of `sc` with its initial plan, as `bench.run` builds it, on a null

@@ -68,10 +68,10 @@ def encode_state(values: tuple[float, ...]) -> bytes:
         for name, v in zip(STATE_FIELDS, values, strict=True):
             if not math.isfinite(v):
                 raise MessageValidationError("/state", name, f"non-finite number {v!r}")
-    items = [0.0] * (2 * len(STATE_FIELDS))
-    items[0::2] = _STATE_TAGS
-    items[1::2] = values
-    return _STATE_PACK(*items)
+    t, lat, lon, alt, tas, gs, heading, roll, pitch, vs, fuel, flow, throttle, rpm = values
+    return _STATE_PACK(  # each field's tag ((k + 1) << 3 | 1) before its double
+        9, t, 17, lat, 25, lon, 33, alt, 41, tas, 49, gs, 57, heading, 65, roll, 73, pitch,
+        81, vs, 89, fuel, 97, flow, 105, throttle, 113, rpm)
 
 
 @functools.cache

@@ -204,6 +204,7 @@ class RunLogWriter:
         self._context: foxglove.Context | None = None
         self._schemas_written: set[str] = set()
         self._channels: dict[str, foxglove.Channel] = {}
+        self._logs: dict[str, Any] = {}  # topic -> its SDK channel's `log(data, log_time_ns)`
         self._unflushed_bytes = 0  # size of the chunk being filled, as MCAP will count it
         self._chunk_start_ns: int | None = None  # log time of its first message
         self._previous_handlers: dict[int, Any] = {}
@@ -320,17 +321,15 @@ class RunLogWriter:
         """Write the encoded message `data` on `topic` at `t_s` (s): the path of the topics
         written at a rate, whose encoders (`bench.mcaplog.fast` for JSON, `.protobuf` for
         /state) are tested to give what `write` would write or decode to the same message."""
-        channel = self._channels.get(topic)
-        if channel is None:
+        log = self._logs.get(topic)
+        if log is None or self._mcap is None:
             if self._mcap is None:
                 raise WriterStateError(f"{self.path}: write to {topic} on a writer that is "
                                        "not open")
             if topic not in self._topics:
                 raise UnknownTopicError(f"topic {topic!r} has no schema; known topics: "
                                         f"{', '.join(sorted(self._topics))}")
-            channel = self._register(topic, self._topics[topic])
-        elif self._mcap is None:
-            raise WriterStateError(f"{self.path}: write to {topic} on a writer that is not open")
+            log = self._register(topic, self._topics[topic]).base.log
         if t_s.__class__ is float and 0.0 <= t_s < _FAST_TIME_LIMIT_S:  # seconds_to_ns inline
             whole = int(t_s)
             t_ns = whole * NS_PER_S + round((t_s - whole) * NS_PER_S)
@@ -342,14 +341,18 @@ class RunLogWriter:
         self._busy = True
         try:
             size = len(data) + _MESSAGE_RECORD_OVERHEAD
-            if self._chunk_start_ns is not None and (
-                    self._unflushed_bytes + size > self._chunk_size
-                    or t_ns - self._chunk_start_ns >= self._flush_interval_ns):
+            start = self._chunk_start_ns
+            if start is not None and (self._unflushed_bytes + size > self._chunk_size
+                                      or t_ns - start >= self._flush_interval_ns):
                 self._flush()  # the chunk is full (bytes) or old (simulated time): close it
-            channel.log(data, log_time=t_ns)
+                start = None
+            if data.__class__ is bytes:  # the SDK channel's own log: what `Channel.log` calls
+                log(data, t_ns)
+            else:
+                self._channels[topic].log(data, log_time=t_ns)
             self.message_counts[topic] += 1
             self._unflushed_bytes += size
-            if self._chunk_start_ns is None:
+            if start is None:
                 self._chunk_start_ns = t_ns
         finally:
             self._busy = False
@@ -414,6 +417,7 @@ class RunLogWriter:
             self._schemas_written.add(schema_name)
             self._unflushed_bytes += _record_size(schema_name, schema_encoding, data) + 2
         self._channels[topic] = channel
+        self._logs[topic] = channel.base.log
         self._unflushed_bytes += _record_size(topic, message_encoding) + 4
         self.message_counts[topic] = 0
         return channel

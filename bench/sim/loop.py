@@ -34,7 +34,8 @@ class SingleFlight:
 
 
 class _Io:
-    """Cached property nodes: the only JSBSim traffic of the loop."""
+    """Cached property nodes: the only JSBSim traffic of the loop. The reads are bound
+    `get_double_value` methods (a read is one C call)."""
 
     def __init__(self, ac: Aircraft):
         n = ac.node
@@ -52,22 +53,23 @@ class _Io:
         self.climb = n("ap/climb-rate-max-mps")
         self.descent = n("ap/descent-rate-max-mps")
         self.tas_sp = n("ap/tas-setpoint-mps")
+        self._reads = tuple(node.get_double_value for node in (
+            self.t, self.lat, self.lon, self.alt, self.vn, self.ve, self.vt, self.weight))
+        self._writes = tuple(node.set_double_value for node in (
+            self.roll_sp, self.alt_sp, self.climb, self.descent, self.tas_sp))
 
     def read(self) -> GuidanceInput:
-        return GuidanceInput(
-            time_s=self.t.get_double_value(), lat_deg=self.lat.get_double_value(),
-            lon_deg=self.lon.get_double_value(), alt_m=self.alt.get_double_value() * M_PER_FT,
-            v_north_mps=self.vn.get_double_value() * M_PER_FT,
-            v_east_mps=self.ve.get_double_value() * M_PER_FT,
-            tas_mps=self.vt.get_double_value() * M_PER_FT,
-            mass_kg=self.weight.get_double_value() * KG_PER_LB)
+        t, lat, lon, alt, vn, ve, vt, weight = self._reads
+        return GuidanceInput(t(), lat(), lon(), alt() * M_PER_FT, vn() * M_PER_FT,
+                             ve() * M_PER_FT, vt() * M_PER_FT, weight() * KG_PER_LB)
 
     def write(self, sp: Setpoints) -> None:
-        self.roll_sp.set_double_value(sp.bank_rad)
-        self.alt_sp.set_double_value(sp.altitude_m)
-        self.climb.set_double_value(sp.climb_rate_max_mps)
-        self.descent.set_double_value(sp.descent_rate_max_mps)
-        self.tas_sp.set_double_value(sp.tas_mps)
+        roll, alt, climb, descent, tas = self._writes
+        roll(sp.bank_rad)
+        alt(sp.altitude_m)
+        climb(sp.climb_rate_max_mps)
+        descent(sp.descent_rate_max_mps)
+        tas(sp.tas_mps)
 
 
 class LoopOutcome(StrEnum):
@@ -128,40 +130,56 @@ class FlightLoop:
     def fly(self, guidance: Guidance, *, until_time_s: float,
             monitor: Monitor | None = None) -> LoopOutcome:
         """Fly `guidance` until its plan is finished ("finished"), `monitor` returns True at a
-        guidance tick ("stopped") or the clock reaches `until_time_s` ("timeout")."""
+        guidance tick ("stopped") or the clock reaches `until_time_s` ("timeout").
+
+        The observer and a guidance tick that fall on one step are given one read of the
+        state (the observer only reads: it must not write to the aircraft)."""
         seen = len(guidance.arrivals)
         wall0 = time.perf_counter()
         io, ac = self.io, self.ac
-        sp = guidance.update(io.read())
-        io.write(sp)
-        if self.observer and self._steps == 0:
-            self.observer(io.read(), sp)
+        read, write, update = io.read, io.write, guidance.update
+        sp = update(read())
+        write(sp)
+        observer = self.observer
+        if observer and self._steps == 0:
+            observer(read(), sp)
         outcome = LoopOutcome.TIMEOUT
+        # the loop's constants and bound methods as locals (no attribute lookup per chunk)
+        step, now, fuel = ac.step, io.t.get_double_value, io.fuel.get_double_value
+        chunk, per_obs, per_tick = self.chunk, self.steps_per_obs, self.steps_per_tick
+        per_record, samples, arrivals = self.ticks_per_record, self.samples, self.arrivals
+        flown = guidance.arrivals
+        steps = self._steps
         try:
-            while io.t.get_double_value() < until_time_s:
+            while now() < until_time_s:
                 if sp.finished:
                     outcome = LoopOutcome.FINISHED
                     break
-                ac.step(self.chunk)
-                self._steps += self.chunk
-                if self.observer and self._steps % self.steps_per_obs == 0:
-                    self.observer(io.read(), sp)
-                if self._steps % self.steps_per_tick:
+                step(chunk)
+                steps += chunk
+                self._steps = steps
+                s = None
+                if observer and steps % per_obs == 0:
+                    s = read()
+                    observer(s, sp)
+                if steps % per_tick:
                     continue
-                s = io.read()
-                sp = guidance.update(s)
-                io.write(sp)
-                if self._tick % self.ticks_per_record == 0:
-                    self.samples.append(TrackSample(
+                if s is None:
+                    s = read()
+                sp = update(s)
+                write(sp)
+                if self._tick % per_record == 0:
+                    samples.append(TrackSample(
                         time_s=s.time_s, leg=sp.leg, xtrack_m=sp.xtrack_m, in_turn=sp.in_turn,
                         level=sp.level, alt_m=s.alt_m, alt_cmd_m=sp.altitude_m,
                         tas_mps=s.tas_mps, tas_cmd_mps=sp.tas_mps,
-                        fuel_kg=io.fuel.get_double_value() * KG_PER_LB, lat_deg=s.lat_deg,
+                        fuel_kg=fuel() * KG_PER_LB, lat_deg=s.lat_deg,
                         lon_deg=s.lon_deg, track_rad=math.atan2(s.v_east_mps, s.v_north_mps)))
                 self._tick += 1
-                for wp, t in guidance.arrivals[seen:]:
-                    self.arrivals.append((self.plan_index, wp, t))
-                seen = len(guidance.arrivals)
+                if len(flown) > seen:
+                    for wp, t in flown[seen:]:
+                        arrivals.append((self.plan_index, wp, t))
+                    seen = len(flown)
                 if s.time_s >= self._next_progress_s:
                     self._next_progress_s += self.progress_period_s
                     self.progress(s.time_s - self.start_time_s)
