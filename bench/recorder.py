@@ -19,7 +19,7 @@ from bench.mcaplog import (
     log_message,
     path_features,
 )
-from bench.mcaplog.fast import SetpointsEncoder, encode_track
+from bench.mcaplog.fast import AwarenessEncoder, SetpointsEncoder, encode_track
 from bench.mcaplog.protobuf import encode_state
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.records import ReplanRecord
@@ -30,6 +30,7 @@ from planner.mission import Mission
 
 # the topics written at a rate as plain strings: a StrEnum member hashes through a Python call
 _STATE, _TRACK, _SETPOINTS = Topic.STATE.value, Topic.TRACK.value, Topic.SETPOINTS.value
+_AWARENESS = Topic.AWARENESS.value
 
 
 def finite_or_none(x: float | None) -> float | None:
@@ -66,6 +67,7 @@ class Recorder:
         self.events: list[dict[str, Any]] = []
         self.replans: list[ReplanRecord] = []
         self._setpoints = SetpointsEncoder()
+        self._awareness = AwarenessEncoder()
         self._last_setpoints: Setpoints | None = None
         self._next_track_s = -math.inf
         self._write = log.write_encoded  # the rate topics' path, bound once
@@ -119,7 +121,7 @@ class Recorder:
 
     def awareness(self, t_s: float, estimate_log: Mapping[str, Any]) -> None:
         """The awareness estimate (schema bench.Awareness)."""
-        self.log.write(Topic.AWARENESS, t_s, {**estimate_log, "time_s": t_s})
+        self._write(_AWARENESS, t_s, self._awareness.encode({**estimate_log, "time_s": t_s}))
 
     def plan(self, t_s: float, act: ActivePlan, *, status: str, nodes_developed: int,
              first_admissible_g: float, best_g: float, planner: str | None = None) -> None:

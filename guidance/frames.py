@@ -68,6 +68,15 @@ class LocalFrame:
         dx, dy, dz = x - x0, y - y0, z - z0
         return np.array([r[0] * dx + r[1] * dy + r[2] * dz for r in self._rows])
 
+    def to_en_m(self, lat_deg: float, lon_deg: float, h_m: float) -> tuple[float, float]:
+        """(east, north) of `to_enu` as two Python floats (m): the same operations, without
+        the array (the flight's per-tick truth)."""
+        x, y, z = geodetic_to_ecef(lat_deg, lon_deg, h_m)
+        x0, y0, z0 = self._origin_ecef
+        dx, dy, dz = x - x0, y - y0, z - z0
+        r0, r1, _ = self._rows
+        return r0[0] * dx + r0[1] * dy + r0[2] * dz, r1[0] * dx + r1[1] * dy + r1[2] * dz
+
     def to_geodetic(self, east_m: float, north_m: float, up_m: float) -> tuple[float, float, float]:
         """(east, north, up) -> (lat_deg, lon_deg, h_m)."""
         lat, lon, h = pymap3d.enu2geodetic(east_m, north_m, up_m, self.lat0_deg, self.lon0_deg,

@@ -6,8 +6,8 @@ performance change of the flight loop must pass (nothing flown or logged may cha
 Each directory holds, per run, `NAME.json` (what `bench run SCEN --json` printed) and the log
 it names (its `mcap` field, looked up in the same directory by file name). Compared:
 
-- the JSON, field by field, apart from the wall-clock ones (`realtime_factor`) and the log's
-  path (`mcap`);
+- the JSON, field by field, apart from the wall-clock ones (`realtime_factor`, each replan's
+  `wall_s`) and the log's path (`mcap`);
 - the logs, topic by topic: each channel's schema and encoding and its sequence of
   (log_time, publish_time, sequence, data), decoded with the `mcap` reader; the metadata
   records (name and content);
@@ -29,8 +29,9 @@ from typing import Any
 
 from mcap.reader import make_reader
 
-#: JSON fields that measure the machine, not the flight
+#: JSON fields that measure the machine, not the flight: at the top, and at any depth
 WALL_FIELDS = frozenset({"realtime_factor", "mcap"})
+WALL_FIELDS_ANYWHERE = frozenset({"wall_s"})
 MAX_REPORTED = 8  # differences listed per run
 
 
@@ -39,7 +40,7 @@ def json_differences(a: Any, b: Any, path: str = "") -> list[str]:
     if isinstance(a, dict) and isinstance(b, dict):
         out = []
         for key in sorted(set(a) | set(b)):
-            if key in WALL_FIELDS and not path:
+            if (key in WALL_FIELDS and not path) or key in WALL_FIELDS_ANYWHERE:
                 continue
             if key not in a or key not in b:
                 out.append(f"{path}/{key}: only in {'new' if key in b else 'ref'}")

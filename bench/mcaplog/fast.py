@@ -1,5 +1,5 @@
-"""Encoders of the JSON topics written at a rate (/track, /setpoints) straight to canonical JSON
-bytes (/state is protobuf: `bench.mcaplog.protobuf`).
+"""Encoders of the JSON topics written at a rate (/track, /setpoints, /awareness) straight to
+canonical JSON bytes (/state is protobuf: `bench.mcaplog.protobuf`).
 
 Each gives exactly the bytes `encoding.encode_message` gives for the same message (keys sorted,
 no whitespace, floats as `repr`), without building a dict and walking it: a %-template of the
@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping
+from typing import Any
 
 from bench.mcaplog.encoding import NS_PER_S, encode_message, seconds_to_ns
 from bench.mcaplog.foxglove_msgs import PositionCovarianceType, location_fix
@@ -72,3 +74,42 @@ class SetpointsEncoder:
         return _SETPOINT_TEMPLATE % (  # the fields' sorted order (_SETPOINT_ORDER; tested)
             float(alt_m), float(course_rad), self._name(leg_from), self._name(leg_to),
             float(roll_rad), float(tas_mps), float(t_s), float(xtrack_m))
+
+
+#: the numbers of an /awareness message (bench.Awareness), besides its `alarms` list
+AWARENESS_NUMBERS = ("time_s", "fuel_est_kg", "fuel_std_kg", "leak_est_kg_s", "leak_std_kg_s",
+                     "thrust_deficit_frac", "max_tas_est_mps")
+_AWARENESS_KEYS = frozenset((*AWARENESS_NUMBERS, "alarms"))
+_AWARENESS_TEMPLATE, _AWARENESS_ORDER = _template((*AWARENESS_NUMBERS, "alarms"),
+                                                  strings=("alarms",))
+
+
+class AwarenessEncoder:
+    """/awareness messages (1 Hz); the JSON of each alarm list is kept (the alarms are latched:
+    a flight has a few lists). A message that is not the plain one (other keys, a number
+    that is not a float, an alarm that is not a string) takes `encode_message`, as does a
+    non-finite value, which it refuses naming the field."""
+
+    def __init__(self) -> None:
+        self._alarms: dict[tuple, bytes] = {}
+
+    def encode(self, message: Mapping[str, Any]) -> bytes:
+        """The canonical JSON of the /awareness `message`."""
+        if message.keys() != _AWARENESS_KEYS:
+            return encode_message(Topic.AWARENESS, message)
+        listed = message["alarms"]
+        numbers = [message[k] for k in AWARENESS_NUMBERS]
+        if (listed.__class__ not in (list, tuple)
+                or any(v.__class__ is not float for v in numbers)
+                or not math.isfinite(sum(numbers))):
+            return encode_message(Topic.AWARENESS, message)
+        alarms = tuple(listed)
+        text = self._alarms.get(alarms)
+        if text is None:
+            if any(a.__class__ is not str for a in alarms):
+                return encode_message(Topic.AWARENESS, message)
+            text = self._alarms[alarms] = json.dumps(list(alarms), ensure_ascii=False,
+                                                     separators=(",", ":")).encode()
+        (time_s, fuel, fuel_std, leak, leak_std, deficit, max_tas) = numbers
+        return _AWARENESS_TEMPLATE % (  # the sorted order (_AWARENESS_ORDER; tested)
+            text, fuel, fuel_std, leak, leak_std, max_tas, deficit, time_s)

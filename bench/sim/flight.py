@@ -437,15 +437,18 @@ class Flight:
         """The truth at a guidance tick: the world accounts for the time flown since the last
         tick (floor, exposure, gusts); (mission s, dt s, east m, north m), or None when the
         world ended the flight (logged)."""
-        t = self.clock.mission_s(s.time_s)
-        dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
-        self._last_tick_s = s.time_s
-        e, n, _ = self.world.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
-        if not self.world.advance(t, dt, e, n, s.alt_m):
+        sim_s = s.time_s
+        t = self.clock.mission_s(sim_s)
+        last = self._last_tick_s
+        dt = 0.0 if last != last else sim_s - last  # NaN: the first tick
+        self._last_tick_s = sim_s
+        world = self.world
+        e, n = world.frame.to_en_m(s.lat_deg, s.lon_deg, 0.0)
+        if not world.advance(t, dt, e, n, s.alt_m):
             self.recorder.note(t, "flight_ended", f"flight ended: {self.world.ended}",
                                LogLevel.ERROR)
             return None
-        return t, dt, float(e), float(n)
+        return t, dt, e, n
 
     def _tick(self, s: GuidanceInput, sp: Setpoints) -> bool:
         """One guidance tick; True stops the loop (flight over, or a replan takes over)."""

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from bench.mcaplog import MessageValidationError, Topic, location_fix
 from bench.mcaplog.encoding import encode_message
-from bench.mcaplog.fast import SetpointsEncoder, encode_track
+from bench.mcaplog.fast import AwarenessEncoder, SetpointsEncoder, encode_track
 
 finite = st.floats(allow_nan=False, allow_infinity=False)
 times = st.floats(min_value=0.0, max_value=1e6, allow_nan=False)
@@ -40,3 +40,35 @@ def test_a_non_finite_value_is_refused_naming_the_field(bad):
         encode_track(1.0, 43.0, 1.0, bad, 0.0)
     with pytest.raises(MessageValidationError, match="xtrack_m"):
         SetpointsEncoder().encode(1.0, "A", "B", 40.0, 3000.0, 0.0, 0.0, bad)
+
+
+alarm_lists = st.lists(st.sampled_from(["fuel_leak", "power_loss", "engine_stop", "é"]),
+                       max_size=3)
+
+
+@given(times, *[finite] * 6, alarm_lists)
+def test_awareness_bytes_are_those_of_the_general_encoder(t, fuel, fstd, leak, lstd, deficit,
+                                                          tas, alarms):
+    message = {"fuel_est_kg": fuel, "fuel_std_kg": fstd, "leak_est_kg_s": leak,
+               "leak_std_kg_s": lstd, "thrust_deficit_frac": deficit, "max_tas_est_mps": tas,
+               "alarms": alarms, "time_s": t}
+    encoder = AwarenessEncoder()
+    for _ in range(2):  # the second time from the alarm list kept
+        assert encoder.encode(message) == encode_message(Topic.AWARENESS, message)
+
+
+@pytest.mark.parametrize("odd", [{"extra": 1.0}, {"time_s": 3}, {"time_s": True},
+                                 {"alarms": ("fuel_leak",)}, {"alarms": [1]}])
+def test_an_unusual_awareness_message_is_the_general_encoders(odd):
+    message = {"fuel_est_kg": 1.0, "fuel_std_kg": 0.5, "leak_est_kg_s": 0.0,
+               "leak_std_kg_s": 1e-4, "thrust_deficit_frac": 0.01, "max_tas_est_mps": 50.0,
+               "alarms": [], "time_s": 2.5, **odd}
+    assert AwarenessEncoder().encode(message) == encode_message(Topic.AWARENESS, message)
+
+
+def test_a_non_finite_awareness_value_is_refused_naming_the_field():
+    message = {"fuel_est_kg": 1.0, "fuel_std_kg": math.nan, "leak_est_kg_s": 0.0,
+               "leak_std_kg_s": 1e-4, "thrust_deficit_frac": 0.01, "max_tas_est_mps": 50.0,
+               "alarms": [], "time_s": 2.5}
+    with pytest.raises(MessageValidationError, match="fuel_std_kg"):
+        AwarenessEncoder().encode(message)
