@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from filterpy.common import inv_diagonal
 from filterpy.kalman import KalmanFilter
+from filterpy.kalman import predict as kalman_predict
 
 from bench.onboard.awareness.settings import FuelFilterSettings, SensorSpecs
 
@@ -49,7 +50,9 @@ class FuelFilter:
     leak. The step's matrices (F, B, Q, u, z) are kept and filled in place, and the 1x1
     innovation covariance is inverted by filterpy's `inv_diagonal` (exact for 1x1, the same
     1/S as `np.linalg.inv`): the filter's arithmetic is filterpy's, unchanged, without
-    building arrays per step."""
+    building arrays per step. The prediction is filterpy's `predict` function (the method's
+    arithmetic without its copies of the prior, which nothing reads); the update is the
+    method's, given H (so that it does not reshape z, already a column)."""
 
     def __init__(self, fuel_kg0: float, *, specs: SensorSpecs, settings: FuelFilterSettings):
         self.specs, self.settings = specs, settings
@@ -57,6 +60,7 @@ class FuelFilter:
         kf.x = np.array([[float(fuel_kg0)], [0.0]])
         kf.P = np.diag([settings.fuel0_sigma_kg ** 2, settings.leak0_sigma_kg_s ** 2])
         kf.H = np.array([[1.0, 0.0]])
+        self._h = kf.H
         kf.R = np.array([[gauge_variance_kg2(specs)]])
         kf.inv = inv_diagonal
         self._kf = kf
@@ -86,7 +90,9 @@ class FuelFilter:
             self._u[0, 0] = flow_meas_kg_s
             self._b[0, 0] = -dt
             self._f[0, 1] = -dt
-            kf.predict(u=self._u, B=self._b, F=self._f, Q=qm)
+            # filterpy's function of KalmanFilter.predict's arithmetic (alpha 1), without the
+            # prior copies nothing reads
+            kf.x, kf.P = kalman_predict(kf.x, kf.P, F=self._f, Q=qm, u=self._u, B=self._b)
         self._last_t = time_s
         if self._t0 is None:
             self._t0 = time_s
@@ -97,7 +103,7 @@ class FuelFilter:
                 self.tare_kg = self._tare_sum / self._tare_n
             return self.estimate()
         self._zm[0, 0] = gauge_kg - self.tare_kg
-        kf.update(self._zm)
+        kf.update(self._zm, H=self._h)  # H given: z is already the column filterpy wants
         self._y = float(kf.y[0, 0])
         self._z = self._y / math.sqrt(kf.S[0, 0])
         return self.estimate()

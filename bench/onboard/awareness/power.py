@@ -72,9 +72,13 @@ def power_sample(table: PerformanceTable, *, tas_mps: float, alt_m: float, mass_
     vs, pw = vs_a.tolist(), pw_a.tolist()
     needed = _interp_linear(energy_rate_mps, vs, pw)
     flow = max(_interp_linear(energy_rate_mps, vs, ff_a.tolist()), MIN_HEALTHY_FLOW_KG_S)
-    order = np.argsort(thr_a)
-    thr = thr_a[order].tolist()
-    healthy = _interp_linear(throttle, thr, pw_a[order].tolist())
+    thr = thr_a.tolist()
+    if all(a < b for a, b in zip(thr, thr[1:])):  # increasing: argsort's order is the identity
+        healthy = _interp_linear(throttle, thr, pw)
+    else:
+        order = np.argsort(thr_a)
+        thr = thr_a[order].tolist()
+        healthy = _interp_linear(throttle, thr, pw_a[order].tolist())
     valid = bool(vs[0] <= energy_rate_mps <= vs[-1] and throttle >= thr[0]
                  and healthy >= min_power_w and needed > 0.0)
     return PowerSample(power_fraction=needed / healthy if valid else 1.0,
