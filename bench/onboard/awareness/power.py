@@ -15,6 +15,7 @@ import bisect
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 
@@ -73,7 +74,7 @@ def power_sample(table: PerformanceTable, *, tas_mps: float, alt_m: float, mass_
     needed = _interp_linear(energy_rate_mps, vs, pw)
     flow = max(_interp_linear(energy_rate_mps, vs, ff_a.tolist()), MIN_HEALTHY_FLOW_KG_S)
     thr = thr_a.tolist()
-    if all(a < b for a, b in zip(thr, thr[1:])):  # increasing: argsort's order is the identity
+    if all(a < b for a, b in pairwise(thr)):  # increasing: argsort's order is the identity
         healthy = _interp_linear(throttle, thr, pw)
     else:
         order = np.argsort(thr_a)
