@@ -31,7 +31,7 @@ import os
 import signal
 import threading
 import unicodedata
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from types import FrameType, TracebackType
 from typing import IO, Any, Self
@@ -86,11 +86,12 @@ def log_path(out_dir: str | os.PathLike[str], name: str, seed: int) -> Path:
     return path
 
 
-def unique_names(path: Path, suffix: str = "") -> list[Path]:
-    """`NAME.mcap<suffix>`, `NAME-2.mcap<suffix>`, ...: the names a log may take, in order."""
+def unique_names(path: Path, suffix: str = "") -> Iterator[Path]:
+    """`NAME.mcap<suffix>`, `NAME-2.mcap<suffix>`, ...: the names a log may take, in order
+    (made as they are tried: the first is nearly always free)."""
     stem = path.name[: -len(path.suffix)] if path.suffix else path.name
-    return [path.with_name(f"{stem}{'' if k == 1 else f'-{k}'}{path.suffix}{suffix}")
-            for k in range(1, MAX_UNIQUE_NAMES + 1)]
+    return (path.with_name(f"{stem}{'' if k == 1 else f'-{k}'}{path.suffix}{suffix}")
+            for k in range(1, MAX_UNIQUE_NAMES + 1))
 
 
 def _create_exclusive(path: Path) -> tuple[IO[bytes], Path]:
@@ -329,7 +330,8 @@ class RunLogWriter:
             if topic not in self._topics:
                 raise UnknownTopicError(f"topic {topic!r} has no schema; known topics: "
                                         f"{', '.join(sorted(self._topics))}")
-            log = self._register(topic, self._topics[topic]).base.log
+            self._register(topic, self._topics[topic])
+            log = self._logs[topic]
         if t_s.__class__ is float and 0.0 <= t_s < _FAST_TIME_LIMIT_S:  # seconds_to_ns inline
             whole = int(t_s)
             t_ns = whole * NS_PER_S + round((t_s - whole) * NS_PER_S)

@@ -9,7 +9,6 @@ import sys
 import textwrap
 import time
 
-import foxglove
 import pytest
 
 from bench.mcaplog import (
@@ -106,17 +105,24 @@ def test_an_ignored_signal_still_finishes_the_log_and_the_caller_goes_on(tmp_pat
 
 def test_a_signal_during_a_write_is_deferred_until_the_write_is_complete(
         tmp_path, default_handlers, monkeypatch):
-    original = foxglove.Channel.log
+    original = RunLogWriter._register
     calls = []
 
-    def log_under_fire(self, *args, **kwargs):
-        calls.append(1)
-        if len(calls) == 3:  # the signal arrives while the writer is inside its 3rd write
-            signal.raise_signal(signal.SIGINT)
-            _spin()  # the handler runs here, in the middle of the write
-        return original(self, *args, **kwargs)
+    def register(self, topic, schema_name):  # the SDK channel's log, under fire
+        channel = original(self, topic, schema_name)
+        sdk_log = self._logs[topic]
 
-    monkeypatch.setattr(foxglove.Channel, "log", log_under_fire)
+        def log_under_fire(*args):
+            calls.append(1)
+            if len(calls) == 3:  # the signal arrives while the writer is inside its 3rd write
+                signal.raise_signal(signal.SIGINT)
+                _spin()  # the handler runs here, in the middle of the write
+            return sdk_log(*args)
+
+        self._logs[topic] = log_under_fire
+        return channel
+
+    monkeypatch.setattr(RunLogWriter, "_register", register)
     path = tmp_path / "run.mcap"
     with pytest.raises(KeyboardInterrupt), RunLogWriter(path, scenario="mid", seed=1) as log:
         for i in range(10):
