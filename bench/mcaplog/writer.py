@@ -17,6 +17,13 @@ rest). The interval's default is 60 s: closing a chunk costs 0.2-0.9 ms whatever
 (2.4 µs per /state message at 10 s, 0.4 µs at 60 s), and 60 s of a flight flown at a few
 hundred times real time is a fraction of a second of wall time.
 
+The messages of `write_encoded` are handed to the SDK `batch_messages` at a time (and always
+before a chunk is closed, a metadata record written or the file closed), in the order they
+were written: the file is the same bytes as with each handed over at once, and a writer killed
+still loses at most the chunk it was filling (what is held belongs to it). Between two of the
+flight loop's writes JSBSim's steps have evicted the caches, and a lone SDK call then costs
+about 7 µs against 1 µs in a batch.
+
 Log time is simulated time in nanoseconds. Nothing in the file depends on the wall clock, and
 messages are canonical JSON or packed protobuf, so one sequence of calls always gives the same
 bytes.
@@ -154,6 +161,8 @@ class RunLogWriter:
     `jsonschema`; slower, meant for tests). With `handle_signals`, SIGINT and SIGTERM finish the
     file while it is open (only when opened in the main thread); the previous handlers are then
     restored and the signal is passed on to them, so the caller still sees the interruption.
+    `batch_messages` is how many messages are held before they are handed to the SDK (module
+    docstring; 1: each at once).
     """
 
     def __init__(
@@ -169,6 +178,7 @@ class RunLogWriter:
         compression: str = "zstd",
         validate: bool = False,
         handle_signals: bool = True,
+        batch_messages: int = 32,
     ) -> None:
         self.path = Path(path)
         self.requested_path = self.path
@@ -182,6 +192,9 @@ class RunLogWriter:
             raise ValueError(f"chunk_size_bytes must be >= 1024, got {chunk_size_bytes}")
         if not flush_interval_s > 0:
             raise ValueError(f"flush_interval_s must be > 0 s, got {flush_interval_s} s")
+        if isinstance(batch_messages, bool) or not isinstance(batch_messages, int) \
+                or batch_messages < 1:
+            raise ValueError(f"batch_messages must be an int >= 1, got {batch_messages!r}")
         if compression not in _COMPRESSION:
             raise ValueError(f"compression must be one of {sorted(_COMPRESSION)}, "
                              f"got {compression!r}")
@@ -206,6 +219,8 @@ class RunLogWriter:
         self._schemas_written: set[str] = set()
         self._channels: dict[str, foxglove.Channel] = {}
         self._logs: dict[str, Any] = {}  # topic -> its SDK channel's `log(data, log_time_ns)`
+        self._batch = batch_messages
+        self._held: list[tuple[Any, bytes, int]] = []  # (log, data, log time ns) not yet handed
         self._unflushed_bytes = 0  # size of the chunk being filled, as MCAP will count it
         self._chunk_start_ns: int | None = None  # log time of its first message
         self._previous_handlers: dict[int, Any] = {}
@@ -259,6 +274,7 @@ class RunLogWriter:
         try:
             total = sum(self.message_counts.values())
             with self._sdk_errors():
+                self._hand_over()
                 self._mcap.write_metadata(END_METADATA, {"status": status, "reason": reason,
                                                          "messages": str(total)})
                 self._mcap.close()
@@ -349,8 +365,12 @@ class RunLogWriter:
                 self._flush()  # the chunk is full (bytes) or old (simulated time): close it
                 start = None
             if data.__class__ is bytes:  # the SDK channel's own log: what `Channel.log` calls
-                log(data, t_ns)
+                held = self._held
+                held.append((log, data, t_ns))
+                if len(held) >= self._batch:
+                    self._hand_over()
             else:
+                self._hand_over()
                 self._channels[topic].log(data, log_time=t_ns)
             self.message_counts[topic] += 1
             self._unflushed_bytes += size
@@ -369,6 +389,7 @@ class RunLogWriter:
         self._busy = True
         try:
             with self._sdk_errors():
+                self._hand_over()
                 self._mcap.write_metadata(name, checked)
         finally:
             self._busy = False
@@ -402,9 +423,18 @@ class RunLogWriter:
         except RuntimeError as exc:
             raise self._write_error(self._sink.error or OSError(str(exc))) from None
 
+    def _hand_over(self) -> None:
+        """Hand the messages held to the SDK, in the order they were written."""
+        held = self._held
+        if held:
+            self._held = []
+            for log, data, t_ns in held:
+                log(data, t_ns)
+
     def _flush(self) -> None:
         assert self._mcap is not None
         with self._sdk_errors():
+            self._hand_over()
             self._mcap.flush()  # finishes the chunk and writes it to the file
         self._unflushed_bytes = 0
         self._chunk_start_ns = None

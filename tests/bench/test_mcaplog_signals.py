@@ -124,7 +124,9 @@ def test_a_signal_during_a_write_is_deferred_until_the_write_is_complete(
 
     monkeypatch.setattr(RunLogWriter, "_register", register)
     path = tmp_path / "run.mcap"
-    with pytest.raises(KeyboardInterrupt), RunLogWriter(path, scenario="mid", seed=1) as log:
+    # each message handed to the SDK as it is written: the signal comes within the 3rd write
+    with pytest.raises(KeyboardInterrupt), RunLogWriter(path, scenario="mid", seed=1,
+                                                        batch_messages=1) as log:
         for i in range(10):
             log.write(Topic.STATE, float(i), state_message(float(i), i))
     with read_run(path) as run:  # the interrupted write went in whole, and nothing after it
