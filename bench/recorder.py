@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from math import hypot
+from math import hypot, isfinite
 from typing import Any
 
 from aircraft.performance import PerformanceTable
@@ -70,7 +70,8 @@ class Recorder:
         self._awareness = AwarenessEncoder()
         self._last_setpoints: Setpoints | None = None
         self._next_track_s = -math.inf
-        self._write = log.write_encoded  # the rate topics' path, bound once
+        self._write = log.write_encoded  # the rate topics' paths, bound once
+        self._later = log.write_later
 
     # ----- events and replans ----------------------------------------------------------------
     def note(self, t_s: float, kind: str, text: str, level: LogLevel = LogLevel.INFO,
@@ -94,22 +95,33 @@ class Recorder:
         if sp is not self._last_setpoints:
             self._last_setpoints = sp
             leg = sp.leg
-            self._write(_SETPOINTS, t_s, self._setpoints.encode(
-                t_s, waypoints[leg].name, waypoints[leg + 1].name, sp.tas_mps,
-                sp.altitude_m, sp.course_rad, sp.bank_rad, sp.xtrack_m))
+            args = (t_s, waypoints[leg].name, waypoints[leg + 1].name, sp.tas_mps,
+                    sp.altitude_m, sp.course_rad, sp.bank_rad, sp.xtrack_m)
+            if isfinite(t_s + sp.tas_mps + sp.altitude_m + sp.course_rad + sp.bank_rad
+                        + sp.xtrack_m):  # the encoder's own test: it cannot fail on these
+                self._later(_SETPOINTS, t_s, self._setpoints.encode, args)
+            else:  # refused now, naming the field
+                self._write(_SETPOINTS, t_s, self._setpoints.encode(*args))
 
     def aircraft_state(self, t_s: float, s: GuidanceInput, logged: tuple[float, ...]) -> None:
         """The aircraft state alone (/state, and /track once per `track_period_s`): what is
-        logged when no guidance flies (the take-off's direct control)."""
+        logged when no guidance flies (the take-off's direct control). The messages are
+        encoded as the writer hands them to the SDK (`RunLogWriter.write_later`), once their
+        values are known finite; a non-finite state is refused here, naming the field."""
         heading, roll, pitch, vs, fuel, flow, throttle, rpm = logged
-        write = self._write
         lat, lon, alt = s.lat_deg, s.lon_deg, s.alt_m
-        write(_STATE, t_s, encode_state((
-            t_s, lat, lon, alt, s.tas_mps, hypot(s.v_north_mps, s.v_east_mps),
-            heading, roll, pitch, vs, fuel, flow, throttle, rpm)))
+        values = (t_s, lat, lon, alt, s.tas_mps, hypot(s.v_north_mps, s.v_east_mps),
+                  heading, roll, pitch, vs, fuel, flow, throttle, rpm)
+        if isfinite(sum(values)):  # encode_state's own test
+            self._later(_STATE, t_s, encode_state, (values,))
+        else:
+            self._write(_STATE, t_s, encode_state(values))
         if t_s >= self._next_track_s:
             self._next_track_s = t_s + self.track_period_s - 1e-9
-            write(_TRACK, t_s, encode_track(t_s, lat, lon, alt, heading))
+            if isfinite(lat + lon + alt + heading):  # encode_track's own test
+                self._later(_TRACK, t_s, encode_track, (t_s, lat, lon, alt, heading))
+            else:
+                self._write(_TRACK, t_s, encode_track(t_s, lat, lon, alt, heading))
 
     def supervisor(self, t_s: float, marking: dict, fired: str | None, phase: str,
                    sub_phase: str | None = None) -> None:

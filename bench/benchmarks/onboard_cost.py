@@ -55,6 +55,9 @@ class _NullLog:
     def write_encoded(self, topic: Any, t_s: float, data: bytes) -> None:
         """Discard one encoded message (the rate topics' path)."""
 
+    def write_later(self, topic: Any, t_s: float, encode: Any, args: tuple) -> None:
+        """Discard one message to encode later (the rate topics' path)."""
+
 
 def _system(sc: Any, table: PerformanceTable) -> tuple[OnboardSystem, Timeline, Any, float]:
     """The on-board system of `sc` with its initial plan, as `bench.run` builds it, on a null

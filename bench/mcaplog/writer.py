@@ -38,7 +38,7 @@ import os
 import signal
 import threading
 import unicodedata
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from types import FrameType, TracebackType
 from typing import IO, Any, Self
@@ -340,42 +340,56 @@ class RunLogWriter:
         /state) are tested to give what `write` would write or decode to the same message."""
         log = self._logs.get(topic)
         if log is None or self._mcap is None:
-            if self._mcap is None:
-                raise WriterStateError(f"{self.path}: write to {topic} on a writer that is "
-                                       "not open")
-            if topic not in self._topics:
-                raise UnknownTopicError(f"topic {topic!r} has no schema; known topics: "
-                                        f"{', '.join(sorted(self._topics))}")
-            self._register(topic, self._topics[topic])
-            log = self._logs[topic]
+            log = self._open_topic(topic)
         if t_s.__class__ is float and 0.0 <= t_s < _FAST_TIME_LIMIT_S:  # seconds_to_ns inline
             whole = int(t_s)
             t_ns = whole * NS_PER_S + round((t_s - whole) * NS_PER_S)
         else:
-            try:
-                t_ns = seconds_to_ns(t_s)
-            except ValueError as exc:
-                raise MessageValidationError(topic, "", f"log time: {exc}") from None
+            t_ns = _log_time_ns(topic, t_s)
+        other = data.__class__ is not bytes  # what the SDK's `Channel.log` takes besides bytes
+        if other:
+            channel = self._channels[topic]
+            log = lambda d, t: channel.log(d, log_time=t)  # noqa: E731
+        self.message_counts[topic] += 1
+        held = self._held
+        held.append((log, None, data, t_ns))
+        if other or len(held) >= self._batch:
+            self._hand_over_now()
+
+    def write_later(self, topic: str, t_s: float, encode: Callable[..., bytes],
+                    args: tuple) -> None:
+        """`write_encoded(topic, t_s, encode(*args))`, the encoding made when the message is
+        handed to the SDK (in a batch, while the encoder is warm): for an `encode` that cannot
+        fail on `args` (the caller has checked them: a rate topic's finite values)."""
+        log = self._logs.get(topic)
+        if log is None or self._mcap is None or not (
+                t_s.__class__ is float and 0.0 <= t_s < _FAST_TIME_LIMIT_S):
+            self.write_encoded(topic, t_s, encode(*args))
+            return
+        whole = int(t_s)
+        self.message_counts[topic] += 1
+        held = self._held
+        held.append((log, encode, args, whole * NS_PER_S + round((t_s - whole) * NS_PER_S)))
+        if len(held) >= self._batch:
+            self._hand_over_now()
+
+    def _open_topic(self, topic: str) -> Any:
+        """The SDK log of `topic`, its channel registered on its first message (after the
+        messages held: the chunk's accounting in the order of the file)."""
+        if self._mcap is None:
+            raise WriterStateError(f"{self.path}: write to {topic} on a writer that is not open")
+        if topic not in self._topics:
+            raise UnknownTopicError(f"topic {topic!r} has no schema; known topics: "
+                                    f"{', '.join(sorted(self._topics))}")
+        self._hand_over_now()
+        self._register(topic, self._topics[topic])
+        return self._logs[topic]
+
+    def _hand_over_now(self) -> None:
+        """`_hand_over` as one write: a signal meanwhile waits for its end."""
         self._busy = True
         try:
-            size = len(data) + _MESSAGE_RECORD_OVERHEAD
-            start = self._chunk_start_ns
-            if start is not None and (self._unflushed_bytes + size > self._chunk_size
-                                      or t_ns - start >= self._flush_interval_ns):
-                self._flush()  # the chunk is full (bytes) or old (simulated time): close it
-                start = None
-            if data.__class__ is bytes:  # the SDK channel's own log: what `Channel.log` calls
-                held = self._held
-                held.append((log, data, t_ns))
-                if len(held) >= self._batch:
-                    self._hand_over()
-            else:
-                self._hand_over()
-                self._channels[topic].log(data, log_time=t_ns)
-            self.message_counts[topic] += 1
-            self._unflushed_bytes += size
-            if start is None:
-                self._chunk_start_ns = t_ns
+            self._hand_over()
         finally:
             self._busy = False
         if self._pending is not None:
@@ -424,17 +438,35 @@ class RunLogWriter:
             raise self._write_error(self._sink.error or OSError(str(exc))) from None
 
     def _hand_over(self) -> None:
-        """Hand the messages held to the SDK, in the order they were written."""
+        """Hand the messages held to the SDK in the order they were written, each encoded if
+        it was held unencoded; a chunk is closed before it would exceed `chunk_size_bytes`
+        (uncompressed) or span `flush_interval_s` of simulated time."""
         held = self._held
-        if held:
-            self._held = []
-            for log, data, t_ns in held:
-                log(data, t_ns)
+        if not held:
+            return
+        self._held = []
+        chunk_size, interval_ns = self._chunk_size, self._flush_interval_ns
+        for log, encode, data, t_ns in held:
+            if encode is not None:
+                data = encode(*data)
+            size = len(data) + _MESSAGE_RECORD_OVERHEAD
+            start = self._chunk_start_ns
+            if start is not None and (self._unflushed_bytes + size > chunk_size
+                                      or t_ns - start >= interval_ns):
+                self._close_chunk()  # the chunk is full (bytes) or old (simulated time)
+                start = None
+            log(data, t_ns)
+            self._unflushed_bytes += size
+            if start is None:
+                self._chunk_start_ns = t_ns
 
     def _flush(self) -> None:
         assert self._mcap is not None
+        self._hand_over()
+        self._close_chunk()
+
+    def _close_chunk(self) -> None:
         with self._sdk_errors():
-            self._hand_over()
             self._mcap.flush()  # finishes the chunk and writes it to the file
         self._unflushed_bytes = 0
         self._chunk_start_ns = None
@@ -494,6 +526,14 @@ class RunLogWriter:
         if self._mcap is not None:
             self.close(status="interrupted", reason=signal.Signals(signum).name)
         signal.raise_signal(signum)
+
+
+def _log_time_ns(topic: str, t_s: float) -> int:
+    """Log time (ns) of simulated time `t_s` (s); MessageValidationError when it is none."""
+    try:
+        return seconds_to_ns(t_s)
+    except ValueError as exc:
+        raise MessageValidationError(topic, "", f"log time: {exc}") from None
 
 
 class _Sink:

@@ -1,6 +1,7 @@
 """The flight loop's cheaper paths give what the paths they replace gave: the log writer's
-batched hand-over the bytes of one message at a time, the world's scalar position `to_enu`'s
-numbers, and `power_sample` without its sort the sample with it."""
+batched hand-over (and its encoding at the hand-over) the bytes of one message at a time, the
+world's scalar position `to_enu`'s numbers, and `power_sample` without its sort the sample
+with it."""
 
 from __future__ import annotations
 
@@ -10,11 +11,14 @@ import numpy as np
 import pytest
 
 from aircraft.performance import PerformanceTable
-from bench.mcaplog import RunLogWriter, Topic
+from bench.mcaplog import MessageValidationError, RunLogWriter, Topic
 from bench.mcaplog.examples import state_message
 from bench.mcaplog.fast import SetpointsEncoder
+from bench.mcaplog.protobuf import encode_state
 from bench.onboard.awareness import power
+from bench.recorder import Recorder
 from guidance.frames import LocalFrame
+from guidance.guide import GuidanceInput
 
 
 def _write_run(path, batch: int) -> bytes:
@@ -106,3 +110,36 @@ def test_power_sample_sorts_a_throttle_curve_that_does_not_increase(monkeypatch)
 
     monkeypatch.setattr(table, "climb_curves", swapped)
     assert power.power_sample(table, **kw) == _sorted_sample(table, **kw)
+
+
+def _write_later_run(path, later: bool) -> bytes:
+    """/state and /setpoints encoded at the write, or as they are handed to the SDK."""
+    enc = SetpointsEncoder()
+    with RunLogWriter(path, scenario="later", seed=1, chunk_size_bytes=4 * 1024,
+                      flush_interval_s=15.0) as log:
+        for i in range(900):
+            t = i / 10
+            values = tuple(float(k) + t for k in range(14))
+            args = (t, "A", "B", 40.0, 3000.0 + i, 0.5, 0.01, 1.5)
+            if later:
+                log.write_later(Topic.STATE.value, t, encode_state, (values,))
+                log.write_later(Topic.SETPOINTS.value, t, enc.encode, args)
+            else:
+                log.write_encoded(Topic.STATE.value, t, encode_state(values))
+                log.write_encoded(Topic.SETPOINTS.value, t, enc.encode(*args))
+    return path.read_bytes()
+
+
+def test_messages_encoded_later_are_the_bytes_of_messages_encoded_at_once(tmp_path):
+    assert _write_later_run(tmp_path / "a.mcap", True) == _write_later_run(tmp_path / "b.mcap",
+                                                                           False)
+
+
+def test_a_non_finite_state_is_refused_when_it_is_recorded(tmp_path):
+    with RunLogWriter(tmp_path / "x.mcap", scenario="x", seed=0) as log:
+        rec = Recorder(log, algorithm="A", frame=LocalFrame(43.6, 1.4), aircraft={})
+        s = GuidanceInput(1.0, 43.6, 1.4, 3000.0, 30.0, 20.0, 40.0, 800.0)
+        rec.aircraft_state(0.5, s, (0.0, 0.0, 0.0, 0.0, 100.0, 0.004, 0.6, 4000.0))
+        with pytest.raises(MessageValidationError, match="fuel_flow_kg_s"):
+            rec.aircraft_state(0.6, s, (0.0, 0.0, 0.0, 0.0, 100.0, math.nan, 0.6, 4000.0))
+    assert log.message_counts[Topic.STATE] == 1
