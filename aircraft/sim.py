@@ -350,16 +350,16 @@ class Aircraft:
         """What the state log adds to guidance's view, in SI: heading, roll and pitch (rad),
         vertical speed (m/s, up), fuel (kg), fuel flow (kg/s), throttle (0-1) and rpm. The
         logging rate's read: eight cached nodes, no snapshot built."""
-        nodes = self._logged_nodes
-        if nodes is None:
-            nodes = self._logged_nodes = tuple(self._node(p) for p in (
+        reads = self._logged_nodes
+        if reads is None:  # bound reads of cached nodes: each one C call
+            reads = self._logged_nodes = tuple(self._node(p).get_double_value for p in (
                 "attitude/psi-rad", "attitude/phi-rad", "attitude/theta-rad",
                 "velocities/v-down-fps", "propulsion/total-fuel-lbs",
                 "propulsion/engine[0]/fuel-flow-rate-pps", "fcs/throttle-pos-norm[0]",
                 "propulsion/engine[0]/engine-rpm"))
-        psi, phi, theta, vd, fuel, flow, throttle, rpm = [n.get_double_value() for n in nodes]
-        return (psi, phi, theta, -vd * M_PER_FT, fuel * KG_PER_LB, flow * KG_PER_LB, throttle,
-                rpm)
+        psi, phi, theta, vd, fuel, flow, throttle, rpm = reads
+        return (psi(), phi(), theta(), -vd() * M_PER_FT, fuel() * KG_PER_LB, flow() * KG_PER_LB,
+                throttle(), rpm())
 
     @property
     def mass_kg(self) -> float:

@@ -26,6 +26,8 @@ from guidance.turns import plan_wind_en_mps
 from guidance.vertical import level_reached
 from planner.flight_path import ArcPosition, TurnArc, arc_position, turn_radius_m
 
+_new_tuple = tuple.__new__
+
 #: distance ahead of the closest point of a turn to the tangent line's second point (m): any
 #: length gives the same line
 TANGENT_M = 1000.0
@@ -145,10 +147,11 @@ class Guidance:
                                             start_alt),
             settings=self.rta)
         track = self._tracks[i]
-        return Setpoints(bank, end_alt, target.climb_rate_mps, target.descent_rate_mps,
-                         self._tas_cmd, i, track.course_rad, xtrack, track.length_m - to_go,
-                         to_go, self._straight_ahead_m, self._in_arc or self._entering, level,
-                         self.finished)
+        # the named tuple made as its own __new__ makes it, without that Python frame
+        return _new_tuple(Setpoints, (
+            bank, end_alt, target.climb_rate_mps, target.descent_rate_mps, self._tas_cmd, i,
+            track.course_rad, xtrack, track.length_m - to_go, to_go, self._straight_ahead_m,
+            self._in_arc or self._entering, level, self.finished))
 
     def _tas_limits_mps(self, s: GuidanceInput, planned_mps: float, descending_split: bool,
                         start_alt_m: float) -> tuple[float, float]:

@@ -14,6 +14,8 @@ from aircraft.units import KG_PER_LB, M_PER_FT
 from guidance.guide import Guidance, GuidanceInput, Setpoints
 from guidance.tracking import TrackSample
 
+_new_tuple = tuple.__new__
+
 
 @dataclass(frozen=True)
 class SingleFlight:
@@ -60,8 +62,9 @@ class _Io:
 
     def read(self) -> GuidanceInput:
         t, lat, lon, alt, vn, ve, vt, weight = self._reads
-        return GuidanceInput(t(), lat(), lon(), alt() * M_PER_FT, vn() * M_PER_FT,
-                             ve() * M_PER_FT, vt() * M_PER_FT, weight() * KG_PER_LB)
+        # the named tuple made as its own __new__ makes it, without that Python frame
+        return _new_tuple(GuidanceInput, (t(), lat(), lon(), alt() * M_PER_FT, vn() * M_PER_FT,
+                                          ve() * M_PER_FT, vt() * M_PER_FT, weight() * KG_PER_LB))
 
     def write(self, sp: Setpoints) -> None:
         roll, alt, climb, descent, tas = self._writes
