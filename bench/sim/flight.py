@@ -456,15 +456,18 @@ class Flight:
         if truth is None:
             return True
         t, dt, e, n = truth
-        self.onboard.navigate(dt, e, n, s.alt_m)
-        new = self.loop.arrivals[self._seen_arrivals:]
-        self._seen_arrivals = len(self.loop.arrivals)
-        self.onboard.arrivals(t, s.time_s, new)
-        if t - self._last_aware_s >= self.onboard.settings.aware_period_s - 1e-9:
+        onboard = self.onboard
+        onboard.navigate(dt, e, n, s.alt_m)
+        flown = self.loop.arrivals
+        if len(flown) != self._seen_arrivals:  # none new: nothing to tell
+            new = flown[self._seen_arrivals:]
+            self._seen_arrivals = len(flown)
+            onboard.arrivals(t, s.time_s, new)
+        if t - self._last_aware_s >= onboard.settings.aware_period_s - 1e-9:
             self._last_aware_s = t
             self.world.sample_exposure(t)
-            self.onboard.sense(t, self.world.state())
-        for event in self.timeline.due(t, self.onboard.reached, e, n):
+            onboard.sense(t, self.world.state())
+        for event in self.timeline.due(t, onboard.reached, e, n):
             self.recorder.note(t, event.type, f"event {event.id} ({event.type}, "
                                f"{event.trigger.describe()})", LogLevel.INFO,
                                event=event.as_dict())
