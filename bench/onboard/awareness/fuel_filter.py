@@ -47,12 +47,12 @@ def gauge_variance_kg2(specs: SensorSpecs, dt_s: float = 1.0) -> float:
 
 class FuelFilter:
     """filterpy `KalmanFilter` with state [fuel_kg, leak_kg_s], started at `fuel_kg0` with no
-    leak. The step's matrices (F, B, Q, u, z) are kept and filled in place, and the 1x1
+    leak. The step's matrices (F, B, Q, u) are kept and filled in place, and the 1x1
     innovation covariance is inverted by filterpy's `inv_diagonal` (exact for 1x1, the same
     1/S as `np.linalg.inv`): the filter's arithmetic is filterpy's, unchanged, without
     building arrays per step. The prediction is filterpy's `predict` function (the method's
     arithmetic without its copies of the prior, which nothing reads); the update is the
-    method's, given H (so that it does not reshape z, already a column)."""
+    method's, given H and a scalar z (so that z is neither reshaped nor deep-copied)."""
 
     def __init__(self, fuel_kg0: float, *, specs: SensorSpecs, settings: FuelFilterSettings):
         self.specs, self.settings = specs, settings
@@ -68,7 +68,6 @@ class FuelFilter:
         self._b = np.zeros((2, 1))
         self._q = np.zeros((2, 2))
         self._u = np.zeros((1, 1))
-        self._zm = np.zeros((1, 1))
         self.fuel_kg0 = float(fuel_kg0)
         self._last_t: float | None = None
         self._t0: float | None = None
@@ -102,8 +101,9 @@ class FuelFilter:
             if time_s - self._t0 >= self.settings.tare_s:
                 self.tare_kg = self._tare_sum / self._tare_n
             return self.estimate()
-        self._zm[0, 0] = gauge_kg - self.tare_kg
-        kf.update(self._zm, H=self._h)  # H given: z is already the column filterpy wants
+        # z a scalar (filterpy's dim_z = 1 case) and H given, so that z is neither reshaped
+        # nor deep-copied as an array: y = z - Hx is the same subtraction, of shape (1, 1)
+        kf.update(gauge_kg - self.tare_kg, H=self._h)
         self._y = float(kf.y[0, 0])
         self._z = self._y / math.sqrt(kf.S[0, 0])
         return self.estimate()
