@@ -446,19 +446,22 @@ class RunLogWriter:
             return
         self._held = []
         chunk_size, interval_ns = self._chunk_size, self._flush_interval_ns
-        for log, encode, data, t_ns in held:
-            if encode is not None:
-                data = encode(*data)
-            size = len(data) + _MESSAGE_RECORD_OVERHEAD
-            start = self._chunk_start_ns
-            if start is not None and (self._unflushed_bytes + size > chunk_size
-                                      or t_ns - start >= interval_ns):
-                self._close_chunk()  # the chunk is full (bytes) or old (simulated time)
-                start = None
-            log(data, t_ns)
-            self._unflushed_bytes += size
-            if start is None:
-                self._chunk_start_ns = t_ns
+        start, unflushed = self._chunk_start_ns, self._unflushed_bytes  # kept as locals
+        try:
+            for log, encode, data, t_ns in held:
+                if encode is not None:
+                    data = encode(*data)
+                size = len(data) + _MESSAGE_RECORD_OVERHEAD
+                if start is not None and (unflushed + size > chunk_size
+                                          or t_ns - start >= interval_ns):
+                    self._close_chunk()  # the chunk is full (bytes) or old (simulated time)
+                    start, unflushed = None, 0
+                log(data, t_ns)
+                unflushed += size
+                if start is None:
+                    start = t_ns
+        finally:
+            self._chunk_start_ns, self._unflushed_bytes = start, unflushed
 
     def _flush(self) -> None:
         assert self._mcap is not None
