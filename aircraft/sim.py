@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from math import isfinite
 from pathlib import Path
 
 from aircraft.errors import (
@@ -132,6 +133,7 @@ class Aircraft:
         self._nodes: dict[str, object] = {}
         self._state_nodes: tuple | None = None  # (state nodes, tank nodes), made at first read
         self._logged_nodes: tuple | None = None
+        self._check_nodes: tuple | None = None  # the step's finiteness check (bound reads)
         self._tank_count = sum(
             1 for n in self._catalogue
             if n.startswith("propulsion/tank") and n.endswith("/contents-lbs")
@@ -312,8 +314,11 @@ class Aircraft:
         for _ in range(n):
             if not run():
                 raise SimulationDiverged(f"JSBSim stopped at t = {self.time_s:.2f} s")
-        alt = self.get("position/h-sl-ft")
-        if not math.isfinite(alt) or not math.isfinite(self.get("velocities/vtrue-fps")):
+        check = self._check_nodes
+        if check is None:  # cached nodes: the check is two C calls, not two lookups by name
+            check = self._check_nodes = (self._node("position/h-sl-ft").get_double_value,
+                                         self._node("velocities/vtrue-fps").get_double_value)
+        if not (isfinite(check[0]()) and isfinite(check[1]())):
             raise SimulationDiverged(f"non-finite state at t = {self.time_s:.2f} s")
 
     @property
@@ -345,16 +350,16 @@ class Aircraft:
         """What the state log adds to guidance's view, in SI: heading, roll and pitch (rad),
         vertical speed (m/s, up), fuel (kg), fuel flow (kg/s), throttle (0-1) and rpm. The
         logging rate's read: eight cached nodes, no snapshot built."""
-        nodes = self._logged_nodes
-        if nodes is None:
-            nodes = self._logged_nodes = tuple(self._node(p) for p in (
+        reads = self._logged_nodes
+        if reads is None:  # bound reads of cached nodes: each one C call
+            reads = self._logged_nodes = tuple(self._node(p).get_double_value for p in (
                 "attitude/psi-rad", "attitude/phi-rad", "attitude/theta-rad",
                 "velocities/v-down-fps", "propulsion/total-fuel-lbs",
                 "propulsion/engine[0]/fuel-flow-rate-pps", "fcs/throttle-pos-norm[0]",
                 "propulsion/engine[0]/engine-rpm"))
-        psi, phi, theta, vd, fuel, flow, throttle, rpm = [n.get_double_value() for n in nodes]
-        return (psi, phi, theta, -vd * M_PER_FT, fuel * KG_PER_LB, flow * KG_PER_LB, throttle,
-                rpm)
+        psi, phi, theta, vd, fuel, flow, throttle, rpm = reads
+        return (psi(), phi(), theta(), -vd() * M_PER_FT, fuel() * KG_PER_LB, flow() * KG_PER_LB,
+                throttle(), rpm())
 
     @property
     def mass_kg(self) -> float:

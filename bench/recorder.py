@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
+from math import hypot, isfinite
 from typing import Any
 
 from aircraft.performance import PerformanceTable
@@ -18,7 +19,7 @@ from bench.mcaplog import (
     log_message,
     path_features,
 )
-from bench.mcaplog.fast import SetpointsEncoder, encode_track
+from bench.mcaplog.fast import AwarenessEncoder, SetpointsEncoder, encode_track
 from bench.mcaplog.protobuf import encode_state
 from bench.onboard.active_plan import ActivePlan
 from bench.onboard.records import ReplanRecord
@@ -29,6 +30,7 @@ from planner.mission import Mission
 
 # the topics written at a rate as plain strings: a StrEnum member hashes through a Python call
 _STATE, _TRACK, _SETPOINTS = Topic.STATE.value, Topic.TRACK.value, Topic.SETPOINTS.value
+_AWARENESS = Topic.AWARENESS.value
 
 
 def finite_or_none(x: float | None) -> float | None:
@@ -65,8 +67,11 @@ class Recorder:
         self.events: list[dict[str, Any]] = []
         self.replans: list[ReplanRecord] = []
         self._setpoints = SetpointsEncoder()
+        self._awareness = AwarenessEncoder()
         self._last_setpoints: Setpoints | None = None
         self._next_track_s = -math.inf
+        self._write = log.write_encoded  # the rate topics' paths, bound once
+        self._later = log.write_later
 
     # ----- events and replans ----------------------------------------------------------------
     def note(self, t_s: float, kind: str, text: str, level: LogLevel = LogLevel.INFO,
@@ -87,25 +92,36 @@ class Recorder:
         in `waypoints`, when guidance has made new ones since the last call (a repeat would say
         nothing new)."""
         self.aircraft_state(t_s, s, logged)
-        write = self.log.write_encoded
         if sp is not self._last_setpoints:
             self._last_setpoints = sp
-            write(_SETPOINTS, t_s, self._setpoints.encode(
-                t_s, waypoints[sp.leg].name, waypoints[sp.leg + 1].name, sp.tas_mps,
-                sp.altitude_m, sp.course_rad, sp.bank_rad, sp.xtrack_m))
+            leg = sp.leg
+            args = (t_s, waypoints[leg].name, waypoints[leg + 1].name, sp.tas_mps,
+                    sp.altitude_m, sp.course_rad, sp.bank_rad, sp.xtrack_m)
+            if isfinite(t_s + sp.tas_mps + sp.altitude_m + sp.course_rad + sp.bank_rad
+                        + sp.xtrack_m):  # the encoder's own test: it cannot fail on these
+                self._later(_SETPOINTS, t_s, self._setpoints.encode, args)
+            else:  # refused now, naming the field
+                self._write(_SETPOINTS, t_s, self._setpoints.encode(*args))
 
     def aircraft_state(self, t_s: float, s: GuidanceInput, logged: tuple[float, ...]) -> None:
         """The aircraft state alone (/state, and /track once per `track_period_s`): what is
-        logged when no guidance flies (the take-off's direct control)."""
+        logged when no guidance flies (the take-off's direct control). The messages are
+        encoded as the writer hands them to the SDK (`RunLogWriter.write_later`), once their
+        values are known finite; a non-finite state is refused here, naming the field."""
         heading, roll, pitch, vs, fuel, flow, throttle, rpm = logged
-        write = self.log.write_encoded
-        write(_STATE, t_s, encode_state((
-            t_s, s.lat_deg, s.lon_deg, s.alt_m, s.tas_mps, math.hypot(s.v_north_mps,
-                                                                       s.v_east_mps),
-            heading, roll, pitch, vs, fuel, flow, throttle, rpm)))
+        lat, lon, alt = s.lat_deg, s.lon_deg, s.alt_m
+        values = (t_s, lat, lon, alt, s.tas_mps, hypot(s.v_north_mps, s.v_east_mps),
+                  heading, roll, pitch, vs, fuel, flow, throttle, rpm)
+        if isfinite(sum(values)):  # encode_state's own test
+            self._later(_STATE, t_s, encode_state, (values,))
+        else:
+            self._write(_STATE, t_s, encode_state(values))
         if t_s >= self._next_track_s:
             self._next_track_s = t_s + self.track_period_s - 1e-9
-            write(_TRACK, t_s, encode_track(t_s, s.lat_deg, s.lon_deg, s.alt_m, heading))
+            if isfinite(lat + lon + alt + heading):  # encode_track's own test
+                self._later(_TRACK, t_s, encode_track, (t_s, lat, lon, alt, heading))
+            else:
+                self._write(_TRACK, t_s, encode_track(t_s, lat, lon, alt, heading))
 
     def supervisor(self, t_s: float, marking: dict, fired: str | None, phase: str,
                    sub_phase: str | None = None) -> None:
@@ -117,7 +133,7 @@ class Recorder:
 
     def awareness(self, t_s: float, estimate_log: Mapping[str, Any]) -> None:
         """The awareness estimate (schema bench.Awareness)."""
-        self.log.write(Topic.AWARENESS, t_s, {**estimate_log, "time_s": t_s})
+        self._write(_AWARENESS, t_s, self._awareness.encode({**estimate_log, "time_s": t_s}))
 
     def plan(self, t_s: float, act: ActivePlan, *, status: str, nodes_developed: int,
              first_admissible_g: float, best_g: float, planner: str | None = None) -> None:

@@ -17,6 +17,13 @@ rest). The interval's default is 60 s: closing a chunk costs 0.2-0.9 ms whatever
 (2.4 µs per /state message at 10 s, 0.4 µs at 60 s), and 60 s of a flight flown at a few
 hundred times real time is a fraction of a second of wall time.
 
+The messages of `write_encoded` are handed to the SDK `batch_messages` at a time (and always
+before a chunk is closed, a metadata record written or the file closed), in the order they
+were written: the file is the same bytes as with each handed over at once, and a writer killed
+still loses at most the chunk it was filling (what is held belongs to it). Between two of the
+flight loop's writes JSBSim's steps have evicted the caches, and a lone SDK call then costs
+about 7 µs against 1 µs in a batch.
+
 Log time is simulated time in nanoseconds. Nothing in the file depends on the wall clock, and
 messages are canonical JSON or packed protobuf, so one sequence of calls always gives the same
 bytes.
@@ -31,7 +38,7 @@ import os
 import signal
 import threading
 import unicodedata
-from collections.abc import Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from types import FrameType, TracebackType
 from typing import IO, Any, Self
@@ -86,11 +93,12 @@ def log_path(out_dir: str | os.PathLike[str], name: str, seed: int) -> Path:
     return path
 
 
-def unique_names(path: Path, suffix: str = "") -> list[Path]:
-    """`NAME.mcap<suffix>`, `NAME-2.mcap<suffix>`, ...: the names a log may take, in order."""
+def unique_names(path: Path, suffix: str = "") -> Iterator[Path]:
+    """`NAME.mcap<suffix>`, `NAME-2.mcap<suffix>`, ...: the names a log may take, in order
+    (made as they are tried: the first is nearly always free)."""
     stem = path.name[: -len(path.suffix)] if path.suffix else path.name
-    return [path.with_name(f"{stem}{'' if k == 1 else f'-{k}'}{path.suffix}{suffix}")
-            for k in range(1, MAX_UNIQUE_NAMES + 1)]
+    return (path.with_name(f"{stem}{'' if k == 1 else f'-{k}'}{path.suffix}{suffix}")
+            for k in range(1, MAX_UNIQUE_NAMES + 1))
 
 
 def _create_exclusive(path: Path) -> tuple[IO[bytes], Path]:
@@ -153,6 +161,8 @@ class RunLogWriter:
     `jsonschema`; slower, meant for tests). With `handle_signals`, SIGINT and SIGTERM finish the
     file while it is open (only when opened in the main thread); the previous handlers are then
     restored and the signal is passed on to them, so the caller still sees the interruption.
+    `batch_messages` is how many messages are held before they are handed to the SDK (module
+    docstring; 1: each at once).
     """
 
     def __init__(
@@ -168,6 +178,7 @@ class RunLogWriter:
         compression: str = "zstd",
         validate: bool = False,
         handle_signals: bool = True,
+        batch_messages: int = 32,
     ) -> None:
         self.path = Path(path)
         self.requested_path = self.path
@@ -181,6 +192,9 @@ class RunLogWriter:
             raise ValueError(f"chunk_size_bytes must be >= 1024, got {chunk_size_bytes}")
         if not flush_interval_s > 0:
             raise ValueError(f"flush_interval_s must be > 0 s, got {flush_interval_s} s")
+        if isinstance(batch_messages, bool) or not isinstance(batch_messages, int) \
+                or batch_messages < 1:
+            raise ValueError(f"batch_messages must be an int >= 1, got {batch_messages!r}")
         if compression not in _COMPRESSION:
             raise ValueError(f"compression must be one of {sorted(_COMPRESSION)}, "
                              f"got {compression!r}")
@@ -204,6 +218,9 @@ class RunLogWriter:
         self._context: foxglove.Context | None = None
         self._schemas_written: set[str] = set()
         self._channels: dict[str, foxglove.Channel] = {}
+        self._logs: dict[str, Any] = {}  # topic -> its SDK channel's `log(data, log_time_ns)`
+        self._batch = batch_messages
+        self._held: list[tuple[Any, bytes, int]] = []  # (log, data, log time ns) not yet handed
         self._unflushed_bytes = 0  # size of the chunk being filled, as MCAP will count it
         self._chunk_start_ns: int | None = None  # log time of its first message
         self._previous_handlers: dict[int, Any] = {}
@@ -257,6 +274,7 @@ class RunLogWriter:
         try:
             total = sum(self.message_counts.values())
             with self._sdk_errors():
+                self._hand_over()
                 self._mcap.write_metadata(END_METADATA, {"status": status, "reason": reason,
                                                          "messages": str(total)})
                 self._mcap.close()
@@ -320,37 +338,58 @@ class RunLogWriter:
         """Write the encoded message `data` on `topic` at `t_s` (s): the path of the topics
         written at a rate, whose encoders (`bench.mcaplog.fast` for JSON, `.protobuf` for
         /state) are tested to give what `write` would write or decode to the same message."""
-        channel = self._channels.get(topic)
-        if channel is None:
-            if self._mcap is None:
-                raise WriterStateError(f"{self.path}: write to {topic} on a writer that is "
-                                       "not open")
-            if topic not in self._topics:
-                raise UnknownTopicError(f"topic {topic!r} has no schema; known topics: "
-                                        f"{', '.join(sorted(self._topics))}")
-            channel = self._register(topic, self._topics[topic])
-        elif self._mcap is None:
-            raise WriterStateError(f"{self.path}: write to {topic} on a writer that is not open")
+        log = self._logs.get(topic)
+        if log is None or self._mcap is None:
+            log = self._open_topic(topic)
         if t_s.__class__ is float and 0.0 <= t_s < _FAST_TIME_LIMIT_S:  # seconds_to_ns inline
             whole = int(t_s)
             t_ns = whole * NS_PER_S + round((t_s - whole) * NS_PER_S)
         else:
-            try:
-                t_ns = seconds_to_ns(t_s)
-            except ValueError as exc:
-                raise MessageValidationError(topic, "", f"log time: {exc}") from None
+            t_ns = _log_time_ns(topic, t_s)
+        other = data.__class__ is not bytes  # what the SDK's `Channel.log` takes besides bytes
+        if other:
+            channel = self._channels[topic]
+            log = lambda d, t: channel.log(d, log_time=t)  # noqa: E731
+        self.message_counts[topic] += 1
+        held = self._held
+        held.append((log, None, data, t_ns))
+        if other or len(held) >= self._batch:
+            self._hand_over_now()
+
+    def write_later(self, topic: str, t_s: float, encode: Callable[..., bytes],
+                    args: tuple) -> None:
+        """`write_encoded(topic, t_s, encode(*args))`, the encoding made when the message is
+        handed to the SDK (in a batch, while the encoder is warm): for an `encode` that cannot
+        fail on `args` (the caller has checked them: a rate topic's finite values)."""
+        log = self._logs.get(topic)
+        if log is None or self._mcap is None or not (
+                t_s.__class__ is float and 0.0 <= t_s < _FAST_TIME_LIMIT_S):
+            self.write_encoded(topic, t_s, encode(*args))
+            return
+        whole = int(t_s)
+        self.message_counts[topic] += 1
+        held = self._held
+        held.append((log, encode, args, whole * NS_PER_S + round((t_s - whole) * NS_PER_S)))
+        if len(held) >= self._batch:
+            self._hand_over_now()
+
+    def _open_topic(self, topic: str) -> Any:
+        """The SDK log of `topic`, its channel registered on its first message (after the
+        messages held: the chunk's accounting in the order of the file)."""
+        if self._mcap is None:
+            raise WriterStateError(f"{self.path}: write to {topic} on a writer that is not open")
+        if topic not in self._topics:
+            raise UnknownTopicError(f"topic {topic!r} has no schema; known topics: "
+                                    f"{', '.join(sorted(self._topics))}")
+        self._hand_over_now()
+        self._register(topic, self._topics[topic])
+        return self._logs[topic]
+
+    def _hand_over_now(self) -> None:
+        """`_hand_over` as one write: a signal meanwhile waits for its end."""
         self._busy = True
         try:
-            size = len(data) + _MESSAGE_RECORD_OVERHEAD
-            if self._chunk_start_ns is not None and (
-                    self._unflushed_bytes + size > self._chunk_size
-                    or t_ns - self._chunk_start_ns >= self._flush_interval_ns):
-                self._flush()  # the chunk is full (bytes) or old (simulated time): close it
-            channel.log(data, log_time=t_ns)
-            self.message_counts[topic] += 1
-            self._unflushed_bytes += size
-            if self._chunk_start_ns is None:
-                self._chunk_start_ns = t_ns
+            self._hand_over()
         finally:
             self._busy = False
         if self._pending is not None:
@@ -364,6 +403,7 @@ class RunLogWriter:
         self._busy = True
         try:
             with self._sdk_errors():
+                self._hand_over()
                 self._mcap.write_metadata(name, checked)
         finally:
             self._busy = False
@@ -397,8 +437,38 @@ class RunLogWriter:
         except RuntimeError as exc:
             raise self._write_error(self._sink.error or OSError(str(exc))) from None
 
+    def _hand_over(self) -> None:
+        """Hand the messages held to the SDK in the order they were written, each encoded if
+        it was held unencoded; a chunk is closed before it would exceed `chunk_size_bytes`
+        (uncompressed) or span `flush_interval_s` of simulated time."""
+        held = self._held
+        if not held:
+            return
+        self._held = []
+        chunk_size, interval_ns = self._chunk_size, self._flush_interval_ns
+        start, unflushed = self._chunk_start_ns, self._unflushed_bytes  # kept as locals
+        try:
+            for log, encode, data, t_ns in held:
+                if encode is not None:
+                    data = encode(*data)
+                size = len(data) + _MESSAGE_RECORD_OVERHEAD
+                if start is not None and (unflushed + size > chunk_size
+                                          or t_ns - start >= interval_ns):
+                    self._close_chunk()  # the chunk is full (bytes) or old (simulated time)
+                    start, unflushed = None, 0
+                log(data, t_ns)
+                unflushed += size
+                if start is None:
+                    start = t_ns
+        finally:
+            self._chunk_start_ns, self._unflushed_bytes = start, unflushed
+
     def _flush(self) -> None:
         assert self._mcap is not None
+        self._hand_over()
+        self._close_chunk()
+
+    def _close_chunk(self) -> None:
         with self._sdk_errors():
             self._mcap.flush()  # finishes the chunk and writes it to the file
         self._unflushed_bytes = 0
@@ -414,6 +484,7 @@ class RunLogWriter:
             self._schemas_written.add(schema_name)
             self._unflushed_bytes += _record_size(schema_name, schema_encoding, data) + 2
         self._channels[topic] = channel
+        self._logs[topic] = channel.base.log
         self._unflushed_bytes += _record_size(topic, message_encoding) + 4
         self.message_counts[topic] = 0
         return channel
@@ -458,6 +529,14 @@ class RunLogWriter:
         if self._mcap is not None:
             self.close(status="interrupted", reason=signal.Signals(signum).name)
         signal.raise_signal(signum)
+
+
+def _log_time_ns(topic: str, t_s: float) -> int:
+    """Log time (ns) of simulated time `t_s` (s); MessageValidationError when it is none."""
+    try:
+        return seconds_to_ns(t_s)
+    except ValueError as exc:
+        raise MessageValidationError(topic, "", f"log time: {exc}") from None
 
 
 class _Sink:

@@ -440,15 +440,18 @@ class Flight:
         """The truth at a guidance tick: the world accounts for the time flown since the last
         tick (floor, exposure, gusts); (mission s, dt s, east m, north m), or None when the
         world ended the flight (logged)."""
-        t = self.clock.mission_s(s.time_s)
-        dt = 0.0 if math.isnan(self._last_tick_s) else s.time_s - self._last_tick_s
-        self._last_tick_s = s.time_s
-        e, n, _ = self.world.frame.to_enu(s.lat_deg, s.lon_deg, 0.0)
-        if not self.world.advance(t, dt, e, n, s.alt_m):
+        sim_s = s.time_s
+        t = self.clock.mission_s(sim_s)
+        last = self._last_tick_s
+        dt = 0.0 if last != last else sim_s - last  # NaN: the first tick
+        self._last_tick_s = sim_s
+        world = self.world
+        e, n = world.frame.to_en_m(s.lat_deg, s.lon_deg, 0.0)
+        if not world.advance(t, dt, e, n, s.alt_m):
             self.recorder.note(t, "flight_ended", f"flight ended: {self.world.ended}",
                                LogLevel.ERROR)
             return None
-        return t, dt, float(e), float(n)
+        return t, dt, e, n
 
     def _tick(self, s: GuidanceInput, sp: Setpoints) -> bool:
         """One guidance tick; True stops the loop (flight over, or a replan takes over)."""
@@ -456,15 +459,18 @@ class Flight:
         if truth is None:
             return True
         t, dt, e, n = truth
-        self.onboard.navigate(dt, e, n, s.alt_m)
-        new = self.loop.arrivals[self._seen_arrivals:]
-        self._seen_arrivals = len(self.loop.arrivals)
-        self.onboard.arrivals(t, s.time_s, new)
-        if t - self._last_aware_s >= self.onboard.settings.aware_period_s - 1e-9:
+        onboard = self.onboard
+        onboard.navigate(dt, e, n, s.alt_m)
+        flown = self.loop.arrivals
+        if len(flown) != self._seen_arrivals:  # none new: nothing to tell
+            new = flown[self._seen_arrivals:]
+            self._seen_arrivals = len(flown)
+            onboard.arrivals(t, s.time_s, new)
+        if t - self._last_aware_s >= onboard.settings.aware_period_s - 1e-9:
             self._last_aware_s = t
             self.world.sample_exposure(t)
-            self.onboard.sense(t, self.world.state())
-        for event in self.timeline.due(t, self.onboard.reached, e, n):
+            onboard.sense(t, self.world.state())
+        for event in self.timeline.due(t, onboard.reached, e, n):
             self.recorder.note(t, event.type, f"event {event.id} ({event.type}, "
                                f"{event.trigger.describe()})", LogLevel.INFO,
                                event=event.as_dict())
