@@ -104,7 +104,10 @@ class AwarenessEncoder:
                 or not math.isfinite(sum(numbers))):
             return encode_message(Topic.AWARENESS, message)
         alarms = tuple(listed)
-        text = self._alarms.get(alarms)
+        try:
+            text = self._alarms.get(alarms)
+        except TypeError:  # an unhashable alarm (a list, a dict): not a string
+            return encode_message(Topic.AWARENESS, message)
         if text is None:
             if any(a.__class__ is not str for a in alarms):
                 return encode_message(Topic.AWARENESS, message)

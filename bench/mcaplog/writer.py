@@ -19,8 +19,10 @@ hundred times real time is a fraction of a second of wall time.
 
 The messages of `write_encoded` are handed to the SDK `batch_messages` at a time (and always
 before a chunk is closed, a metadata record written or the file closed), in the order they
-were written: the file is the same bytes as with each handed over at once, and a writer killed
-still loses at most the chunk it was filling (what is held belongs to it). Between two of the
+were written: the file is the same bytes as with each handed over at once. They are also
+handed over as soon as the chunk being filled has become old, so that a chunk closed by time
+is on disk as before (a writer killed loses the chunk it was filling and what is held; a
+chunk full by size closes up to `batch_messages` - 1 messages late). Between two of the
 flight loop's writes JSBSim's steps have evicted the caches, and a lone SDK call then costs
 about 7 µs against 1 µs in a batch.
 
@@ -220,7 +222,8 @@ class RunLogWriter:
         self._channels: dict[str, foxglove.Channel] = {}
         self._logs: dict[str, Any] = {}  # topic -> its SDK channel's `log(data, log_time_ns)`
         self._batch = batch_messages
-        self._held: list[tuple[Any, bytes, int]] = []  # (log, data, log time ns) not yet handed
+        # (log, encode or None, data or encode's args, log time ns) not yet handed over
+        self._held: list[tuple[Any, Any, Any, int]] = []
         self._unflushed_bytes = 0  # size of the chunk being filled, as MCAP will count it
         self._chunk_start_ns: int | None = None  # log time of its first message
         self._previous_handlers: dict[int, Any] = {}
@@ -350,11 +353,7 @@ class RunLogWriter:
         if other:
             channel = self._channels[topic]
             log = lambda d, t: channel.log(d, log_time=t)  # noqa: E731
-        self.message_counts[topic] += 1
-        held = self._held
-        held.append((log, None, data, t_ns))
-        if other or len(held) >= self._batch:
-            self._hand_over_now()
+        self._hold(topic, log, None, data, t_ns, other)
 
     def write_later(self, topic: str, t_s: float, encode: Callable[..., bytes],
                     args: tuple) -> None:
@@ -367,11 +366,28 @@ class RunLogWriter:
             self.write_encoded(topic, t_s, encode(*args))
             return
         whole = int(t_s)
-        self.message_counts[topic] += 1
-        held = self._held
-        held.append((log, encode, args, whole * NS_PER_S + round((t_s - whole) * NS_PER_S)))
-        if len(held) >= self._batch:
-            self._hand_over_now()
+        self._hold(topic, log, encode, args, whole * NS_PER_S + round((t_s - whole) * NS_PER_S))
+
+    def _hold(self, topic: str, log: Any, encode: Callable[..., bytes] | None, data: Any,
+              t_ns: int, now: bool = False) -> None:
+        """Count and hold one message as one write (a signal meanwhile waits for its end: the
+        `run_end` record's count is then the file's), handed over with those held when the
+        batch is full or the chunk being filled has become old (then a kill loses no more than
+        before: the chunk closed by time is on disk)."""
+        self._busy = True
+        try:
+            self.message_counts[topic] += 1
+            held = self._held
+            held.append((log, encode, data, t_ns))
+            start = self._chunk_start_ns
+            if start is None:  # the chunk's first message is held
+                start = held[0][3]
+            if now or len(held) >= self._batch or t_ns - start >= self._flush_interval_ns:
+                self._hand_over()
+        finally:
+            self._busy = False
+        if self._pending is not None:
+            self._deliver_pending()
 
     def _open_topic(self, topic: str) -> Any:
         """The SDK log of `topic`, its channel registered on its first message (after the
