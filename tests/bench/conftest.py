@@ -9,6 +9,7 @@ must log what the first one logged."""
 from __future__ import annotations
 
 import json
+import signal
 
 import pytest
 from shared_flights import (
@@ -55,3 +56,18 @@ def smoke_replan_run(tmp_path_factory) -> CliRun:
     proc = bench("run", str(smoke_with_events(out)), "--out", str(out), "--json")
     assert proc.stdout, proc.stderr
     return CliRun(proc, json.loads(proc.stdout), out)
+
+
+@pytest.fixture
+def default_handlers():
+    """Python's own SIGINT handler and SIG_DFL for SIGTERM during the test, then as before.
+
+    (A process started in the background may inherit SIGINT ignored; these tests need the
+    ordinary dispositions.)
+    """
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    yield
+    for s, handler in before.items():
+        signal.signal(s, handler)

@@ -19,6 +19,14 @@ SMOKE = Path(__file__).resolve().parents[2] / "scenarios" / "smoke.toml"
 pytestmark = pytest.mark.slow  # five flights of about 40 simulated minutes
 
 
+ABORT_AT_700_S = """
+[[events]]
+id = "ABORT"
+type = "abort"
+at_s = 700.0
+"""  # an operator's abort 700 s into the mission
+
+
 def _scenario(tmp_path, extra: str, fuel_kg: float = 250.0):
     text = SMOKE.read_text().replace("fuel_kg = 250.0", f"fuel_kg = {fuel_kg}")
     path = tmp_path / "inflight.toml"
@@ -80,12 +88,7 @@ def test_every_logged_message_fits_its_schema_and_the_net_ends(leak):
 
 
 def test_abort_falls_back_to_the_nearest_landing_waypoint(tmp_path):
-    sc = _scenario(tmp_path, """
-[[events]]
-id = "ABORT"
-type = "abort"
-at_s = 700.0
-""")
+    sc = _scenario(tmp_path, ABORT_AT_700_S)
     result = run_scenario(sc, seed=0, out_dir=tmp_path)
     (rec,) = result.replans
     assert rec["mode"] == "abort" and rec["fallback"]
@@ -106,12 +109,7 @@ def test_an_unflyable_replan_leaves_the_flight_as_it_was(tmp_path, monkeypatch, 
         raise FlightPlanError("refused by the test")
 
     monkeypatch.setattr(system, "flight_plan_of", refuse)
-    sc = _scenario(tmp_path, """
-[[events]]
-id = "ABORT"
-type = "abort"
-at_s = 700.0
-""")
+    sc = _scenario(tmp_path, ABORT_AT_700_S)
     result = run_scenario(sc, seed=0, out_dir=tmp_path)
     (rec,) = result.replans
     assert rec["status"].startswith("unflyable: refused by the test")

@@ -14,16 +14,6 @@ from bench.mcaplog.fast import AWARENESS_NUMBERS, AwarenessEncoder
 from bench.mcaplog.protobuf import encode_state
 
 
-@pytest.fixture
-def default_handlers():
-    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    yield
-    for s, handler in before.items():
-        signal.signal(s, handler)
-
-
 def _state(t: float) -> tuple[float, ...]:
     return (t,) + (1.0,) * 13
 

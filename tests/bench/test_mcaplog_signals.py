@@ -23,21 +23,6 @@ from bench.mcaplog import (
 from bench.mcaplog.examples import state_message
 
 
-@pytest.fixture
-def default_handlers():
-    """Python's own SIGINT handler and SIG_DFL for SIGTERM during the test, then as before.
-
-    (A process started in the background may inherit SIGINT ignored; these tests need the
-    ordinary dispositions.)
-    """
-    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    yield
-    for s, handler in before.items():
-        signal.signal(s, handler)
-
-
 def _spin():
     """Run some bytecode so that a pending Python-level signal handler gets its turn."""
     total = 0
