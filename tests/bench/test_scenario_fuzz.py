@@ -202,7 +202,8 @@ def documents(draw) -> dict[str, Any]:
             if arrays:
                 items = doc[draw(st.sampled_from(sorted(arrays)))]
                 a, b = draw(st.permutations(range(len(items))))[:2]
-                items[a]["id"] = items[b].get("id")
+                if "id" in items[b]:  # (an id deleted by an earlier mutation has none to give)
+                    items[a]["id"] = items[b]["id"]
     return doc
 
 
